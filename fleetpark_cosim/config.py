@@ -1,0 +1,347 @@
+"""Typed, validated scenario settings, loaded from configs/*.toml.
+
+Every section of the TOML file maps to one frozen dataclass below; each field's comment
+says what it means and in which unit. Loading rejects unknown keys, wrong types and
+impossible values with a `ConfigError` that names the key; the CLI turns it into one line
+on stderr and exit code 2.
+
+Relative paths in a config are relative to the config file's folder, never to the working
+directory.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+import types
+import typing
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any, Literal, get_args, get_origin
+
+from .geometry import VehicleShape
+
+
+class ConfigError(ValueError):
+    """A bad configuration value; the message names the key."""
+
+
+@dataclass(frozen=True)
+class SpotRef:
+    """A spot address: section ("near" / "far"), column X, row Y."""
+
+    section: str
+    X: int
+    Y: int
+
+
+@dataclass(frozen=True)
+class LotConfig:
+    """The paper-style lot: two aisles of two lanes with a row of spots on each side, joined by a U-turn."""
+
+    x_start_m: float = -33.0             # world x of the gate end of both aisles
+    columns: int = 22                    # spot columns per row (N_X)
+    spot_width_m: float = 3.0            # along the aisle
+    spot_depth_m: float = 5.0            # across the aisle
+    lane_width_m: float = 3.0
+    near_center_y_m: float = 0.0         # y of the near aisle's centre line (between its lanes)
+    far_center_y_m: float = 16.0
+    turning_area_width_m: float = 9.0    # from the aisles' end to the right wall
+    inner_turn_radius_m: float = 4.0
+    outer_turn_radius_m: float = 7.0
+    grid_margin_before_gate_m: float = 12.0   # the grid also covers this much of the approach
+    takeover_before_gate_m: float = 2.0       # the controller takes a vehicle over when its front
+                                              # bumper is this far before the entrance gate
+    approach_length_m: float = 400.0     # SUMO road before the gate where the outside queue forms
+    exit_length_m: float = 60.0          # SUMO road after the outlet gate
+    initially_free: int = 48             # spots free at the start of a run (the others are parked)
+    always_occupied: tuple[SpotRef, ...] = ()  # spots that are never free
+    search_order: tuple[str, ...] = ("far", "near")  # sections in the order SpotSearch fills them
+
+
+@dataclass(frozen=True)
+class VehicleConfig:
+    """Body and kinematic limits (rear-axle reference point)."""
+
+    length_m: float = 4.7
+    width_m: float = 2.0
+    rear_overhang_m: float = 1.0         # body behind the rear axle
+    wheelbase_m: float = 2.7
+    max_steer_rad: float = 0.6
+    max_accel_mps2: float = 0.4
+    min_speed_mps: float = -1.0
+    max_speed_mps: float = 2.0
+    max_steer_rate_radps: float = 0.6
+
+    @property
+    def shape(self) -> VehicleShape:
+        return VehicleShape(self.length_m - self.rear_overhang_m, self.rear_overhang_m, self.width_m / 2.0)
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    cell_m: float = 1.0                  # occupancy grid cell size
+    preview_steps: int = 15              # Delta K: steps of the forward reachable set D
+
+
+@dataclass(frozen=True)
+class TimingConfig:
+    dt_s: float = 0.1                    # sampling time, also SUMO's step length
+    v_ref_mps: float = 4.0               # queuing speed when not yielding (eq. 1)
+    playback: Literal["per_step", "physical"] = "per_step"  # per_step: one stored sample per step (paper)
+    max_sim_time_s: float = 3600.0       # a run still going then ends as stalled
+
+
+@dataclass(frozen=True)
+class ArrivalConfig:
+    vehicles: int = 48                   # arrivals per run
+    mean_headway_s: float = 2.0          # 1/lambda, mean of the exponential inter-arrival times
+    forward_probability: float = 0.5     # chance that a vehicle's final maneuver is forward parking
+    inner_lane_probability: float = 0.5  # 2L: chance that a vehicle picks the inner lane
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    name: str = "is"                     # rs | is | fs, or "module:attribute" of a user policy
+    dp: int = 4                          # search interval Delta p (IS, FS)
+    lanes: int = 1                       # lanes open: 1 (1L) or 2 (2L)
+    one_lane: Literal["inner", "outer"] = "inner"  # the lane open under 1L
+
+
+@dataclass(frozen=True)
+class ManeuverConfig:
+    library: str = "../maneuver_library/paper.json"  # the offline library (relative to the config file)
+    start_offset_m: float = 6.0          # maneuver start: rear axle this far before the spot centre
+    forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
+    safety_distance_m: float = 0.05      # d_min of the optimization
+    replan_time_limit_s: float = 1.0     # online re-plan (deadlock resolution) wall-time limit
+
+
+@dataclass(frozen=True)
+class DeadlockConfig:
+    resolve: tuple[str, ...] = ("alternative", "replan")  # tried in this order
+    stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
+
+
+@dataclass(frozen=True)
+class SumoConfig:
+    net_dir: str = "../sumo_net"         # network files built from the lot (relative to the config file)
+    min_gap_m: float = 2.5               # SUMO car-following gap on the approach (SUMO's default)
+    accel_mps2: float = 2.6              # approach car-following (SUMO's passenger defaults)
+    decel_mps2: float = 4.5
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    seed: int = 0                        # root of every random choice in the run
+    out_dir: str = "../logs"             # run folders go below this (relative to the config file)
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    lot: LotConfig = field(default_factory=LotConfig)
+    vehicle: VehicleConfig = field(default_factory=VehicleConfig)
+    grid: GridConfig = field(default_factory=GridConfig)
+    timing: TimingConfig = field(default_factory=TimingConfig)
+    arrivals: ArrivalConfig = field(default_factory=ArrivalConfig)
+    policy: PolicyConfig = field(default_factory=PolicyConfig)
+    maneuvers: ManeuverConfig = field(default_factory=ManeuverConfig)
+    deadlock: DeadlockConfig = field(default_factory=DeadlockConfig)
+    sumo: SumoConfig = field(default_factory=SumoConfig)
+    run: RunConfig = field(default_factory=RunConfig)
+    base_dir: str = "."                  # folder of the config file; set by the loader
+
+    def resolve_path(self, value: str) -> Path:
+        """A config path made absolute against the config file's folder."""
+        p = Path(value).expanduser()
+        return p if p.is_absolute() else (Path(self.base_dir) / p).resolve()
+
+    def with_overrides(self, **sections: dict[str, Any]) -> "ScenarioConfig":
+        """A copy with some fields replaced, e.g. with_overrides(policy={"dp": 3}); validated."""
+        data = to_dict(self)
+        for name, values in sections.items():
+            data.setdefault(name, {}).update(values)
+        base = data.pop("base_dir")
+        return from_dict(data, base_dir=base)
+
+
+# --------------------------------------------------------------------------- loading
+
+def load_config(path: str | Path) -> ScenarioConfig:
+    """Read and validate a scenario TOML file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file not found: {path}")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    return from_dict(data, base_dir=str(path.resolve().parent))
+
+
+def from_dict(data: dict[str, Any], base_dir: str = ".") -> ScenarioConfig:
+    cfg = _build(ScenarioConfig, {**data, "base_dir": base_dir}, "")
+    validate(cfg)
+    return cfg
+
+
+def to_dict(cfg: Any) -> dict[str, Any]:
+    """A plain dict of a config (tuples of SpotRef as dicts), JSON/TOML-able."""
+    return dataclasses.asdict(cfg)
+
+
+def _build(cls: type, data: Any, prefix: str) -> Any:
+    if not isinstance(data, dict):
+        raise ConfigError(f"{prefix or 'config'}: expected a table, got {data!r}")
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in fields(cls)}
+    for key in data:
+        if key not in names:
+            raise ConfigError(f"unknown key '{prefix}{key}'")
+    kwargs = {}
+    for f in fields(cls):
+        if f.name in data:
+            kwargs[f.name] = _coerce(hints[f.name], data[f.name], f"{prefix}{f.name}")
+    return cls(**kwargs)
+
+
+def _coerce(tp: Any, value: Any, key: str) -> Any:
+    origin = get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        return _build(tp, value, key + ".")
+    if origin is Literal:
+        choices = get_args(tp)
+        if value not in choices:
+            raise ConfigError(f"{key}: {value!r} is not one of {', '.join(map(str, choices))}")
+        return value
+    if origin is tuple:
+        item_tp = get_args(tp)[0]
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{key}: expected a list, got {value!r}")
+        return tuple(_coerce(item_tp, v, f"{key}[{i}]") for i, v in enumerate(value))
+    if origin in (typing.Union, types.UnionType):
+        raise ConfigError(f"{key}: unsupported type")
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{key}: expected true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{key}: expected an integer, got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{key}: expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{key}: expected a finite number, got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{key}: expected a string, got {value!r}")
+        return value
+    raise ConfigError(f"{key}: unsupported type {tp}")
+
+
+# --------------------------------------------------------------------------- validation
+
+def _positive(key: str, value: float) -> None:
+    if not value > 0:
+        raise ConfigError(f"{key}: must be positive, got {value}")
+
+
+def validate(cfg: ScenarioConfig) -> None:
+    """Reject impossible settings with a message naming the key."""
+    lot, veh = cfg.lot, cfg.vehicle
+    for name in ("spot_width_m", "spot_depth_m", "lane_width_m", "turning_area_width_m",
+                 "inner_turn_radius_m", "outer_turn_radius_m", "approach_length_m", "exit_length_m"):
+        _positive(f"lot.{name}", getattr(lot, name))
+    if lot.columns < 1:
+        raise ConfigError(f"lot.columns: must be at least 1, got {lot.columns}")
+    for name in ("length_m", "width_m", "wheelbase_m", "max_steer_rad", "max_accel_mps2",
+                 "max_speed_mps", "max_steer_rate_radps"):
+        _positive(f"vehicle.{name}", getattr(veh, name))
+    if not 0 <= veh.rear_overhang_m < veh.length_m:
+        raise ConfigError(f"vehicle.rear_overhang_m: must be in [0, length_m), got {veh.rear_overhang_m}")
+    if veh.min_speed_mps >= 0:
+        raise ConfigError(f"vehicle.min_speed_mps: must be negative (reverse gear), got {veh.min_speed_mps}")
+    if veh.width_m >= lot.spot_width_m:
+        raise ConfigError(f"lot.spot_width_m: {lot.spot_width_m} m spot is not wider than the "
+                          f"{veh.width_m} m vehicle")
+    if veh.length_m >= lot.spot_depth_m:
+        raise ConfigError(f"lot.spot_depth_m: {lot.spot_depth_m} m spot is not deeper than the "
+                          f"{veh.length_m} m vehicle")
+    if veh.width_m >= lot.lane_width_m:
+        raise ConfigError(f"lot.lane_width_m: {lot.lane_width_m} m lane is not wider than the "
+                          f"{veh.width_m} m vehicle")
+    half_row = lot.lane_width_m + lot.spot_depth_m
+    if lot.far_center_y_m - lot.near_center_y_m < 2 * half_row - 1e-9:
+        raise ConfigError(f"lot.far_center_y_m: aisles {lot.far_center_y_m - lot.near_center_y_m} m apart "
+                          f"overlap (need at least {2 * half_row} m)")
+    gap = lot.far_center_y_m - lot.near_center_y_m
+    for name, radius, offset in (("inner_turn_radius_m", lot.inner_turn_radius_m, lot.lane_width_m / 2),
+                                 ("outer_turn_radius_m", lot.outer_turn_radius_m, -lot.lane_width_m / 2)):
+        if 2 * radius > gap - 2 * offset + 1e-9:
+            raise ConfigError(f"lot.{name}: {radius} m is too large for aisles {gap} m apart")
+        if radius + veh.width_m / 2 > lot.turning_area_width_m + 1e-9:
+            raise ConfigError(f"lot.{name}: {radius} m turn does not fit the "
+                              f"{lot.turning_area_width_m} m turning area")
+    if lot.outer_turn_radius_m - lot.inner_turn_radius_m < lot.lane_width_m - 1e-9:
+        raise ConfigError(f"lot.outer_turn_radius_m: lanes in the U-turn closer than the lane width")
+    n_spots = 4 * lot.columns
+    if not 0 < lot.initially_free <= n_spots - len(lot.always_occupied):
+        raise ConfigError(f"lot.initially_free: {lot.initially_free} is not in "
+                          f"[1, {n_spots - len(lot.always_occupied)}]")
+    for i, ref in enumerate(lot.always_occupied):
+        if ref.section not in ("near", "far") or not 0 <= ref.X < lot.columns or ref.Y not in (0, 1):
+            raise ConfigError(f"lot.always_occupied[{i}]: no spot {ref.section} X={ref.X} Y={ref.Y}")
+    if sorted(lot.search_order) != ["far", "near"]:
+        raise ConfigError(f"lot.search_order: must name 'far' and 'near' once each, got {list(lot.search_order)}")
+    if lot.takeover_before_gate_m < 0 or lot.takeover_before_gate_m > lot.grid_margin_before_gate_m:
+        raise ConfigError(f"lot.takeover_before_gate_m: {lot.takeover_before_gate_m} must be in "
+                          f"[0, lot.grid_margin_before_gate_m]")
+    _positive("grid.cell_m", cfg.grid.cell_m)
+    if cfg.grid.preview_steps < 0:
+        raise ConfigError(f"grid.preview_steps: must be >= 0, got {cfg.grid.preview_steps}")
+    _positive("timing.dt_s", cfg.timing.dt_s)
+    _positive("timing.v_ref_mps", cfg.timing.v_ref_mps)
+    _positive("timing.max_sim_time_s", cfg.timing.max_sim_time_s)
+    arr = cfg.arrivals
+    if arr.vehicles < 1:
+        raise ConfigError(f"arrivals.vehicles: must be at least 1, got {arr.vehicles}")
+    if arr.vehicles > lot.initially_free:
+        raise ConfigError(f"arrivals.vehicles: {arr.vehicles} vehicles but only "
+                          f"{lot.initially_free} free spots (lot.initially_free)")
+    _positive("arrivals.mean_headway_s", arr.mean_headway_s)
+    for name in ("forward_probability", "inner_lane_probability"):
+        p = getattr(arr, name)
+        if not 0.0 <= p <= 1.0:
+            raise ConfigError(f"arrivals.{name}: must be in [0, 1], got {p}")
+    pol = cfg.policy
+    if pol.name not in ("rs", "is", "fs") and ":" not in pol.name:
+        raise ConfigError(f"policy.name: {pol.name!r} is not rs, is, fs or 'module:attribute'")
+    if not 0 <= pol.dp < lot.columns:
+        raise ConfigError(f"policy.dp: {pol.dp} is not in [0, {lot.columns - 1}]")
+    if pol.lanes not in (1, 2):
+        raise ConfigError(f"policy.lanes: must be 1 or 2, got {pol.lanes}")
+    man = cfg.maneuvers
+    _positive("maneuvers.start_offset_m", man.start_offset_m)
+    _positive("maneuvers.replan_time_limit_s", man.replan_time_limit_s)
+    if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
+        raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
+    for i, step in enumerate(cfg.deadlock.resolve):
+        if step not in ("alternative", "replan"):
+            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative' or 'replan'")
+    if cfg.deadlock.stall_steps < 1:
+        raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
+    _positive("sumo.accel_mps2", cfg.sumo.accel_mps2)
+    _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
+    if cfg.sumo.min_gap_m < 0:
+        raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
+
+
+__all__ = [
+    "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "ManeuverConfig",
+    "PolicyConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
+    "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
+]
