@@ -13,6 +13,7 @@ local y = +lane_width/2, the outer lane at -lane_width/2; the spot row next to t
 
 from __future__ import annotations
 
+import bisect
 import hashlib
 import json
 import math
@@ -187,6 +188,28 @@ class LanePath:
             y[after] = y1 + ds * np.sin(h1)
             h[after] = h1
         return x, y, h
+
+    def pose_at_scalar(self, s: float) -> tuple[float, float, float]:
+        """pose_at for one s without numpy overhead (the per-step hot path)."""
+        starts = self._starts_list
+        if s < 0.0:
+            piece, u = self.pieces[0], s
+        elif s >= starts[-1]:
+            piece, u = self.pieces[-1], s - starts[-2]
+        else:
+            i = bisect.bisect_right(starts, s) - 1
+            piece, u = self.pieces[i], s - starts[i]
+        if isinstance(piece, Line):
+            return (piece.x0 + u * math.cos(piece.heading), piece.y0 + u * math.sin(piece.heading),
+                    piece.heading)
+        sign = 1.0 if piece.sweep > 0 else -1.0
+        ang = piece.start_angle + sign * u / piece.radius
+        return (piece.cx + piece.radius * math.cos(ang), piece.cy + piece.radius * math.sin(ang),
+                ang + sign * math.pi / 2)
+
+    @cached_property
+    def _starts_list(self) -> list[float]:
+        return [float(v) for v in self._starts]
 
     def s_of_x_in_aisle(self, aisle: Aisle, world_x: float) -> float:
         """Arc length at which the lane, inside `aisle`, passes world x (aisles are straight)."""

@@ -1,0 +1,160 @@
+"""The `fleetpark` command line.
+
+    fleetpark run [--config FILE] [--policy rs|is|fs] [--dp N] [--lanes 1|2] [--headway S] ...
+    fleetpark bench [--repeats N]
+    fleetpark maneuvers build|check|export ...
+    fleetpark sweep ... / fleetpark report DIR
+    fleetpark replay PATH / fleetpark record RUN_DIR
+
+A user mistake (a bad flag value, a bad config, a missing library) prints one line on stderr
+and exits with code 2; nothing else is caught.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from .config import ConfigError, ScenarioConfig, load_config
+from .paths import DEFAULT_CONFIG
+
+EXIT_USAGE = 2
+
+# Subcommands that live with their subsystem: module path -> register(subparsers).
+SUBSYSTEM_COMMANDS = (
+    "fleetpark_cosim.maneuvers.commands",
+    "fleetpark_cosim.sweep.commands",
+    "fleetpark_cosim.report.commands",
+    "fleetpark_cosim.recording.commands",
+)
+
+
+class UsageError(ValueError):
+    """A bad command-line value; the message names it."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fleetpark", description="Fleet parking co-simulation with SUMO.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_run(sub)
+    _add_bench(sub)
+    for module in SUBSYSTEM_COMMANDS:
+        importlib.import_module(module).register(sub)
+    return parser
+
+
+def add_scenario_flags(p: argparse.ArgumentParser) -> None:
+    """The flags that override a scenario config (shared by run and bench)."""
+    p.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="scenario TOML (default: the paper's)")
+    p.add_argument("--policy", help="rs | is | fs, or module:attribute of your own policy")
+    p.add_argument("--dp", type=int, help="search interval Delta p of IS and FS")
+    p.add_argument("--lanes", type=int, help="lanes open: 1 or 2")
+    p.add_argument("--headway", type=float, help="mean inter-arrival time 1/lambda in seconds")
+    p.add_argument("--vehicles", type=int, help="number of arriving vehicles")
+    p.add_argument("--seed", type=int, help="root seed of every random choice")
+    p.add_argument("--playback", help="per_step (the paper's) or physical")
+
+
+def scenario_from_args(args: argparse.Namespace) -> ScenarioConfig:
+    """The config file with the command-line overrides applied, validated."""
+    cfg = load_config(args.config)
+    policy, arrivals, run, timing = {}, {}, {}, {}
+    if args.policy is not None:
+        policy["name"] = args.policy
+    if args.dp is not None:
+        policy["dp"] = args.dp
+    if args.lanes is not None:
+        policy["lanes"] = args.lanes
+    if args.headway is not None:
+        arrivals["mean_headway_s"] = args.headway
+    if args.vehicles is not None:
+        arrivals["vehicles"] = args.vehicles
+    if args.seed is not None:
+        run["seed"] = args.seed
+    if args.playback is not None:
+        timing["playback"] = args.playback
+    return cfg.with_overrides(policy=policy, arrivals=arrivals, run=run, timing=timing)
+
+
+def default_run_dir(cfg: ScenarioConfig) -> Path:
+    p = cfg.policy
+    dp = f"-dp{p.dp}" if p.name in ("is", "fs") else ""
+    name = (f"{p.name.replace(':', '_').replace('.', '_')}{dp}_{p.lanes}L_h{cfg.arrivals.mean_headway_s:g}"
+            f"_n{cfg.arrivals.vehicles}_seed{cfg.run.seed}")
+    return cfg.resolve_path(cfg.run.out_dir) / name
+
+
+def _add_run(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("run", help="co-simulate one run of a scenario (headless) and write its run folder")
+    add_scenario_flags(p)
+    p.add_argument("--out", type=Path, help="run folder (default: below run.out_dir of the config)")
+    p.add_argument("--record", action="store_true", help="also write recording.rrd (Rerun) into the run folder")
+    p.add_argument("--spawn", action="store_true", help="stream to a new Rerun viewer while running")
+    p.add_argument("--connect", metavar="ADDRESS", help="stream to a running Rerun viewer (e.g. rerun+http://...)")
+    p.set_defaults(func=_cmd_run)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .cosim import run_scenario
+
+    cfg = scenario_from_args(args)
+    out = args.out if args.out is not None else default_run_dir(cfg)
+    target = None
+    if args.record or args.spawn or args.connect:
+        from .recording import RecordingTarget
+
+        target = RecordingTarget(path=(out / "recording.rrd") if args.record else None, spawn=args.spawn,
+                                 connect=args.connect)
+    summary = run_scenario(cfg, out, record=target)
+    print(summary_line(summary, out))
+    return 0
+
+
+def summary_line(summary: dict, out: Path | None) -> str:
+    r = summary["results"]
+    mtt = "n/a" if r["mtt_s"] is None else f"{r['mtt_s']:.2f} s"
+    where = f" | {out}" if out is not None else ""
+    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | "
+            f"deadlocks {r['deadlocks']} ({r['deadlocks_unresolved']} unresolved) | status {r['status']} | "
+            f"wall {r['wall_time_s']:.2f} s{where}")
+
+
+def _add_bench(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="time the paper run co-simulated against SUMO alone")
+    p.add_argument("--config", type=Path, default=DEFAULT_CONFIG)
+    p.add_argument("--repeats", type=int, default=5, help="repetitions of each measurement (median reported)")
+    p.add_argument("--record", action="store_true", help="also time the run with a Rerun recording")
+    p.set_defaults(func=_cmd_bench)
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import run_benchmark
+
+    if args.repeats < 1:
+        raise UsageError(f"--repeats: must be at least 1, got {args.repeats}")
+    for line in run_benchmark(load_config(args.config), args.repeats, with_recording=args.record):
+        print(line, flush=True)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ConfigError, UsageError) as exc:
+        print(f"fleetpark: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except ValueError as exc:
+        # Subsystems raise ValueError subclasses for user mistakes (bad library, bad sweep range, ...).
+        if type(exc) is ValueError:
+            raise
+        print(f"fleetpark: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+if __name__ == "__main__":
+    sys.exit(main())

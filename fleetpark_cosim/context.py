@@ -1,0 +1,92 @@
+"""What every run on one lot shares: geometry, grid, footprint tables, maneuvers, SUMO network.
+
+Built once per process and lot (a sweep worker reuses it for all its runs), so a run only
+indexes precomputed tables.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .config import ArrivalConfig, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
+from .geometry import Pose2D
+from .grid import Grid, ManeuverFootprints, PathFootprints
+from .layout import LaneId, Lot, ParkPose, Spot, build_lot
+from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
+from .playback import playback_poses
+
+# The path tables start this far before the gate: behind any takeover pose (validated in the config).
+PATH_TABLE_BEFORE_GATE_M = 20.0
+PATH_TABLE_DS_M = 0.05
+
+
+@dataclass
+class LibraryManeuvers:
+    """The controller's ManeuverSource: library maneuvers placed at spots, and online re-plans."""
+
+    cfg: ScenarioConfig
+    lot: Lot
+    grid: Grid
+    library: ManeuverLibrary
+    _cache: dict[tuple[int, LaneId, ParkPose], tuple[np.ndarray, ManeuverFootprints]] = field(default_factory=dict)
+
+    def placed(self, spot: Spot, lane: LaneId, pose: ParkPose) -> tuple[np.ndarray, ManeuverFootprints]:
+        key = (spot.spot_id, lane, pose)
+        hit = self._cache.get(key)
+        if hit is None:
+            maneuver = self.library.get(ManeuverCase(lane=lane, row=spot.row_side(lane), pose=pose))
+            world = place_maneuver(maneuver, self.lot, spot)
+            hit = self._with_footprints(world, np.asarray(maneuver.t_s))
+            self._cache[key] = hit
+        return hit
+
+    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose,
+               obstacles: list[np.ndarray]) -> tuple[np.ndarray, ManeuverFootprints] | None:
+        result = replan(self.cfg, self.lot, start, spot, pose, obstacles,
+                        self.cfg.maneuvers.replan_time_limit_s)
+        if not result.ok or result.poses is None or result.t_s is None:
+            return None
+        return self._with_footprints(result.poses, result.t_s)
+
+    def _with_footprints(self, world: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, ManeuverFootprints]:
+        poses = playback_poses(world, t_s, self.cfg.timing.playback, self.cfg.timing.dt_s)
+        return poses, ManeuverFootprints(self.grid, poses, self.cfg.vehicle.shape)
+
+
+@dataclass
+class LotContext:
+    lot: Lot
+    grid: Grid
+    paths: dict[LaneId, PathFootprints]
+    maneuvers: LibraryManeuvers
+
+    @property
+    def library_id(self) -> str:
+        return self.maneuvers.library.library_id
+
+
+def context_for(cfg: ScenarioConfig) -> LotContext:
+    """The shared context of cfg's lot, built on first use in this process."""
+    # Only the lot-level settings key the cache: runs differing in policy, arrivals or seed share it.
+    key = replace(cfg, run=RunConfig(), arrivals=ArrivalConfig(), policy=PolicyConfig(),
+                  deadlock=DeadlockConfig())
+    return _cached_context(key)
+
+
+@functools.lru_cache(maxsize=4)
+def _cached_context(cfg: ScenarioConfig) -> LotContext:
+    return build_context(cfg)
+
+
+def build_context(cfg: ScenarioConfig) -> LotContext:
+    lot = build_lot(cfg.lot)
+    grid = Grid.for_lot(lot, cfg.grid.cell_m)
+    shape = cfg.vehicle.shape
+    s_min = -(cfg.lot.takeover_before_gate_m + shape.front_m + PATH_TABLE_BEFORE_GATE_M)
+    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, s_min, lot.lane(lane).length, PATH_TABLE_DS_M)
+             for lane in LaneId}
+    library = ManeuverLibrary.load(cfg)
+    return LotContext(lot, grid, paths, LibraryManeuvers(cfg, lot, grid, library))

@@ -1,0 +1,359 @@
+"""The fleet controller: modes, the grid yield rules in Algorithm 2's order, deadlock handling.
+
+Pure Python and numpy: vehicles' states and the lot in, poses out. Nothing here knows SUMO,
+files or Rerun, so the controller can be stepped alone with eq. (1) (see tests) or coupled
+to another simulator.
+
+One step (paper Algorithm 2, per 0.1 s):
+1. every active vehicle occupies its body B on the grid;
+2. in arrival order, each maneuvering vehicle checks eqs. (6a, 6b); if clear it reserves its
+   remaining maneuver B_M;
+3. each queuing vehicle checks eqs. (5a, 5b); a clear vehicle proceeds (v = v_ref or the
+   next maneuver sample), the others yield (v = 0);
+4. if every active vehicle yields, the deadlock is resolved (the highest-priority
+   maneuvering vehicle's alternative maneuver, then an online re-plan) or the run ends stalled;
+5. vehicles at the end of their maneuver are parked and leave the active set.
+
+Footprints are Python ints used as bitsets over the grid's cells, so every rule is a few
+AND/OR operations per vehicle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from .allocation import AssignmentRequest, LotState, SpotPolicy
+from .config import ScenarioConfig
+from .frames import Event, EventKind, Mode, Rule
+from .geometry import Pose2D, body_corners
+from .grid import Grid, ManeuverFootprints, PathFootprints
+from .layout import LaneId, LanePath, Lot, ParkPose, Spot
+
+OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
+
+
+class ManeuverSource(Protocol):
+    """Where the controller gets maneuvers: placed library maneuvers and online re-plans."""
+
+    def placed(self, spot: Spot, lane: LaneId, pose: ParkPose) -> tuple[np.ndarray, ManeuverFootprints]:
+        """Playback poses (M, 3), world rear axle, and their footprints for a library maneuver."""
+
+    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose,
+               obstacles: list[np.ndarray]) -> tuple[np.ndarray, ManeuverFootprints] | None:
+        """A new maneuver from `start` avoiding `obstacles`, or None if infeasible in time."""
+
+
+@dataclass
+class ManeuverPlan:
+    poses: np.ndarray            # (M, 3) world rear-axle poses, one per step
+    footprints: ManeuverFootprints
+    k: int = 0                   # current sample
+
+    @property
+    def finished(self) -> bool:
+        return self.k >= len(self.poses) - 1
+
+
+@dataclass
+class Agent:
+    """A vehicle in the lot (the set A(k) of the paper)."""
+
+    vehicle_id: str
+    index: int                   # arrival order: lower index = higher priority
+    lane: LaneId
+    pose_choice: ParkPose
+    spot: Spot
+    lane_path: LanePath
+    path: PathFootprints
+    s: float                     # rear-axle arc length along the lane path (queuing mode)
+    s_start: float               # where the maneuver starts
+    mode: Mode = Mode.QUEUING
+    plan: ManeuverPlan | None = None
+    yielding: bool = False
+    yield_rule: str = ""
+    wait_steps: int = 0
+    alternative_used: bool = False
+    replanned: bool = False
+    maneuver_start_s: float | None = None
+
+    def body_bits(self) -> int:
+        if self.mode is Mode.MANEUVERING:
+            assert self.plan is not None
+            return self.plan.footprints.body[self.plan.k]
+        return self.path.body(self.path.index(self.s))
+
+    def pose(self) -> Pose2D:
+        if self.mode is Mode.MANEUVERING or self.mode is Mode.PARKED:
+            assert self.plan is not None
+            x, y, h = self.plan.poses[self.plan.k]
+            return Pose2D(float(x), float(y), float(h))
+        return Pose2D(*self.lane_path.pose_at_scalar(self.s))
+
+
+@dataclass
+class StepOutcome:
+    """What one controller step did."""
+
+    events: list[Event] = field(default_factory=list)
+    parked: list[Agent] = field(default_factory=list)
+    deadlock: bool = False
+    stalled: bool = False        # an unresolved deadlock: the run cannot progress
+    reach_bits: int = 0          # union of D / D_M of the vehicles checked this step (for the recorder)
+    reserved_bits: int = 0       # union of reserved B_M
+    body_bits: int = 0
+
+
+class Controller:
+    """Owns A(k) and applies allocation, the yield rules and deadlock resolution."""
+
+    def __init__(self, cfg: ScenarioConfig, lot: Lot, grid: Grid, paths: dict[LaneId, PathFootprints],
+                 maneuvers: ManeuverSource, policy: SpotPolicy, lot_state: LotState) -> None:
+        self.cfg = cfg
+        self.lot = lot
+        self.grid = grid
+        self.paths = paths
+        self.maneuvers = maneuvers
+        self.policy = policy
+        self.lot_state = lot_state
+        self.agents: list[Agent] = []          # active vehicles, in arrival order
+        self.step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
+        self.preview_m = cfg.grid.preview_steps * self.step_m
+        self.deadlocks = 0
+        self.deadlocks_unresolved = 0
+        self._deadlock_stage = 0               # resolutions tried in the current deadlock episode
+        self._stalled_steps = 0
+
+    # ------------------------------------------------------------------ admission
+    def admit(self, vehicle_id: str, index: int, lane: LaneId, pose: ParkPose, s0: float,
+              t_s: float) -> tuple[Agent, Event]:
+        """Allocation mode: a vehicle at the takeover line gets its spot and path (paper Sec. IV-A, IV-B)."""
+        spot = self.policy.assign(AssignmentRequest(vehicle_id, index, lane), self.lot_state)
+        self.lot_state.assign(vehicle_id, spot)
+        path = self.paths[lane]
+        s_start = maneuver_start_s(self.lot, lane, spot, self.cfg.maneuvers.start_offset_m)
+        if s0 > s_start + 1e-6:
+            raise ValueError(f"vehicle {vehicle_id} taken over at s={s0:.2f} m, past its maneuver start "
+                             f"s={s_start:.2f} m (spot {spot.spot_id}); lower lot.takeover_before_gate_m")
+        agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start)
+        self.agents.append(agent)
+        self.agents.sort(key=lambda a: a.index)
+        event = Event(t_s, vehicle_id, EventKind.ASSIGNED,
+                      f"spot={spot.spot_id} section={spot.section.value} X={spot.X} Y={spot.Y} "
+                      f"lane={lane.value} pose={pose.value}")
+        return agent, event
+
+    # ------------------------------------------------------------------ one step
+    def step(self, t_s: float) -> StepOutcome:
+        out = StepOutcome()
+        agents = self.agents
+        n = len(agents)
+        if n == 0:
+            return out
+        bodies = [a.body_bits() for a in agents]
+        others = _all_but_each(bodies)
+        out.body_bits = _union(bodies)
+
+        # Algorithm 2, second loop: maneuvering vehicles in arrival order reserve B_M when clear.
+        go = [False] * n
+        rule: list[str] = [""] * n
+        reserved = 0
+        reserved_before = [0] * n
+        reach = 0
+        for i, a in enumerate(agents):
+            reserved_before[i] = reserved
+            if a.mode is Mode.MANEUVERING:
+                assert a.plan is not None
+                dm = a.plan.footprints.remaining[a.plan.k]
+                reach |= dm
+                if dm & others[i]:
+                    rule[i] = Rule.MANEUVER_BODY.value
+                elif dm & reserved:
+                    rule[i] = Rule.MANEUVER_MANEUVER.value
+                else:
+                    go[i] = True
+                    reserved |= dm
+        # Third loop: queuing vehicles check eqs. (5a, 5b) against the bodies and earlier reserved maneuvers.
+        for i, a in enumerate(agents):
+            if a.mode is Mode.QUEUING:
+                d = self._reach(a)
+                reach |= d
+                if d & others[i]:
+                    rule[i] = Rule.QUEUE_BODY.value
+                elif d & reserved_before[i]:
+                    rule[i] = Rule.QUEUE_MANEUVER.value
+                else:
+                    go[i] = True
+        out.reach_bits = reach
+        out.reserved_bits = reserved
+
+        for i, a in enumerate(agents):
+            self._note_yield(a, go[i], rule[i], bodies, i, t_s, out)
+
+        if not any(go):
+            out.deadlock = True
+            self._resolve_deadlock(t_s, out)
+            return out
+        self._deadlock_stage = 0
+        self._stalled_steps = 0
+
+        for i, a in enumerate(agents):
+            if go[i]:
+                self._advance(a, t_s, out)
+            else:
+                a.wait_steps += 1
+        for a in out.parked:
+            agents.remove(a)
+        return out
+
+    def _reach(self, a: Agent) -> int:
+        """D(s): the body swept over the next dK steps of the queuing path, capped at the maneuver start."""
+        p = a.path
+        return p.reach(p.index(a.s), p.index(min(a.s + self.preview_m, a.s_start)))
+
+    def _advance(self, a: Agent, t_s: float, out: StepOutcome) -> None:
+        """Proceed one step: eq. (1) along the lane, or the next maneuver sample."""
+        t_next = t_s + self.cfg.timing.dt_s
+        if a.mode is Mode.QUEUING:
+            a.s = min(a.s + self.step_m, a.s_start)
+            if a.s >= a.s_start - 1e-9:
+                self._start_maneuver(a, t_next, out)
+            return
+        assert a.plan is not None
+        a.plan.k += 1
+        if a.plan.finished:
+            a.mode = Mode.PARKED
+            out.parked.append(a)
+            out.events.append(Event(round(t_next, 9), a.vehicle_id, EventKind.PARKED,
+                                    f"spot={a.spot.spot_id}"))
+
+    def _start_maneuver(self, a: Agent, t_s: float, out: StepOutcome) -> None:
+        poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
+        a.plan = ManeuverPlan(poses, fps)
+        a.mode = Mode.MANEUVERING
+        a.maneuver_start_s = round(t_s, 9)
+        out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.MANEUVER_START,
+                                f"pose={a.pose_choice.value} samples={len(poses)}"))
+
+    def _note_yield(self, a: Agent, go: bool, rule: str, bodies: list[int], i: int, t_s: float,
+                    out: StepOutcome) -> None:
+        """Events only when a vehicle starts yielding, changes its reason, or goes again."""
+        if go:
+            if a.yielding:
+                out.events.append(Event(t_s, a.vehicle_id, EventKind.GO))
+            a.yielding, a.yield_rule = False, ""
+            return
+        if a.yielding and a.yield_rule == rule:
+            return
+        a.yielding, a.yield_rule = True, rule
+        other = self._blocker(a, rule, bodies, i)
+        out.events.append(Event(t_s, a.vehicle_id, EventKind.YIELD, "", other, rule))
+
+    def _blocker(self, a: Agent, rule: str, bodies: list[int], i: int) -> str:
+        """The vehicle a yield is owed to (first in arrival order), for the event log."""
+        mine = a.plan.footprints.remaining[a.plan.k] if a.mode is Mode.MANEUVERING and a.plan else self._reach(a)
+        for j, b in enumerate(self.agents):
+            if j == i:
+                continue
+            if rule in (Rule.QUEUE_BODY.value, Rule.MANEUVER_BODY.value):
+                if mine & bodies[j]:
+                    return b.vehicle_id
+            elif j < i and b.mode is Mode.MANEUVERING and b.plan is not None:
+                if mine & b.plan.footprints.remaining[b.plan.k]:
+                    return b.vehicle_id
+        return ""
+
+    # ------------------------------------------------------------------ deadlocks
+    def _resolve_deadlock(self, t_s: float, out: StepOutcome) -> None:
+        """Every active vehicle yields: try the configured resolutions in order, one per step."""
+        if self._deadlock_stage == 0 and self._stalled_steps == 0:
+            self.deadlocks += 1
+            out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
+        self._stalled_steps += 1
+        for a in self.agents:
+            a.wait_steps += 1
+        steps = self.cfg.deadlock.resolve
+        target = next((a for a in self.agents if a.mode is Mode.MANEUVERING), None)
+        while self._deadlock_stage < len(steps):
+            how = steps[self._deadlock_stage]
+            self._deadlock_stage += 1
+            if target is not None and self._apply_resolution(how, target):
+                self._stalled_steps = 0
+                out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED,
+                                        "alternative maneuver" if how == "alternative" else "re-planned maneuver"))
+                return
+        if self._stalled_steps >= self.cfg.deadlock.stall_steps or target is None:
+            self.deadlocks_unresolved += 1
+            out.stalled = True
+            out.events.append(Event(t_s, "", EventKind.UNRESOLVED, f"stuck={self._stuck_ids()}"))
+
+    def _apply_resolution(self, how: str, a: Agent) -> bool:
+        assert a.plan is not None
+        if how == "alternative":
+            # The library's alternative starts where this one did: only possible before it moved.
+            if a.alternative_used or a.plan.k != 0:
+                return False
+            a.alternative_used = True
+            a.pose_choice = OTHER_POSE[a.pose_choice]
+            poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
+            a.plan = ManeuverPlan(poses, fps)
+            return True
+        obstacles = [self._cell_box(b) for b in self.agents if b is not a]
+        result = self.maneuvers.replan(a.pose(), a.spot, a.pose_choice, obstacles)
+        if result is None:
+            return False
+        poses, fps = result
+        a.plan = ManeuverPlan(poses, fps)
+        a.replanned = True
+        return True
+
+    def _cell_box(self, b: Agent) -> np.ndarray:
+        """The bounding box of a vehicle's grid cells: what a re-plan must avoid to clear the grid rules."""
+        mask = self.grid.to_mask(b.body_bits())
+        iy, ix = np.nonzero(mask)
+        g = self.grid
+        x0, x1 = g.origin_x + ix.min() * g.cell_m, g.origin_x + (ix.max() + 1) * g.cell_m
+        y0, y1 = g.origin_y + iy.min() * g.cell_m, g.origin_y + (iy.max() + 1) * g.cell_m
+        return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+
+    def _stuck_ids(self) -> str:
+        return ";".join(a.vehicle_id for a in self.agents)
+
+    def stuck_vehicles(self) -> list[str]:
+        return [a.vehicle_id for a in self.agents]
+
+
+def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float) -> float:
+    """Arc length of the maneuver start: rear axle start_offset_m before the spot centre along the lane."""
+    aisle = lot.aisle(spot.section)
+    start_x = spot.x_center - aisle.direction * start_offset_m
+    return lot.lane(lane).s_of_x_in_aisle(aisle, start_x)
+
+
+def _union(bits: list[int]) -> int:
+    u = 0
+    for b in bits:
+        u |= b
+    return u
+
+
+def _all_but_each(bits: list[int]) -> list[int]:
+    """out[i] = OR of every bits[j], j != i, in O(n) with prefix and suffix unions."""
+    n = len(bits)
+    prefix = [0] * (n + 1)
+    for i, b in enumerate(bits):
+        prefix[i + 1] = prefix[i] | b
+    out = [0] * n
+    suffix = 0
+    for i in range(n - 1, -1, -1):
+        out[i] = prefix[i] | suffix
+        suffix |= bits[i]
+    return out
+
+
+def body_polygon(pose: Pose2D, cfg: ScenarioConfig) -> np.ndarray:
+    return body_corners(pose.x, pose.y, pose.heading, cfg.vehicle.shape)
+
+

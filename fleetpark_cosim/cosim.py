@@ -1,0 +1,260 @@
+"""The co-simulation loop: SUMO drives arrivals and the outside queue, the controller drives the lot.
+
+One `step()` per 0.1 s, always in this order:
+1. SUMO advances (inserting arrivals, moving the outside queue, applying last step's poses);
+2. vehicles whose front bumper reached the takeover line are taken over and allocated;
+3. the controller applies the yield rules and deadlock handling and moves its vehicles;
+4. the new poses go back to SUMO; parked vehicles leave SUMO's road;
+5. the step's state goes to the run log (and the recording, if any).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .allocation import LotState, initial_occupancy, make_policy
+from .arrivals import Arrival, make_arrivals, run_streams
+from .config import ScenarioConfig, to_dict
+from .context import LotContext, context_for
+from .controller import Agent, Controller, StepOutcome
+from .frames import Event, EventKind, Mode, StepFrame, VehicleFrame
+from .geometry import rear_axle_to_center
+from .layout import SectionId
+from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
+                      vehicles_frame, write_run_folder)
+from .sumo.bridge import SumoBridge
+from .sumo.network import ensure_network
+
+
+class RunStatus:
+    COMPLETED = "completed"
+    STALLED = "stalled"
+    TIMEOUT = "timeout"
+
+
+@dataclass
+class RunLog:
+    """What a run collects; the trajectory, event and grid buffers only when a run folder is written."""
+
+    records: dict[str, VehicleRecord]
+    detailed: bool
+    events: list[Event] = field(default_factory=list)
+    trajectories: TrajectoryBuffer = field(default_factory=TrajectoryBuffer)
+    occupancy: OccupancyBuffer | None = None
+    max_queue: int = 0
+
+
+class CoSimulation:
+    """One run: SUMO, the controller, and the log, stepped together."""
+
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, detailed: bool, recorder=None) -> None:
+        self.cfg = cfg
+        self.ctx = ctx
+        streams = run_streams(cfg.run.seed)
+        self.occupied = initial_occupancy(ctx.lot, cfg.lot.initially_free, streams["occupancy"])
+        self.arrivals: list[Arrival] = make_arrivals(cfg, streams)
+        self.by_id = {a.vehicle_id: a for a in self.arrivals}
+        self.lot_state = LotState(ctx.lot, self.occupied)
+        policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
+        self.controller = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers, policy, self.lot_state)
+        records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, a.lane.value, a.pose.value)
+                   for a in self.arrivals}
+        self.log = RunLog(records, detailed)
+        if detailed:
+            g = ctx.grid
+            self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
+        self.recorder = recorder
+        self.shape = cfg.vehicle.shape
+        self.takeover_m = cfg.lot.takeover_before_gate_m
+        self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
+        self.entered: set[str] = set()
+        self.n_arrived = 0
+        self.n_parked = 0
+        self.status = RunStatus.COMPLETED
+        self.bridge: SumoBridge | None = None
+
+    # ------------------------------------------------------------------ the loop
+    def run(self, net) -> None:
+        self.bridge = SumoBridge(self.cfg, self.ctx.lot, net, self.arrivals, self.cfg.run.seed)
+        if self.recorder is not None:
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+        try:
+            n = len(self.arrivals)
+            max_t = self.cfg.timing.max_sim_time_s
+            while self.n_parked < n:
+                if self.bridge.time_s >= max_t - 1e-9:
+                    self.status = RunStatus.TIMEOUT
+                    break
+                if self.step():
+                    self.status = RunStatus.STALLED
+                    break
+        finally:
+            self.bridge.close()
+        for agent in self.controller.agents:  # vehicles still in the lot when the run ended
+            self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+
+    def step(self) -> bool:
+        """One 0.1 s step in the fixed order of the module docstring; True if the run is stalled."""
+        bridge = self.bridge
+        assert bridge is not None
+        bridge.step()
+        t = round(bridge.time_s, 9)
+        events: list[Event] = []
+        self._note_arrivals(t, events)
+        outside = self._take_over(t, events)
+        poses_before = self._controlled_poses() if self.log.detailed or self.recorder else None
+        outcome = self.controller.step(t)
+        events.extend(outcome.events)
+        for agent in self.controller.agents:
+            pose = agent.pose()
+            bridge.place(agent.vehicle_id, pose, on_lane=agent.mode is Mode.QUEUING)
+        for agent in outcome.parked:
+            bridge.remove(agent.vehicle_id)
+            self._record_parked(agent)
+        self._log_step(t, outside, poses_before, outcome, events)
+        return outcome.stalled
+
+    def _take_over(self, t: float, events: list[Event]) -> list:
+        """Allocation mode for vehicles at the takeover line; returns the vehicles SUMO still drives."""
+        still_outside = []
+        for av in self.bridge.approaching():
+            if av.vehicle_id in self.entered:
+                continue
+            if av.front_to_gate_m > self.takeover_m + 1e-9:
+                still_outside.append(av)
+                continue
+            arrival = self.by_id[av.vehicle_id]
+            self.bridge.take_over(av.vehicle_id)
+            lane_path = self.ctx.lot.lane(arrival.lane)
+            s0 = lane_path.s_of_x_in_aisle(self.near_aisle, av.pose.x)
+            agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
+                                                 s0, t)
+            self.entered.add(av.vehicle_id)
+            rec = self.log.records[av.vehicle_id]
+            rec.enter_lot_s = t
+            rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section.value, agent.spot.X, agent.spot.Y,
+                                                      agent.spot.spot_id)
+            events.append(event)
+        self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+        return still_outside
+
+    def _note_arrivals(self, t: float, events: list[Event]) -> None:
+        """Arrival at the system (t0): joining the outside queue, or the gate if there is none."""
+        while self.n_arrived < len(self.arrivals) and self.arrivals[self.n_arrived].t_s <= t + 1e-9:
+            a = self.arrivals[self.n_arrived]
+            events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={a.lane.value}"))
+            self.n_arrived += 1
+
+    def _controlled_poses(self) -> list[tuple[Agent, float, float, float, Mode]]:
+        out = []
+        for a in self.controller.agents:
+            p = a.pose()
+            cx, cy = rear_axle_to_center(p.x, p.y, p.heading, self.shape)
+            out.append((a, float(cx), float(cy), p.heading, a.mode))
+        return out
+
+    def _record_parked(self, agent: Agent) -> None:
+        rec = self.log.records[agent.vehicle_id]
+        rec.parked_s = round(self.bridge.time_s + self.cfg.timing.dt_s, 9)
+        rec.maneuver_start_s = agent.maneuver_start_s
+        rec.pose = agent.pose_choice.value
+        rec.wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+        self.n_parked += 1
+
+    def _log_step(self, t: float, outside: list, poses_before, outcome: StepOutcome, events: list[Event]) -> None:
+        log = self.log
+        if not (log.detailed or self.recorder):
+            return
+        log.events.extend(events)
+        frames: list[VehicleFrame] = []
+        for av in outside:
+            cx, cy = rear_axle_to_center(av.pose.x, av.pose.y, av.pose.heading, self.shape)
+            frames.append(VehicleFrame(av.vehicle_id, float(cx), float(cy), av.pose.heading, Mode.OUTSIDE, False))
+        for agent, cx, cy, h, mode in poses_before:
+            frames.append(VehicleFrame(agent.vehicle_id, cx, cy, h, mode, agent.yielding))
+        t_next = round(t + self.cfg.timing.dt_s, 9)
+        parked_frames = []
+        for agent in outcome.parked:
+            p = agent.pose()
+            cx, cy = rear_axle_to_center(p.x, p.y, p.heading, self.shape)
+            parked_frames.append(VehicleFrame(agent.vehicle_id, float(cx), float(cy), p.heading, Mode.PARKED, False))
+        grid = self.ctx.grid
+        bodies = grid.to_mask(outcome.body_bits)
+        reach = grid.to_mask(outcome.reach_bits)
+        reserved = grid.to_mask(outcome.reserved_bits)
+        if log.detailed:
+            for f in frames:
+                log.trajectories.add(t, f.vehicle_id, f.x, f.y, f.heading, f.mode, f.yielding)
+            for f in parked_frames:
+                log.trajectories.add(t_next, f.vehicle_id, f.x, f.y, f.heading, f.mode, f.yielding)
+            assert log.occupancy is not None
+            log.occupancy.add(t, bodies=bodies, reach=reach, reserved=reserved)
+        if self.recorder is not None:
+            arrived = self.n_arrived
+            self.recorder.log_step(StepFrame(t, frames, bodies, reach, reserved, events,
+                                             outside_queue=arrived - len(self.entered),
+                                             in_lot=len(self.controller.agents), parked=self.n_parked))
+            if parked_frames:
+                self.recorder.log_step(StepFrame(t_next, parked_frames, bodies, reach, reserved, [],
+                                                 outside_queue=arrived - len(self.entered),
+                                                 in_lot=len(self.controller.agents), parked=self.n_parked))
+
+    # ------------------------------------------------------------------ results
+    def summary(self, wall_time_s: float) -> dict:
+        cfg = self.cfg
+        parked = [r for r in self.log.records.values() if r.parked_s is not None]
+        mtt = float(np.mean([r.parked_s - r.arrival_s for r in parked])) if parked else math.nan
+        settings = {
+            "policy": cfg.policy.name, "dp": cfg.policy.dp, "lanes": cfg.policy.lanes,
+            "mean_headway_s": cfg.arrivals.mean_headway_s, "seed": cfg.run.seed,
+            "n_vehicles": cfg.arrivals.vehicles, "playback": cfg.timing.playback,
+            "layout_id": self.ctx.lot.geometry_id(), "maneuver_library_id": self.ctx.library_id,
+            "config": to_dict(cfg),
+        }
+        results = {
+            "mtt_s": round(mtt, 6) if parked else None, "mql": self.log.max_queue,
+            "n_vehicles": len(self.arrivals), "n_parked": len(parked),
+            "deadlocks": self.controller.deadlocks, "deadlocks_unresolved": self.controller.deadlocks_unresolved,
+            "sim_time_s": round(self.bridge.time_s if self.bridge else 0.0, 9),
+            "wall_time_s": round(wall_time_s, 4), "status": self.status,
+            "stuck_vehicles": self.controller.stuck_vehicles() if self.status != RunStatus.COMPLETED else [],
+        }
+        return {"settings": settings, "results": results}
+
+
+def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:
+    """Co-simulate one run; write its folder to out_dir if given; return the summary.json dict.
+
+    record: a recording.RecordingTarget to stream the run to Rerun (file, spawned or connected viewer).
+    """
+    start = time.perf_counter()
+    ctx = context_for(cfg)
+    net = ensure_network(cfg, ctx.lot)
+    recorder = None
+    if record is not None:
+        from .recording import RunRecorder
+
+        if record.path is not None:
+            Path(record.path).parent.mkdir(parents=True, exist_ok=True)
+        g = ctx.grid
+        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+    sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorder)
+    try:
+        sim.run(net)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    summary = sim.summary(time.perf_counter() - start)
+    if out_dir is not None:
+        log = sim.log
+        records = [log.records[a.vehicle_id] for a in sim.arrivals]
+        write_run_folder(Path(out_dir), summary, vehicles_frame(records),
+                         spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                         log.trajectories.to_frame(), events_frame(log.events), log.occupancy)
+    return summary

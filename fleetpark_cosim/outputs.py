@@ -1,0 +1,147 @@
+"""The run folder (SPEC "The data a run leaves"): what a run collects and how it is written.
+
+Files: summary.json, vehicles.csv, spots.csv, trajectories.parquet, events.csv, occupancy.npz.
+CSV floats are written with a fixed format, so one seed gives byte-identical CSVs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .frames import Event, Mode
+from .layout import Lot
+
+VEHICLE_COLUMNS = ["vehicle_id", "arrival_s", "enter_lot_s", "maneuver_start_s", "parked_s", "lane",
+                   "section", "X", "Y", "spot_id", "pose", "wait_s"]
+SPOT_COLUMNS = ["spot_id", "section", "X", "Y", "x_center", "y_center", "width", "depth",
+                "initially_occupied", "assigned_to"]
+EVENT_COLUMNS = ["t_s", "vehicle_id", "kind", "detail", "other_vehicle_id", "rule"]
+TRAJECTORY_COLUMNS = ["t_s", "vehicle_id", "x", "y", "heading", "mode", "yielding"]
+FLOAT_FORMAT = "%.6f"
+
+
+@dataclass
+class VehicleRecord:
+    """One row of vehicles.csv; filled in as the vehicle goes through its modes."""
+
+    vehicle_id: str
+    arrival_s: float
+    lane: str
+    pose: str
+    enter_lot_s: float | None = None
+    maneuver_start_s: float | None = None
+    parked_s: float | None = None
+    section: str | None = None
+    X: int | None = None
+    Y: int | None = None
+    spot_id: int | None = None
+    wait_s: float = 0.0
+
+
+class TrajectoryBuffer:
+    """Columnar rows of trajectories.parquet, appended per step."""
+
+    def __init__(self) -> None:
+        self.t: list[float] = []
+        self.vid: list[str] = []
+        self.x: list[float] = []
+        self.y: list[float] = []
+        self.h: list[float] = []
+        self.mode: list[str] = []
+        self.yielding: list[bool] = []
+
+    def add(self, t: float, vehicle_id: str, x: float, y: float, heading: float, mode: Mode,
+            yielding: bool) -> None:
+        self.t.append(t)
+        self.vid.append(vehicle_id)
+        self.x.append(x)
+        self.y.append(y)
+        self.h.append(heading)
+        self.mode.append(mode.value)
+        self.yielding.append(yielding)
+
+    def to_frame(self) -> pd.DataFrame:
+        return pd.DataFrame({"t_s": np.round(np.asarray(self.t, dtype=float), 9), "vehicle_id": self.vid,
+                             "x": np.asarray(self.x, dtype=float), "y": np.asarray(self.y, dtype=float),
+                             "heading": np.asarray(self.h, dtype=float), "mode": self.mode,
+                             "yielding": np.asarray(self.yielding, dtype=bool)}, columns=TRAJECTORY_COLUMNS)
+
+
+class OccupancyBuffer:
+    """Grid layers per step, bit-packed (occupancy.npz)."""
+
+    def __init__(self, origin_x: float, origin_y: float, cell_m: float, nx: int, ny: int) -> None:
+        self.meta = dict(origin_x=origin_x, origin_y=origin_y, cell_m=cell_m, nx=nx, ny=ny)
+        self.t: list[float] = []
+        self.layers: dict[str, list[np.ndarray]] = {"bodies": [], "reach": [], "reserved": []}
+
+    def add(self, t: float, **masks: np.ndarray) -> None:
+        self.t.append(t)
+        for name, mask in masks.items():
+            self.layers[name].append(np.packbits(mask.reshape(-1)))
+
+    def write(self, path: Path) -> None:
+        n_bytes = math.ceil(self.meta["nx"] * self.meta["ny"] / 8)
+        arrays = {name: (np.stack(v) if v else np.zeros((0, n_bytes), np.uint8)) for name, v in self.layers.items()}
+        np.savez_compressed(path, t_s=np.asarray(self.t, dtype=float),
+                            **{k: np.asarray(v) for k, v in self.meta.items()}, **arrays)
+
+
+def spots_frame(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[int, str]) -> pd.DataFrame:
+    rows = [{"spot_id": s.spot_id, "section": s.section.value, "X": s.X, "Y": s.Y, "x_center": s.x_center,
+             "y_center": s.y_center, "width": s.width, "depth": s.depth,
+             "initially_occupied": s.spot_id in initially_occupied, "assigned_to": assigned_to.get(s.spot_id, "")}
+            for s in lot.spots]
+    return pd.DataFrame(rows, columns=SPOT_COLUMNS)
+
+
+def vehicles_frame(records: list[VehicleRecord]) -> pd.DataFrame:
+    df = pd.DataFrame([{f.name: getattr(r, f.name) for f in fields(r)} for r in records], columns=VEHICLE_COLUMNS)
+    for col in ("X", "Y", "spot_id"):
+        df[col] = df[col].astype("Int64")
+    return df
+
+
+def events_frame(events: list[Event]) -> pd.DataFrame:
+    return pd.DataFrame([{"t_s": e.t_s, "vehicle_id": e.vehicle_id, "kind": e.kind.value, "detail": e.detail,
+                          "other_vehicle_id": e.other_vehicle_id, "rule": e.rule} for e in events],
+                        columns=EVENT_COLUMNS)
+
+
+def write_run_folder(out_dir: Path, summary: dict, vehicles: pd.DataFrame, spots: pd.DataFrame,
+                     trajectories: pd.DataFrame, events: pd.DataFrame, occupancy: OccupancyBuffer | None) -> None:
+    """Write every file of a run folder; each file appears complete or not at all."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    _atomic(out_dir / "vehicles.csv", lambda p: vehicles.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "spots.csv", lambda p: spots.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "events.csv", lambda p: events.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "trajectories.parquet", lambda p: trajectories.to_parquet(p, index=False))
+    if occupancy is not None:
+        _atomic(out_dir / "occupancy.npz", lambda p: occupancy.write(p))
+    # summary.json last: its presence says the folder is complete.
+    _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=_json_default)))
+
+
+def _atomic(path: Path, write) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    if path.suffix == ".npz":
+        tmp = path.with_name(path.stem + ".tmp.npz")
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def _json_default(value):
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, (set, frozenset, tuple)):
+        return list(value)
+    return str(value)
