@@ -1,0 +1,89 @@
+"""Run a sweep into a folder: check the folder, skip finished runs, run the rest, record each row."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from .dask_backend import DaskPool
+from .errors import SweepError
+from .manifest import check_or_save
+from .pool import LocalPool
+from .runner import ExecuteFn, execute
+from .spec import RunStatus
+from .store import ResultsStore
+from .sweepfile import SweepConfig
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """Counts after `run_sweep` returns (it raises KeyboardInterrupt when interrupted)."""
+
+    total: int        # runs in the grid
+    skipped: int      # already in the results when the sweep started (resume)
+    ran: int          # finished in this call
+    failed: int       # of those: failed or timed out
+    stalled: int      # of those: ended before every vehicle parked
+
+
+def default_workers() -> int:
+    """All cores this process may use."""
+    return len(os.sched_getaffinity(0))
+
+
+def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None = None,
+              scheduler: str | None = None, execute_fn: ExecuteFn = execute, progress: bool = True,
+              command: list[str] | None = None) -> SweepOutcome:
+    """Run every run of `config`'s grid not yet in `out_dir`/results.
+
+    `execute_fn` must be picklable (a module-level function); the real one runs the
+    co-simulation. Runs are recorded as they finish, so an interrupted sweep resumes where
+    it stopped when called again with the same config and folder.
+    """
+    out_dir = Path(out_dir)
+    if workers is not None and workers < 1:
+        raise SweepError(f"--workers: must be at least 1, got {workers}")
+    base = config.load_base()
+    specs = config.grid.run_specs(base)
+    backend: LocalPool | DaskPool
+    if scheduler is not None:
+        backend = DaskPool(scheduler, execute_fn)
+    else:
+        backend = LocalPool(workers or default_workers(), execute_fn, config.options.run_timeout_s)
+    check_or_save(out_dir, config, base, _name(execute_fn), command)
+    counts = {"ran": 0, "failed": 0, "stalled": 0}
+    with ResultsStore(out_dir, config.options.compact_every) as store:
+        done = store.finished_keys()
+        pending = [s for s in specs if s.key not in done]
+        skipped = len(specs) - len(pending)
+        bar = tqdm(total=len(specs), initial=skipped, unit="run", desc="sweep", disable=not progress,
+                   dynamic_ncols=True, smoothing=0.05)
+
+        def on_row(row: dict[str, Any]) -> None:
+            if row["run_key"] in done:  # defensive: a backend must never hand in a run twice
+                return
+            store.append(row)
+            done.add(row["run_key"])
+            counts["ran"] += 1
+            if row["status"] in (RunStatus.FAILED.value, RunStatus.TIMEOUT.value):
+                counts["failed"] += 1
+            elif row["status"] == RunStatus.STALLED.value:
+                counts["stalled"] += 1
+            bar.set_postfix(failed=counts["failed"], stalled=counts["stalled"], refresh=False)
+            bar.update(1)
+
+        try:
+            backend.run(pending, on_row)
+        finally:
+            bar.close()
+            store.compact()
+        store.consolidate()
+    return SweepOutcome(len(specs), skipped, counts["ran"], counts["failed"], counts["stalled"])
+
+
+def _name(fn: ExecuteFn) -> str:
+    return f"{getattr(fn, '__module__', '?')}:{getattr(fn, '__qualname__', repr(fn))}"
