@@ -1,0 +1,105 @@
+"""The recording's vocabulary: entity paths, timeline, colours and draw orders.
+
+Colours follow the paper's figures where they have one (parked cars orange, reachable sets
+green); the rest are chosen to stay distinguishable on the viewer's dark background.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+import rerun as rr
+
+from ..frames import Mode
+
+TIMELINE = "sim_time"  # simulation time, a duration in seconds
+
+# Entity paths. Everything drawn in the lot view lives under LOT (world frame, metres).
+LOT = "lot"
+SPOTS = f"{LOT}/spots"
+PARKED_CARS = f"{LOT}/parked_cars"  # the cars standing in initially occupied spots
+LANES = f"{LOT}/lanes"
+WALLS = f"{LOT}/walls"
+GATES = f"{LOT}/gates"
+GRID = f"{LOT}/grid"
+VEHICLES = f"{LOT}/vehicles"
+PLANS = f"{LOT}/plans"
+EVENTS = "events"
+STATS = "stats"
+STAT_OUTSIDE = f"{STATS}/counts/outside_queue"
+STAT_IN_LOT = f"{STATS}/counts/in_lot"
+STAT_PARKED = f"{STATS}/counts/parked"
+STAT_MTT = f"{STATS}/mtt/running_mtt_s"
+
+
+def vehicle_path(vehicle_id: str) -> str:
+    return f"{VEHICLES}/{rr.escape_entity_path_part(vehicle_id)}"
+
+
+def plan_path(vehicle_id: str) -> str:
+    return f"{PLANS}/{rr.escape_entity_path_part(vehicle_id)}"
+
+
+class VehicleLook(str, Enum):
+    """What a vehicle's colour says: its mode, with yielding shown over queuing/maneuvering."""
+
+    OUTSIDE = "outside"
+    QUEUING = "queuing"
+    MANEUVERING = "maneuvering"
+    YIELDING = "yielding"
+    PARKED = "parked"
+
+    @staticmethod
+    def of(mode: Mode, yielding: bool) -> "VehicleLook":
+        if yielding and mode in (Mode.QUEUING, Mode.MANEUVERING):
+            return VehicleLook.YIELDING
+        return VehicleLook(mode.value)
+
+
+VEHICLE_RGB: dict[VehicleLook, tuple[int, int, int]] = {
+    VehicleLook.OUTSIDE: (150, 150, 150),
+    VehicleLook.QUEUING: (70, 160, 255),
+    VehicleLook.MANEUVERING: (255, 210, 60),
+    VehicleLook.YIELDING: (240, 60, 60),
+    VehicleLook.PARKED: (90, 200, 110),
+}
+
+
+class SpotState(str, Enum):
+    FREE = "free"
+    INITIALLY_OCCUPIED = "initially_occupied"
+    ASSIGNED = "assigned"
+
+
+SPOT_RGB: dict[SpotState, tuple[int, int, int]] = {
+    SpotState.FREE: (200, 200, 200),
+    SpotState.INITIALLY_OCCUPIED: (240, 140, 40),  # orange, as the paper's Fig. 4
+    SpotState.ASSIGNED: (170, 110, 255),
+}
+PARKED_CAR_RGB = (200, 110, 30)
+LANE_RGB = (90, 90, 110)
+WALL_RGB = (235, 235, 235)
+ENTRANCE_RGB = (60, 220, 90)
+OUTLET_RGB = (230, 70, 70)
+
+# Occupancy layers, one bit each in the grid image: B (bodies), D (reachable), B_M (reserved).
+GRID_BITS = {"B": 1, "D": 2, "B_M": 4}
+GRID_RGBA: dict[int, tuple[int, int, int, int]] = {
+    0: (0, 0, 0, 0),
+    1: (255, 80, 80, 255),    # B
+    2: (80, 220, 80, 255),    # D
+    3: (230, 230, 60, 255),   # B and D
+    4: (80, 120, 255, 255),   # B_M
+    5: (220, 80, 220, 255),   # B and B_M
+    6: (60, 200, 220, 255),   # D and B_M
+    7: (255, 255, 255, 255),  # all three
+}
+GRID_OPACITY = 0.45
+
+# Draw orders: higher is drawn on top.
+ORDER_GRID = -10.0
+ORDER_LOT = 0.0
+ORDER_PLAN = 5.0
+ORDER_VEHICLE = 10.0
+
+HEADING_ARROW_M = 2.0  # length of the heading arrow drawn from each body centre
