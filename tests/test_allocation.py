@@ -433,8 +433,10 @@ def test_two_lanes_pick_inner_with_the_given_probability() -> None:
     assert {choose_lane(cfg, 1.0, rng) for _ in range(50)} == {I}
     lanes_3 = [choose_lane(cfg, 0.3, rng) for _ in range(4000)]
     assert abs(lanes_3.count(I) / 4000 - 0.3) < 0.04
-    a = [choose_lane(cfg, 0.5, np.random.default_rng(9)) for _ in range(1)]
-    assert a == [choose_lane(cfg, 0.5, np.random.default_rng(9))]
+    def draws(seed: int) -> list[LaneId]:
+        rng = np.random.default_rng(seed)
+        return [choose_lane(cfg, 0.5, rng) for _ in range(30)]
+    assert draws(9) == draws(9) and draws(9) != draws(10)
 
 
 def test_bad_lane_settings_raise() -> None:
