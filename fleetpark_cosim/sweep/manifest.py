@@ -24,7 +24,8 @@ def identity(config: SweepConfig, base: ScenarioConfig, execute_name: str) -> di
     """What makes two sweeps the same sweep: grid, scenario settings, run function."""
     scenario = to_dict(base)
     scenario.pop("base_dir", None)  # where the file lives does not change the runs
-    return {"format": FORMAT, "grid": config.grid.to_dict(), "scenario": scenario, "execute": execute_name}
+    ident = {"format": FORMAT, "grid": config.grid.to_dict(), "scenario": scenario, "execute": execute_name}
+    return json.loads(json.dumps(ident))  # tuples as lists: the form read back from the file
 
 
 def check_or_save(out_dir: Path, config: SweepConfig, base: ScenarioConfig, execute_name: str,

@@ -25,6 +25,8 @@ from .runner import ExecuteFn, run_one
 from .spec import RunSpec, RunStatus
 
 RowSink = Callable[[dict[str, Any]], None]
+_READY = "ready"
+MAX_START_FAILURES = 3  # workers dying before they are ready: the run function cannot be loaded
 MAX_ATTEMPTS = 2        # a run is retried once when its worker dies under it
 _POLL_S = 0.5           # how often deadlines are checked while waiting (s)
 
@@ -32,6 +34,10 @@ _POLL_S = 0.5           # how often deadlines are checked while waiting (s)
 def _worker_main(conn: Connection, execute_fn: ExecuteFn) -> None:
     """Worker loop: receive a spec, send back its row; stop on None or when the main process is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        conn.send(_READY)  # start-up (imports) is over: run time limits count from here
+    except (BrokenPipeError, OSError):
+        return
     while True:
         try:
             spec = conn.recv()
@@ -50,6 +56,7 @@ def _worker_main(conn: Connection, execute_fn: ExecuteFn) -> None:
 class _Worker:
     process: Any
     conn: Connection
+    ready: bool = False
     spec: RunSpec | None = None
     attempts: int = 0
     started: float = 0.0
@@ -70,18 +77,34 @@ class LocalPool:
     def run(self, specs: Iterable[RunSpec], on_row: RowSink) -> None:
         queue: deque[tuple[RunSpec, int]] = deque((s, 1) for s in specs)
         pool: list[_Worker] = []
+        start_failures = 0
         try:
             pool = [self._spawn() for _ in range(min(self.workers, len(queue)))]
             while queue or any(w.spec is not None for w in pool):
-                for w in pool:
-                    if w.spec is None and queue:
-                        spec, attempts = queue.popleft()
-                        w.spec, w.attempts, w.started = spec, attempts, time.monotonic()
-                        w.conn.send(spec)
-                busy = [w for w in pool if w.spec is not None]
-                ready = wait([w.conn for w in busy] + [w.process.sentinel for w in busy],
-                             timeout=self._wait_timeout(busy))
                 for i, w in enumerate(pool):
+                    if w.ready and w.spec is None and queue:
+                        spec, attempts = queue.popleft()
+                        try:
+                            w.conn.send(spec)
+                        except OSError:  # the idle worker died: replace it, the run waits
+                            queue.appendleft((spec, attempts))
+                            pool[i] = self._replace(w)
+                            continue
+                        w.spec, w.attempts, w.started = spec, attempts, time.monotonic()
+                watched = [w for w in pool if w.spec is not None or not w.ready]
+                ready = wait([w.conn for w in watched] + [w.process.sentinel for w in watched],
+                             timeout=self._wait_timeout([w for w in watched if w.spec is not None]))
+                for i, w in enumerate(pool):
+                    if not w.ready and (w.conn in ready or w.process.sentinel in ready):
+                        if self._receive(w) == _READY:
+                            w.ready, start_failures = True, 0
+                            continue
+                        start_failures += 1
+                        if start_failures > MAX_START_FAILURES:
+                            raise RuntimeError(f"sweep worker processes die before they start "
+                                               f"(exit code {w.process.exitcode}); is the run function importable?")
+                        pool[i] = self._replace(w)
+                        continue
                     if w.spec is None:
                         continue
                     if w.conn in ready or w.process.sentinel in ready:
@@ -125,7 +148,7 @@ class LocalPool:
         return self._spawn()
 
     @staticmethod
-    def _receive(w: _Worker) -> dict[str, Any] | None:
+    def _receive(w: _Worker) -> Any:
         try:
             if w.conn.poll():
                 return w.conn.recv()

@@ -54,6 +54,7 @@ COLUMNS: tuple[str, ...] = tuple(SCHEMA.names)
 # summary status words mapped to the table's vocabulary; anything else is recorded as failed
 _STATUS_WORDS = {
     "ok": RunStatus.OK,
+    "completed": RunStatus.OK,
     "stalled": RunStatus.STALLED,
     "timeout": RunStatus.TIMEOUT,
 }

@@ -1,0 +1,115 @@
+"""The sweep grid, seeds, sweep config files and the command line's one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import argparse
+import sys
+
+from fleetpark_cosim.sweep import commands
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.paths import CONFIG_DIR
+from fleetpark_cosim.sweep import Playback, Policy, SweepError, SweepGrid, load_sweep_config, run_seed
+from fleetpark_cosim.sweep.grid import parse_int_list
+
+
+def cli_main(argv: list[str]) -> int:
+    """`fleetpark sweep ...` as the top-level CLI runs it: a ValueError subclass is one line, exit 2."""
+    parser = argparse.ArgumentParser(prog="fleetpark")
+    commands.register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as exc:
+        assert type(exc) is not ValueError
+        print(f"fleetpark: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def test_the_paper_sweep_has_360_settings_and_52800_runs() -> None:
+    cfg = load_sweep_config(CONFIG_DIR / "paper_sweep.toml")
+    settings = cfg.grid.settings()
+    assert len(settings) == 360 and len({s.key for s in settings}) == 360
+    specs = cfg.grid.run_specs(cfg.load_base())
+    assert len(specs) == 52_800 and len({s.key for s in specs}) == 52_800
+    rs = [s for s in specs if s.setting.policy is Policy.RS]
+    assert len(rs) == 8 * 2200
+
+
+def test_run_seeds_depend_on_root_and_run_index_only() -> None:
+    grid = SweepGrid(policies=(Policy.RS, Policy.FS), headways_s=(1.0, 4.0), lanes=(1, 2), dp=(0, 5),
+                     runs=3, rs_runs=5, seed=11)
+    specs = grid.run_specs(load_config(CONFIG_DIR / "paper.toml"))
+    by_run: dict[int, set[int]] = {}
+    for s in specs:
+        by_run.setdefault(s.run_index, set()).add(s.seed)
+        assert s.seed == run_seed(11, s.run_index)
+    assert all(len(v) == 1 for v in by_run.values())
+    assert len({next(iter(v)) for v in by_run.values()}) == 5
+    assert run_seed(11, 0) != run_seed(12, 0) and 0 <= run_seed(2**40, 10**6) < 2**31
+
+
+def test_a_spec_builds_the_run_config() -> None:
+    grid = SweepGrid(policies=(Policy.FS, Policy.SUMO), headways_s=(7.0,), lanes=(2,), dp=(3,), runs=1,
+                     playback=(Playback.PHYSICAL,), seed=1)
+    base = load_config(CONFIG_DIR / "paper.toml")
+    fs, sumo = grid.run_specs(base)
+    cfg = fs.config()
+    assert (cfg.policy.name, cfg.policy.dp, cfg.policy.lanes) == ("fs", 3, 2)
+    assert cfg.arrivals.mean_headway_s == 7.0 and cfg.timing.playback == "physical" and cfg.run.seed == fs.seed
+    assert sumo.setting.dp is None and sumo.setting.playback is None and sumo.key == "sumo-2L-h7#0"
+    assert sumo.config().policy.lanes == 2
+
+
+def test_ranges_and_lists() -> None:
+    assert parse_int_list("0-3,7", "dp") == (0, 1, 2, 3, 7)
+    assert parse_int_list("5", "dp") == (5,)
+
+
+@pytest.mark.parametrize("flag, value, message", [
+    ("--dp", "3-1", "--dp: range '3-1' runs backwards"),
+    ("--dp", "0-22", "dp: 22 is not in 0-21"),
+    ("--dp", "a", "--dp: 'a' is not an integer"),
+    ("--lanes", "1,3", "lanes: 3 is not 1 or 2"),
+    ("--headways", "1,-2", "headways: -2 is not a positive number"),
+    ("--headways", "1,,2", "--headways: '1,,2' is not a comma-separated list"),
+    ("--policies", "rs,xs", "policies: 'xs' is not one of rs, is, fs, sumo"),
+    ("--playback", "slow", "playback: 'slow' is not one of per_step, physical"),
+    ("--runs", "0", "runs: must be at least 1, got 0"),
+    ("--workers", "0", "--workers: must be at least 1, got 0"),
+])
+def test_bad_flags_give_one_line_and_exit_code_2(flag: str, value: str, message: str, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    code = cli_main(["sweep", "--config", str(CONFIG_DIR / "paper_sweep.toml"), "--out", str(tmp_path / "s"),
+                     flag, value])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+    assert not (tmp_path / "s").exists()
+
+
+def test_bad_sweep_files(tmp_path: Path) -> None:
+    f = tmp_path / "s.toml"
+    f.write_text('[sweep]\nbase_config = "nope.toml"\n[grid]\nruns = 2\n')
+    with pytest.raises(SweepError, match="config file not found"):
+        load_sweep_config(f).load_base()
+    f.write_text(f'[sweep]\nbase_config = "{CONFIG_DIR / "paper.toml"}"\n[grid]\nrun = 2\n')
+    with pytest.raises(SweepError, match="unknown key 'run'"):
+        load_sweep_config(f)
+    f.write_text(f'[sweep]\nbase_config = "{CONFIG_DIR / "paper.toml"}"\nrun_timeout_s = -1\n')
+    with pytest.raises(SweepError, match="run_timeout_s must be a number >= 0, got -1"):
+        load_sweep_config(f)
+
+
+def test_scheduler_without_dask_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    try:
+        import dask.distributed  # noqa: F401
+        pytest.skip("dask.distributed is installed")
+    except ImportError:
+        pass
+    code = cli_main(["sweep", "--config", str(CONFIG_DIR / "example_sweep.toml"), "--out", str(tmp_path / "s"),
+                     "--scheduler", "tcp://127.0.0.1:8786"])
+    err = capsys.readouterr().err
+    assert code == 2 and "dask.distributed is not installed" in err and err.count("\n") == 1

@@ -1,0 +1,151 @@
+"""Sweeps end to end on local worker processes, with small stand-in run functions.
+
+The stand-ins return a summary computed from the run's seed and setting, so the results
+table can be checked value by value; the real co-simulation is not the point here.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from fleetpark_cosim.paths import CONFIG_DIR
+from fleetpark_cosim.sweep import (Policy, RunSpec, SweepConfig, SweepError, SweepGrid, SweepOptions,
+                                   read_results, run_seed, run_sweep)
+
+TESTS_DIR = Path(__file__).resolve().parent
+BOOM_KEY = "is-dp1-1L-h2-per_step#1"
+
+
+def fake_mtt(spec: RunSpec) -> float:
+    return 30.0 + spec.seed % 1000 / 100.0 + (spec.setting.dp or 0)
+
+
+def fake_execute(spec: RunSpec) -> dict:
+    """A deterministic summary; BOOM_KEY raises; sleeps FLEETPARK_TEST_SLEEP_S per run if set."""
+    time.sleep(float(os.environ.get("FLEETPARK_TEST_SLEEP_S", "0")))
+    if spec.key == BOOM_KEY and os.environ.get("FLEETPARK_TEST_BOOM") == "1":
+        raise RuntimeError("bad spot table")
+    marker_dir = os.environ.get("FLEETPARK_TEST_DIE_ONCE")
+    if marker_dir and spec.run_index == 0 and spec.setting.dp == 0:
+        marker = Path(marker_dir) / "died"
+        if not marker.exists():
+            marker.write_text(str(os.getpid()))
+            os.kill(os.getpid(), signal.SIGKILL)
+    hang = os.environ.get("FLEETPARK_TEST_HANG_KEY")
+    if hang == spec.key:
+        time.sleep(60)
+    return {
+        "settings": {"layout_id": "lot-test", "maneuver_library_id": "lib-test"},
+        "results": {"mtt_s": fake_mtt(spec), "mql": float(spec.run_index), "n_vehicles": 48, "n_parked": 48,
+                    "deadlocks": spec.run_index, "deadlocks_unresolved": 0, "sim_time_s": 120.0,
+                    "wall_time_s": 0.01, "status": "completed", "stuck_vehicles": []},
+    }
+
+
+def tiny_config(runs: int = 2, dp: tuple[int, ...] = (0, 1)) -> SweepConfig:
+    grid = SweepGrid(policies=(Policy.IS,), headways_s=(2.0,), lanes=(1,), dp=dp, runs=runs, seed=7)
+    return SweepConfig(CONFIG_DIR / "paper.toml", grid, SweepOptions(run_timeout_s=0, compact_every=3))
+
+
+def test_tiny_sweep_end_to_end(tmp_path: Path) -> None:
+    outcome = run_sweep(tiny_config(), tmp_path, workers=2, execute_fn=fake_execute, progress=False)
+    assert (outcome.total, outcome.ran, outcome.failed, outcome.skipped) == (4, 4, 0, 0)
+    df = pd.read_parquet(tmp_path / "results")
+    assert len(df) == 4 and df["run_key"].is_unique
+    assert set(df["setting_key"]) == {"is-dp0-1L-h2-per_step", "is-dp1-1L-h2-per_step"}
+    assert (df["status"] == "ok").all() and (df["run_status"] == "completed").all()
+    for _, row in df.iterrows():
+        assert row["seed"] == run_seed(7, int(row["run_index"]))
+        assert row["mtt_s"] == pytest.approx(30.0 + row["seed"] % 1000 / 100.0 + row["dp"])
+        assert row["deadlocks"] == row["run_index"] and row["layout_id"] == "lot-test"
+        assert row["worker_wall_s"] > 0
+    # common random numbers: run r has the same seed in both settings, different runs differ
+    seeds = df.groupby("run_index")["seed"].nunique()
+    assert (seeds == 1).all() and df.loc[df.run_index == 0, "seed"].iloc[0] != df.loc[df.run_index == 1, "seed"].iloc[0]
+    # one merged file at the end, no per-run files left behind
+    assert len(list((tmp_path / "results").glob("*.parquet"))) == 1
+    # running it again does nothing
+    again = run_sweep(tiny_config(), tmp_path, workers=1, execute_fn=fake_execute, progress=False)
+    assert (again.skipped, again.ran) == (4, 0) and len(read_results(tmp_path)) == 4
+
+
+def test_a_run_that_raises_is_recorded_failed_and_the_others_finish(tmp_path: Path,
+                                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("FLEETPARK_TEST_BOOM", "1")
+    outcome = run_sweep(tiny_config(runs=3), tmp_path, workers=1, execute_fn=fake_execute, progress=False)
+    assert (outcome.ran, outcome.failed) == (6, 1)
+    df = read_results(tmp_path).set_index("run_key")
+    bad = df.loc[BOOM_KEY]
+    assert bad["status"] == "failed" and "RuntimeError: bad spot table" in bad["error"]
+    assert pd.isna(bad["mtt_s"])
+    others = df.drop(index=BOOM_KEY)
+    assert (others["status"] == "ok").all() and others["mtt_s"].notna().all() and others["error"].isna().all()
+
+
+def test_resume_after_the_main_process_is_killed(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    script = textwrap.dedent(f"""
+        import test_sweep_run as t
+        from fleetpark_cosim.sweep import run_sweep
+        run_sweep(t.tiny_config(runs=6), {str(out)!r}, workers=1, execute_fn=t.fake_execute, progress=False)
+    """)
+    env = {**os.environ, "PYTHONPATH": str(TESTS_DIR), "FLEETPARK_TEST_SLEEP_S": "0.25"}
+    proc = subprocess.Popen([sys.executable, "-c", script], env=env)
+    try:
+        deadline = time.monotonic() + 60
+        while len(list((out / "results").glob("*.parquet"))) < 3:
+            assert proc.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline, "the sweep made no progress"
+            time.sleep(0.05)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    before = read_results(out)
+    assert 3 <= len(before) < 12 and before["run_key"].is_unique
+    outcome = run_sweep(tiny_config(runs=6), out, workers=2, execute_fn=fake_execute, progress=False)
+    after = read_results(out)
+    assert outcome.skipped == len(before) and outcome.ran == 12 - len(before)
+    assert len(after) == 12 and after["run_key"].is_unique and (after["status"] == "ok").all()
+    kept = after.set_index("run_key").loc[before["run_key"], "worker"]
+    assert list(kept) == list(before["worker"])  # the runs from before the kill were not redone
+
+
+def test_a_killed_worker_is_replaced_and_its_run_redone(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("FLEETPARK_TEST_DIE_ONCE", str(tmp_path))
+    out = tmp_path / "sweep"
+    outcome = run_sweep(tiny_config(), out, workers=1, execute_fn=fake_execute, progress=False)
+    assert (tmp_path / "died").exists() and (outcome.ran, outcome.failed) == (4, 0)
+    df = read_results(out).set_index("run_key")
+    assert df.loc["is-dp0-1L-h2-per_step#0", "attempts"] == 2
+    assert (df["status"] == "ok").all() and len(df) == 4
+
+
+def test_a_run_over_the_time_limit_is_killed_as_timeout(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("FLEETPARK_TEST_HANG_KEY", "is-dp1-1L-h2-per_step#0")
+    cfg = tiny_config()
+    cfg = SweepConfig(cfg.base_config, cfg.grid, SweepOptions(run_timeout_s=1.0, compact_every=3))
+    start = time.monotonic()
+    outcome = run_sweep(cfg, tmp_path, workers=2, execute_fn=fake_execute, progress=False)
+    assert time.monotonic() - start < 30
+    df = read_results(tmp_path).set_index("run_key")
+    assert df.loc["is-dp1-1L-h2-per_step#0", "status"] == "timeout"
+    assert "run_timeout_s" in df.loc["is-dp1-1L-h2-per_step#0", "error"]
+    assert outcome.failed == 1 and (df.drop(index="is-dp1-1L-h2-per_step#0")["status"] == "ok").all()
+
+
+def test_a_different_grid_into_the_same_folder_is_refused(tmp_path: Path) -> None:
+    run_sweep(tiny_config(runs=1), tmp_path, workers=1, execute_fn=fake_execute, progress=False)
+    with pytest.raises(SweepError, match=r"different sweep \(grid.runs: saved 1, now 2\)"):
+        run_sweep(tiny_config(runs=2), tmp_path, workers=1, execute_fn=fake_execute, progress=False)
+    assert len(read_results(tmp_path)) == 2
