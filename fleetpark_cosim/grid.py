@@ -62,6 +62,27 @@ def union_suffix(bits: Sequence[int]) -> list[int]:
     return out
 
 
+def union_prefix(bits: Sequence[int]) -> list[int]:
+    """out[k] = bits[0] | ... | bits[k] (e.g. the B_M of every earlier arrival, eqs. 5b, 6b)."""
+    out = [0] * len(bits)
+    acc = 0
+    for k, b in enumerate(bits):
+        acc |= b
+        out[k] = acc
+    return out
+
+
+def union_except(bits: Sequence[int]) -> list[int]:
+    """out[k] = the union of every bits[j] but bits[k] (e.g. the bodies of all other vehicles,
+    eqs. 5a, 6a), in O(n) ORs from a prefix and a suffix union."""
+    n = len(bits)
+    if n == 0:
+        return []
+    pre = union_prefix(bits)
+    suf = union_suffix(bits)
+    return [(pre[k - 1] if k else 0) | (suf[k + 1] if k + 1 < n else 0) for k in range(n)]
+
+
 def cells_of_bits(bits: int) -> np.ndarray:
     """Flat cell indices (ascending) of the set bits of a bitset."""
     if bits < 0:
@@ -135,10 +156,11 @@ class Grid:
 
     def to_mask(self, bits: int) -> np.ndarray:
         """The bitset as a (ny, nx) bool array, row 0 at the lowest y."""
-        if bits < 0 or bits >> self.n_cells:
+        if bits < 0:
+            raise GridError(f"bitset {bits} is negative")
+        if bits >> self.n_cells:
             raise GridError(f"bitset with highest bit {bits.bit_length() - 1} does not fit "
-                            f"the grid's {self.n_cells} cells" if bits >= 0 else
-                            f"bitset {bits} is negative")
+                            f"the grid's {self.n_cells} cells")
         nbytes = (self.n_cells + 7) // 8
         raw = np.frombuffer(bits.to_bytes(nbytes, "little"), dtype=np.uint8)
         flags = np.unpackbits(raw, bitorder="little", count=self.n_cells).astype(bool)
@@ -180,11 +202,10 @@ class Grid:
         the axes[n] (N, A, 2) unit normals besides x and y. Exact when the axes include every
         edge normal of the hull; with fewer axes the result can only grow (conservative)."""
         out: list[int] = []
-        nbytes_cells = self.n_cells
         for lo in range(0, len(points), _CHUNK):
             hi = min(lo + _CHUNK, len(points))
             owner, flat = self._overlaps(points[lo:hi], axes[lo:hi], margin[lo:hi])
-            flags = np.zeros((hi - lo, nbytes_cells), dtype=bool)
+            flags = np.zeros((hi - lo, self.n_cells), dtype=bool)
             flags[owner, flat] = True
             packed = np.packbits(flags, axis=1, bitorder="little")
             out.extend(int.from_bytes(row.tobytes(), "little") for row in packed)
@@ -337,7 +358,10 @@ class PathFootprints:
 
     def queue_reach(self, s: float, horizon_m: float, s_end: float) -> int:
         """D of eq. (5): the cells the body covers moving from s to min(s + horizon_m, s_end) (m)."""
-        return self.reach(self.index(s), self.index(max(s, min(s + horizon_m, s_end))))
+        end = s + horizon_m
+        if end > s_end:
+            end = s_end if s_end > s else s
+        return self.reach(self.index(s), self.index(end))
 
     def memory_bytes(self) -> int:
         """Bytes held by the bitsets of the body table and its sparse table levels."""

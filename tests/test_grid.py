@@ -15,7 +15,8 @@ import pytest
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import VehicleShape, body_corners
 from fleetpark_cosim.grid import (Grid, GridError, ManeuverFootprints, PathFootprints, bits_from_cells,
-                                  cells_of_bits, lane_footprints, preview_distance_m, union_suffix)
+                                  cells_of_bits, lane_footprints, preview_distance_m, union_except,
+                                  union_prefix, union_suffix)
 from fleetpark_cosim.layout import LaneId, Lot, ParkPose, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
@@ -171,6 +172,19 @@ def test_union_suffix_matches_naive():
             naive |= b
         assert out[k] == naive
     assert union_suffix([]) == []
+
+
+def test_union_prefix_and_except_match_naive():
+    rng = np.random.default_rng(7)
+    bits = [1 << int(c) for c in rng.integers(0, 200, size=30)]
+    pre, exc = union_prefix(bits), union_except(bits)
+    for k in range(len(bits)):
+        p = e = 0
+        for j, b in enumerate(bits):
+            p |= b if j <= k else 0
+            e |= b if j != k else 0
+        assert pre[k] == p and exc[k] == e
+    assert union_except([5]) == [0] and union_except([]) == [] and union_prefix([]) == []
 
 
 # --------------------------------------------------------------------------- rasterising
