@@ -1,0 +1,92 @@
+"""Config loading and validation, and the CLI's one-line errors with exit code 2."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from fleetpark_cosim.config import ConfigError, from_dict, load_config
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+
+
+def paper_dict() -> dict:
+    return tomllib.loads(DEFAULT_CONFIG.read_text())
+
+
+def test_paper_config_holds_the_spec_values():
+    cfg = load_config(DEFAULT_CONFIG)
+    assert (cfg.lot.columns, cfg.lot.spot_width_m, cfg.lot.spot_depth_m) == (22, 3.0, 5.0)
+    assert (cfg.vehicle.length_m, cfg.vehicle.width_m, cfg.vehicle.wheelbase_m) == (4.7, 2.0, 2.7)
+    assert cfg.vehicle.shape.front_m == pytest.approx(3.7) and cfg.vehicle.shape.rear_m == 1.0
+    assert (cfg.grid.cell_m, cfg.grid.preview_steps) == (1.0, 15)
+    assert (cfg.timing.dt_s, cfg.timing.v_ref_mps, cfg.timing.playback) == (0.1, 4.0, "per_step")
+    assert (cfg.arrivals.vehicles, cfg.lot.initially_free) == (48, 48)
+    assert len(cfg.lot.always_occupied) == 4
+    assert cfg.resolve_path(cfg.sumo.net_dir) == (DEFAULT_CONFIG.parent.parent / "sumo_net").resolve()
+
+
+@pytest.mark.parametrize("section,key,value,needle", [
+    ("lot", "colums", 22, "unknown key 'lot.colums'"),
+    ("policy", "dp", "four", "policy.dp: expected an integer"),
+    ("policy", "dp", 22, "policy.dp: 22 is not in [0, 21]"),
+    ("policy", "lanes", 3, "policy.lanes: must be 1 or 2"),
+    ("policy", "name", "greedy", "policy.name: 'greedy'"),
+    ("arrivals", "mean_headway_s", -2.0, "arrivals.mean_headway_s: must be positive"),
+    ("arrivals", "vehicles", 60, "arrivals.vehicles: 60 vehicles but only 48 free spots"),
+    ("lot", "spot_width_m", 1.8, "lot.spot_width_m: 1.8 m spot is not wider than the 2.0 m vehicle"),
+    ("lot", "inner_turn_radius_m", 9.0, "lot.inner_turn_radius_m"),
+    ("timing", "playback", "fast", "timing.playback: 'fast' is not one of per_step, physical"),
+    ("vehicle", "width_m", True, "vehicle.width_m: expected a number"),
+])
+def test_bad_values_name_their_key(section, key, value, needle):
+    data = paper_dict()
+    data[section][key] = value
+    with pytest.raises(ConfigError) as err:
+        from_dict(data)
+    assert needle in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_with_overrides_validates():
+    cfg = load_config(DEFAULT_CONFIG)
+    assert cfg.with_overrides(policy={"dp": 3}).policy.dp == 3
+    with pytest.raises(ConfigError, match="policy.dp"):
+        cfg.with_overrides(policy={"dp": -1})
+
+
+def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "fleetpark_cosim.cli", *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=120)
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["run", "--lanes", "3"], "policy.lanes: must be 1 or 2, got 3"),
+    (["run", "--dp", "30"], "policy.dp: 30 is not in [0, 21]"),
+    (["run", "--policy", "nearest"], "policy.name: 'nearest'"),
+    (["run", "--headway", "0"], "arrivals.mean_headway_s: must be positive, got 0.0"),
+    (["run", "--vehicles", "0"], "arrivals.vehicles: must be at least 1, got 0"),
+    (["run", "--playback", "slow"], "timing.playback: 'slow'"),
+    (["run", "--config", "/nonexistent/paper.toml"], "config file not found: /nonexistent/paper.toml"),
+])
+def test_cli_user_errors_are_one_line_exit_2(args, needle):
+    proc = _cli(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_cli_bad_toml_and_unknown_key(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[lot\ncolumns = 22\n")
+    proc = _cli("run", "--config", str(bad))
+    assert proc.returncode == 2 and "not valid TOML" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    text = DEFAULT_CONFIG.read_text().replace("[grid]\n", "[grid]\nsize = 2\n")
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text(text)
+    proc = _cli("run", "--config", str(unknown))
+    assert proc.returncode == 2 and "unknown key 'grid.size'" in proc.stderr

@@ -1,0 +1,283 @@
+"""The controller alone (no SUMO): eq. (1) stepping, the yield rules 5a/5b/6a/6b, deadlocks.
+
+Maneuvers here are synthetic pose sequences, built to put a vehicle's remaining maneuver
+exactly where a scene needs it; the library's real maneuvers are tested in test_maneuvers_*.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fleetpark_cosim.allocation import AssignmentRequest, LotState
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.controller import Controller, maneuver_start_s
+from fleetpark_cosim.frames import EventKind, Mode
+from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
+from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+
+
+@pytest.fixture(scope="module")
+def world():
+    cfg = load_config(DEFAULT_CONFIG)
+    lot = build_lot(cfg.lot)
+    grid = Grid.for_lot(lot, cfg.grid.cell_m)
+    paths = {lane: PathFootprints(grid, lot.lane(lane), cfg.vehicle.shape, -20.0, lot.lane(lane).length, 0.05)
+             for lane in LaneId}
+    return cfg, lot, grid, paths
+
+
+class FixedSpots:
+    """A policy that hands out spots from a dict vehicle_id -> spot."""
+
+    name = "fixed"
+
+    def __init__(self, spots):
+        self.spots = spots
+
+    def assign(self, request: AssignmentRequest, view):
+        return self.spots[request.vehicle_id]
+
+
+class ScriptedManeuvers:
+    """Maneuvers as straight-line pose sequences through given waypoints (rear axle, world frame)."""
+
+    def __init__(self, grid, shape, lot, start_offset, shapes_by_pose, replan_result=None):
+        self.grid, self.shape, self.lot = grid, shape, lot
+        self.start_offset = start_offset
+        self.shapes_by_pose = shapes_by_pose  # pose -> function(start (x, y, h), spot) -> waypoints
+        self.replan_result = replan_result
+        self.replans = 0
+
+    def _poses(self, waypoints, n_per_leg=10):
+        pts = []
+        for a, b in zip(waypoints[:-1], waypoints[1:]):
+            for u in np.linspace(0, 1, n_per_leg, endpoint=False):
+                pts.append([a[i] + u * (b[i] - a[i]) for i in range(3)])
+        pts.append(list(waypoints[-1]))
+        return np.array(pts)
+
+    def placed(self, spot, lane, pose):
+        path = self.lot.lane(lane)
+        s0 = maneuver_start_s(self.lot, lane, spot, self.start_offset)
+        start = path.pose_at_scalar(s0)
+        poses = self._poses(self.shapes_by_pose[pose](start, spot))
+        return poses, ManeuverFootprints(self.grid, poses, self.shape)
+
+    def replan(self, start, spot, pose, obstacles):
+        self.replans += 1
+        if self.replan_result is None:
+            return None
+        poses = self._poses(self.replan_result((start.x, start.y, start.heading), spot))
+        return poses, ManeuverFootprints(self.grid, poses, self.shape)
+
+
+def into_spot(start, spot):
+    """Forward-ish: drive to the spot and turn in (stays ahead of the start)."""
+    x, y, h = start
+    return [start, (spot.x_center, y, h), (spot.x_center, spot.y_center - 1.5, np.pi / 2)]
+
+
+def back_then_in(start, spot):
+    """Reverses 6 m along the lane first (over whatever queues behind), then goes in."""
+    x, y, h = start
+    return [start, (x - 6.0, y, h), (spot.x_center, y, h), (spot.x_center, spot.y_center - 1.5, np.pi / 2)]
+
+
+def make_controller(world, spots, shapes=None, replan_result=None):
+    cfg, lot, grid, paths = world
+    shapes = shapes or {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: into_spot}
+    source = ScriptedManeuvers(grid, cfg.vehicle.shape, lot, cfg.maneuvers.start_offset_m, shapes, replan_result)
+    state = LotState(lot, frozenset())
+    return Controller(cfg, lot, grid, paths, source, FixedSpots(spots), state), source
+
+
+def near_spot(lot, column_x):
+    """The near-aisle inner-side spot (Y = 0) whose centre is at world x = column_x."""
+    return next(s for s in lot.spots if s.section is SectionId.NEAR and s.Y == 0 and s.x_center == column_x)
+
+
+def yields(outcome, vehicle_id):
+    return [e for e in outcome.events if e.kind is EventKind.YIELD and e.vehicle_id == vehicle_id]
+
+
+def test_eq1_free_vehicle_moves_v_ref_dt_per_step(world):
+    cfg, lot, _, _ = world
+    spot = near_spot(lot, 19.5)
+    ctl, _ = make_controller(world, {"a": spot})
+    agent, _ = ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)
+    for k in range(10):
+        ctl.step(k * 0.1)
+    assert agent.mode is Mode.QUEUING
+    assert agent.s == pytest.approx(-5.0 + 10 * cfg.timing.v_ref_mps * cfg.timing.dt_s)
+
+
+def test_queuing_vehicle_reaches_maneuver_start_exactly_and_parks(world):
+    _, lot, _, _ = world
+    spot = near_spot(lot, -22.5)
+    ctl, _ = make_controller(world, {"a": spot})
+    agent, _ = ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)
+    parked_at = None
+    for k in range(200):
+        out = ctl.step(k * 0.1)
+        if agent.mode is Mode.MANEUVERING and agent.plan.k == 0:
+            x, y, h = agent.plan.poses[0]
+            assert x == pytest.approx(spot.x_center - 6.0)
+            assert agent.s == pytest.approx(agent.s_start)
+        if out.parked:
+            parked_at = k
+            break
+    assert parked_at is not None
+    assert agent.mode is Mode.PARKED and not ctl.agents
+
+
+def test_5a_queuing_vehicle_yields_to_body_ahead_and_goes_when_clear(world):
+    _, lot, _, _ = world
+    far = near_spot(lot, 31.5)
+    far2 = near_spot(lot, 28.5)
+    ctl, _ = make_controller(world, {"a": far, "b": far2})
+    ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, 10.0, 0.0)
+    b, _ = ctl.admit("b", 1, LaneId.INNER, ParkPose.FORWARD, 3.0, 0.0)   # D(b) reaches a's rear (s = 9)
+    a = ctl.agents[0]
+    a.s_start = a.s  # hold a in place: it is at its (pretend) maneuver start
+    out = ctl.step(0.0)
+    assert [e.rule for e in yields(out, "b")] == ["5a"] and yields(out, "b")[0].other_vehicle_id == "a"
+    assert b.s == 3.0
+
+    ctl2, _ = make_controller(world, {"a": far, "b": far2})
+    ctl2.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, 10.0, 0.0)
+    b2, _ = ctl2.admit("b", 1, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)  # D(b) ends 2.9 m short of a
+    out2 = ctl2.step(0.0)
+    assert not yields(out2, "b")
+    assert b2.s == pytest.approx(-4.6)
+
+
+def _maneuvering(ctl, vehicle_id, index, spot, lane=LaneId.INNER, pose=ParkPose.FORWARD):
+    agent, _ = ctl.admit(vehicle_id, index, lane, pose, 0.0, 0.0)
+    agent.s = agent.s_start
+    ctl._start_maneuver(agent, 0.0, type("O", (), {"events": []})())
+    return agent
+
+
+def test_5b_queuing_vehicle_yields_to_earlier_maneuver_only(world):
+    _, lot, _, _ = world
+    spot = near_spot(lot, 4.5)   # m starts at rear axle x = -1.5 and first reverses 6 m (body back to -8.5)
+    other = near_spot(lot, 31.5)
+    shapes = {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in}
+    ctl, _ = make_controller(world, {"m": spot, "q": other}, shapes=shapes)
+    m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)
+    # D(q) ends near x = -3.1: in m's reversing area, short of m's body (from x = -2.5)
+    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)
+    out = ctl.step(0.0)
+    assert [e.rule for e in yields(out, "q")] == ["5b"]
+    assert yields(out, "q")[0].other_vehicle_id == "m"
+    assert not yields(out, "m") and m.plan.k == 1 and q.s == 20.2
+
+    # the same scene with the queuing vehicle arrived first: it ignores the later maneuver's reservation
+    ctl2, _ = make_controller(world, {"m": spot, "q": other}, shapes=shapes)
+    q2, _ = ctl2.admit("q", 0, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)
+    _maneuvering(ctl2, "m", 1, spot, pose=ParkPose.REVERSE)
+    out2 = ctl2.step(0.0)
+    assert not yields(out2, "q")
+    assert q2.s == pytest.approx(20.6)
+
+
+def test_6a_maneuver_yields_to_a_body_in_its_remaining_maneuver_and_goes_without(world):
+    _, lot, _, _ = world
+    spot = near_spot(lot, 4.5)
+    other = near_spot(lot, 31.5)
+    ctl, _ = make_controller(world, {"m": spot, "q": other})
+    m = _maneuvering(ctl, "m", 0, spot)
+    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 37.0, 0.0)  # body x 3..7.7 on the lane: in m's way
+    q.s_start = q.s
+    out = ctl.step(0.0)
+    assert [e.rule for e in yields(out, "m")] == ["6a"]
+    assert yields(out, "m")[0].other_vehicle_id == "q"
+    assert m.plan.k == 0
+
+    ctl2, _ = make_controller(world, {"m": spot, "q": other})
+    m2 = _maneuvering(ctl2, "m", 0, spot)
+    ctl2.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 50.0, 0.0)  # well past the spot
+    out2 = ctl2.step(0.0)
+    assert not yields(out2, "m")
+    assert m2.plan.k == 1
+
+
+def long_drive(start, spot):
+    """Drives 12 m along the lane before backing up to the spot and turning in."""
+    x, y, h = start
+    return [start, (x + 12.0, y, h), (spot.x_center, y, h), (spot.x_center, spot.y_center - 1.5, np.pi / 2)]
+
+
+def test_6b_later_maneuver_yields_to_earlier_reserved_maneuver(world):
+    """a (inner lane) and b (outer lane, crossing to the inner row) have overlapping remaining maneuvers,
+    but neither body is in the other's way: only the arrival order decides, by eq. (6b)."""
+    _, lot, _, _ = world
+    spot_a = near_spot(lot, 4.5)
+    spot_b = near_spot(lot, 10.5)
+    shapes = {ParkPose.FORWARD: long_drive, ParkPose.REVERSE: into_spot}
+    for first, second in (("a", "b"), ("b", "a")):
+        ctl, _ = make_controller(world, {"a": spot_a, "b": spot_b}, shapes=shapes)
+        order = {first: 0, second: 1}
+        a = _maneuvering(ctl, "a", order["a"], spot_a, pose=ParkPose.FORWARD)
+        b = _maneuvering(ctl, "b", order["b"], spot_b, lane=LaneId.OUTER, pose=ParkPose.REVERSE)
+        assert a.plan.footprints.remaining[0] & b.plan.footprints.remaining[0]
+        assert not a.plan.footprints.remaining[0] & b.body_bits()
+        assert not b.plan.footprints.remaining[0] & a.body_bits()
+        out = ctl.step(0.0)
+        assert [e.rule for e in yields(out, second)] == ["6b"]
+        assert yields(out, second)[0].other_vehicle_id == first
+        assert not yields(out, first)
+        moved = {v.vehicle_id: v.plan.k for v in (a, b)}
+        assert moved == {first: 1, second: 0}
+
+
+def _deadlock_scene(world, shapes, replan_result=None):
+    _, lot, _, _ = world
+    spot = near_spot(lot, 4.5)
+    other = near_spot(lot, 31.5)
+    ctl, source = make_controller(world, {"m": spot, "q": other}, shapes=shapes, replan_result=replan_result)
+    m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)   # reverses 6 m first: over q
+    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 0.0, 0.0)
+    q.s = m.s_start - 6.5                                         # right behind m, D(q) meets m's body
+    return ctl, source, m, q
+
+
+def test_deadlock_resolved_by_the_alternative_maneuver(world):
+    ctl, _, m, q = _deadlock_scene(world, {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in})
+    out = ctl.step(0.0)
+    assert out.deadlock and not out.stalled
+    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["alternative maneuver"]
+    assert m.pose_choice is ParkPose.FORWARD
+    out = ctl.step(0.1)
+    assert not out.deadlock and m.plan.k == 1
+    assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 0
+
+
+def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
+    ctl, source, m, q = _deadlock_scene(world, {ParkPose.FORWARD: back_then_in, ParkPose.REVERSE: back_then_in},
+                                        replan_result=into_spot)
+    assert ctl.step(0.0).deadlock          # alternative tried: it sweeps over q as well
+    out = ctl.step(0.1)
+    assert out.deadlock and [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["re-planned maneuver"]
+    assert source.replans == 1
+    out = ctl.step(0.2)
+    assert not out.deadlock and m.plan.k == 1
+
+
+def test_unresolvable_deadlock_ends_the_run_stalled(world):
+    cfg = world[0]
+    ctl, source, m, q = _deadlock_scene(world, {ParkPose.FORWARD: back_then_in, ParkPose.REVERSE: back_then_in},
+                                        replan_result=None)
+    stalled_at = None
+    for k in range(cfg.deadlock.stall_steps + 5):
+        out = ctl.step(k * 0.1)
+        if out.stalled:
+            stalled_at = k
+            break
+    assert stalled_at is not None and stalled_at <= cfg.deadlock.stall_steps
+    assert source.replans == 1
+    assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 1
+    assert sorted(ctl.stuck_vehicles()) == ["m", "q"]
+    assert any(e.kind is EventKind.UNRESOLVED for e in out.events)
