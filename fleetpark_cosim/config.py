@@ -83,6 +83,8 @@ class VehicleConfig:
 class GridConfig:
     cell_m: float = 1.0                  # occupancy grid cell size
     preview_steps: int = 15              # Delta K: steps of the forward reachable set D
+    footprint_ds_m: float = 0.1          # spacing (m) of the lane footprint tables along s
+    footprint_s_min_m: float = -15.0     # lane footprint tables start at this s (m, on the approach)
 
 
 @dataclass(frozen=True)
@@ -303,6 +305,7 @@ def validate(cfg: ScenarioConfig) -> None:
     _positive("grid.cell_m", cfg.grid.cell_m)
     if cfg.grid.preview_steps < 0:
         raise ConfigError(f"grid.preview_steps: must be >= 0, got {cfg.grid.preview_steps}")
+    _positive("grid.footprint_ds_m", cfg.grid.footprint_ds_m)
     _positive("timing.dt_s", cfg.timing.dt_s)
     _positive("timing.v_ref_mps", cfg.timing.v_ref_mps)
     _positive("timing.max_sim_time_s", cfg.timing.max_sim_time_s)
