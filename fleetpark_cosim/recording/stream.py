@@ -29,10 +29,15 @@ from .blueprint import build_blueprint
 from .events import event_text
 from .target import RecordingError, RecordingTarget, open_stream
 
-DEFAULT_FLUSH_STEPS = 200  # steps buffered between sends (20 s of simulated time at dt = 0.1 s)
+DEFAULT_FLUSH_STEPS = 1000  # steps buffered between sends (100 s of simulated time at dt = 0.1 s;
+                            # a fraction of a second of wall time, so a live viewer still follows)
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
+
+
+def _as_u8(layer: np.ndarray) -> np.ndarray:
+    return layer.view(np.uint8) if layer.dtype == np.bool_ else layer.astype(np.uint8)
 
 
 @dataclass
@@ -181,9 +186,8 @@ class RunRecorder:
         ny, nx = self._grid[4], self._grid[3]
         if frame.bodies.shape != (ny, nx):
             raise RecordingError(f"grid layer at t={t}: shape {frame.bodies.shape}, expected {(ny, nx)}")
-        code = frame.bodies.astype(np.uint8)
-        code |= frame.reach.astype(np.uint8) << 1
-        code |= frame.reserved.astype(np.uint8) << 2
+        # Bool arrays viewed as uint8 (no copy), one bit per layer.
+        code = _as_u8(frame.bodies) | (_as_u8(frame.reach) << 1) | (_as_u8(frame.reserved) << 2)
         if self._last_grid is not None and np.array_equal(code, self._last_grid):
             return
         self._last_grid = code
