@@ -1,0 +1,67 @@
+"""CLI subcommands: `replay PATH` (open a run folder's or an .rrd's recording) and `record RUN_DIR`."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from .from_run import RECORDING_FILE, record_run_dir
+from .target import RecordingError
+
+
+def register(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+    """Add `replay` and `record` to the CLI's subparsers; each sets `func(args) -> int`."""
+    p = subparsers.add_parser("replay", help="open a run's recording in the Rerun viewer",
+                              description="Open a run folder's recording.rrd (built if missing) or an .rrd "
+                                          "file in the Rerun viewer; without a display, say how to open it.")
+    p.add_argument("path", type=Path, metavar="PATH", help="a run folder or an .rrd file")
+    p.set_defaults(func=_replay)
+    r = subparsers.add_parser("record", help="build a run's recording from its run folder",
+                              description="Build recording.rrd from a run folder's files (same picture as "
+                                          "`fleetpark run --record`).")
+    r.add_argument("run_dir", type=Path, metavar="RUN_DIR")
+    r.add_argument("--out", type=Path, default=None, metavar="FILE", help="default: RUN_DIR/recording.rrd")
+    r.set_defaults(func=_record)
+
+
+def rerun_executable() -> str | None:
+    """The viewer shipped with rerun-sdk (next to the interpreter), else one on PATH."""
+    here = Path(sys.executable).parent / "rerun"
+    return str(here) if here.is_file() else shutil.which("rerun")
+
+
+def has_display() -> bool:
+    return sys.platform in ("darwin", "win32") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def resolve_recording(path: Path) -> Path:
+    """The .rrd to show for PATH: the file itself, or a run folder's recording (built if missing)."""
+    if path.is_dir():
+        rrd = path / RECORDING_FILE
+        return rrd if rrd.is_file() else record_run_dir(path)
+    if path.suffix == ".rrd" and path.is_file():
+        return path
+    raise RecordingError(f"replay: {path} is neither a run folder nor an .rrd file")
+
+
+def _replay(args: argparse.Namespace) -> int:
+    rrd = resolve_recording(args.path)
+    exe = rerun_executable()
+    if exe is None or not has_display():
+        print(f"No display here. Open the recording where there is one:\n"
+              f"  rerun {rrd}\n"
+              f"or in a browser: rerun --web-viewer {rrd}  (then open the printed address)")
+        return 0
+    subprocess.Popen([exe, str(rrd)], start_new_session=True)  # the viewer outlives this command
+    print(f"opened {rrd} in the Rerun viewer")
+    return 0
+
+
+def _record(args: argparse.Namespace) -> int:
+    out = record_run_dir(args.run_dir, args.out)
+    print(out)
+    return 0
