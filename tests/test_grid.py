@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from fleetpark_cosim.config import load_config
+from fleetpark_cosim.config import ConfigError, load_config
 from fleetpark_cosim.geometry import VehicleShape, body_corners
 from fleetpark_cosim.grid import (Grid, GridError, ManeuverFootprints, PathFootprints, bits_from_cells,
                                   cells_of_bits, lane_footprints, preview_distance_m, union_except,
@@ -349,7 +349,7 @@ def test_reach_equals_naive_union(lot, grid, shape):
 def test_queue_reach_is_d_of_eq5(cfg, lot, grid, shape):
     horizon = preview_distance_m(cfg.grid.preview_steps, cfg.timing.v_ref_mps, cfg.timing.dt_s)
     assert horizon == pytest.approx(6.0)
-    tables = lane_footprints(grid, lot, shape, -15.0, 0.1)
+    tables = lane_footprints(grid, lot, shape, cfg.grid.footprint_s_min_m, cfg.grid.footprint_ds_m)
     t = tables[LaneId.INNER]
     assert t.queue_reach(20.0, horizon, 100.0) == t.reach(t.index(20.0), t.index(26.0))
     assert t.queue_reach(20.0, horizon, 23.0) == t.reach(t.index(20.0), t.index(23.0))
@@ -414,3 +414,8 @@ def test_path_body_contains_exact_body_on_fine_grid_with_long_intervals(lot, sha
         assert swept & ~table.body(i) == 0, float(table.s[i])
         naive_misses += swept & ~(inside[0] | inside[-1]) != 0
     assert naive_misses > 0  # the case is a real test of the construction
+
+
+def test_config_rejects_bad_footprint_spacing(cfg):
+    with pytest.raises(ConfigError, match="grid.footprint_ds_m"):
+        cfg.with_overrides(grid={"footprint_ds_m": 0.0})
