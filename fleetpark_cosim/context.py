@@ -11,16 +11,12 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .config import ArrivalConfig, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
+from .config import ArrivalConfig, ConfigError, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
 from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot, build_lot
 from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
 from .playback import playback_poses
-
-# The path tables start this far before the gate: behind any takeover pose (validated in the config).
-PATH_TABLE_BEFORE_GATE_M = 20.0
-PATH_TABLE_DS_M = 0.05
 
 
 @dataclass
@@ -85,8 +81,12 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
     lot = build_lot(cfg.lot)
     grid = Grid.for_lot(lot, cfg.grid.cell_m)
     shape = cfg.vehicle.shape
-    s_min = -(cfg.lot.takeover_before_gate_m + shape.front_m + PATH_TABLE_BEFORE_GATE_M)
-    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, s_min, lot.lane(lane).length, PATH_TABLE_DS_M)
+    takeover_s = -(cfg.lot.takeover_before_gate_m + shape.front_m)
+    if cfg.grid.footprint_s_min_m > takeover_s:
+        raise ConfigError(f"grid.footprint_s_min_m: {cfg.grid.footprint_s_min_m} m starts after the takeover "
+                          f"pose (rear axle at s = {takeover_s:.2f} m)")
+    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m, lot.lane(lane).length,
+                                  cfg.grid.footprint_ds_m)
              for lane in LaneId}
     library = ManeuverLibrary.load(cfg)
     return LotContext(lot, grid, paths, LibraryManeuvers(cfg, lot, grid, library))

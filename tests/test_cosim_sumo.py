@@ -1,0 +1,146 @@
+"""Integration: short runs co-simulated with the real SUMO (libsumo), checked from their run folders."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.geometry import VehicleShape, body_corners, polygons_overlap
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+
+pytestmark = pytest.mark.sumo
+
+
+def short_config(**overrides):
+    cfg = load_config(DEFAULT_CONFIG)
+    return cfg.with_overrides(arrivals={"vehicles": 8, "mean_headway_s": 1.0}, **overrides)
+
+
+@pytest.fixture(scope="module")
+def run_1l(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run_1l")
+    summary = run_scenario(short_config(run={"seed": 7}), out)
+    return summary, out
+
+
+@pytest.fixture(scope="module")
+def run_2l(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run_2l")
+    summary = run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2}), out)
+    return summary, out
+
+
+def center_corners(x, y, heading, shape: VehicleShape) -> np.ndarray:
+    """Body corners from body-centre poses (the trajectories' convention)."""
+    d = shape.center_offset_m
+    return body_corners(np.asarray(x) - d * np.cos(heading), np.asarray(y) - d * np.sin(heading), heading, shape)
+
+
+def assert_every_vehicle_parked_in_its_free_spot(summary, out):
+    vehicles = pd.read_csv(out / "vehicles.csv")
+    spots = pd.read_csv(out / "spots.csv").set_index("spot_id")
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == len(vehicles) == 8
+    assert vehicles["spot_id"].is_unique
+    for v in vehicles.itertuples():
+        spot = spots.loc[v.spot_id]
+        assert not spot.initially_occupied
+        assert spot.assigned_to == v.vehicle_id
+        assert v.arrival_s <= v.enter_lot_s <= v.maneuver_start_s < v.parked_s
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    shape = load_config(DEFAULT_CONFIG).vehicle.shape
+    last = traj.sort_values("t_s").groupby("vehicle_id").tail(1).set_index("vehicle_id")
+    for v in vehicles.itertuples():
+        row = last.loc[v.vehicle_id]
+        assert row["mode"] == "parked" and row["t_s"] == pytest.approx(v.parked_s)
+        spot = spots.loc[v.spot_id]
+        corners = center_corners(row.x, row.y, row.heading, shape)
+        assert (corners[:, 0] >= spot.x_center - spot.width / 2 - 1e-6).all()
+        assert (corners[:, 0] <= spot.x_center + spot.width / 2 + 1e-6).all()
+        assert (corners[:, 1] >= spot.y_center - spot.depth / 2 - 1e-6).all()
+        assert (corners[:, 1] <= spot.y_center + spot.depth / 2 + 1e-6).all()
+    mtt = (vehicles.parked_s - vehicles.arrival_s).mean()
+    assert r["mtt_s"] == pytest.approx(mtt, abs=1e-6)
+
+
+def assert_no_two_bodies_overlap(out):
+    """Exact polygons at every step: moving vehicles with each other and with every parked car."""
+    shape = load_config(DEFAULT_CONFIG).vehicle.shape
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    spots = pd.read_csv(out / "spots.csv")
+    vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
+    parked_static = [center_corners(s.x_center, s.y_center, np.pi / 2, shape)
+                     for s in spots.itertuples() if s.initially_occupied]
+    final = traj[traj["mode"] == "parked"].set_index("vehicle_id")
+    final_corners = {vid: center_corners(r.x, r.y, r.heading, shape) for vid, r in final.iterrows()}
+    checked = 0
+    for t, step in traj.groupby("t_s"):
+        polys = [(r.vehicle_id, center_corners(r.x, r.y, r.heading, shape)) for r in step.itertuples()]
+        others = list(parked_static)
+        others += [c for vid, c in final_corners.items() if vehicles.loc[vid, "parked_s"] < t - 1e-9]
+        for i, (vi, pi) in enumerate(polys):
+            ci = pi.mean(axis=0)
+            for vj, pj in polys[i + 1:]:
+                if np.linalg.norm(ci - pj.mean(axis=0)) < 5.2:
+                    assert not polygons_overlap(pi, pj), f"{vi} and {vj} overlap at t={t}"
+                    checked += 1
+            for pk in others:
+                if np.linalg.norm(ci - pk.mean(axis=0)) < 5.2:
+                    assert not polygons_overlap(pi, pk), f"{vi} overlaps a parked car at t={t}"
+                    checked += 1
+    assert checked > 100  # the vehicles did come close to each other and to parked cars
+
+
+def test_1l_run_parks_every_vehicle_in_its_assigned_free_spot(run_1l):
+    assert_every_vehicle_parked_in_its_free_spot(*run_1l)
+
+
+def test_1l_run_no_two_bodies_overlap(run_1l):
+    assert_no_two_bodies_overlap(run_1l[1])
+
+
+def test_2l_run_parks_every_vehicle_without_overlaps(run_2l):
+    summary, out = run_2l
+    assert_every_vehicle_parked_in_its_free_spot(summary, out)
+    assert_no_two_bodies_overlap(out)
+    lanes = set(pd.read_csv(out / "vehicles.csv")["lane"])
+    assert lanes == {"inner", "outer"}
+
+
+def test_sumo_saw_no_collision_and_no_teleport(run_1l, run_2l):
+    for summary, _ in (run_1l, run_2l):
+        r = summary["results"]
+        assert r["sumo_collisions"] == 0 and r["sumo_teleports"] == 0
+
+
+def test_trajectories_cover_each_vehicle_from_insertion_to_parking(run_1l):
+    summary, out = run_1l
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
+    dt = load_config(DEFAULT_CONFIG).timing.dt_s
+    for vid, rows in traj.groupby("vehicle_id"):
+        t = rows["t_s"].to_numpy()
+        assert np.allclose(np.diff(t), dt), vid          # a row at every step, no gaps
+        assert t[0] >= vehicles.loc[vid, "arrival_s"] - 1e-9
+        modes = rows["mode"].tolist()
+        assert modes[-1] == "parked" and modes.count("parked") == 1
+        order = {"outside": 0, "queuing": 1, "maneuvering": 2, "parked": 3}
+        assert all(order[a] <= order[b] for a, b in zip(modes, modes[1:]))
+    settings = json.loads((out / "summary.json").read_text())["settings"]
+    assert settings["seed"] == 7 and settings["layout_id"] and settings["maneuver_library_id"]
+
+
+def test_same_seed_gives_byte_identical_csvs(run_1l, tmp_path):
+    _, out = run_1l
+    again = tmp_path / "again"
+    run_scenario(short_config(run={"seed": 7}), again)
+    for name in ("vehicles.csv", "spots.csv", "events.csv"):
+        assert (out / name).read_bytes() == (again / name).read_bytes(), name
+    a = pd.read_parquet(out / "trajectories.parquet")
+    b = pd.read_parquet(again / "trajectories.parquet")
+    pd.testing.assert_frame_equal(a, b)
