@@ -368,7 +368,7 @@ class PathFootprints:
         seen: set[int] = set()
         total = 0
         for row in self._levels:
-            total += row.__sizeof__() if isinstance(row, list) else 0
+            total += row.__sizeof__()
             for b in row:
                 if id(b) not in seen:
                     seen.add(id(b))
@@ -382,7 +382,7 @@ def _sparse_table(bodies: list[int]) -> list[list[int]]:
     k = 1
     while k <= _MAX_LEVEL and (1 << k) <= len(bodies):
         prev, half = levels[-1], 1 << (k - 1)
-        levels.append([a | b for a, b in zip(prev, prev[half:half + len(prev) - half])])
+        levels.append([a | b for a, b in zip(prev, prev[half:])])
         k += 1
     return levels
 
