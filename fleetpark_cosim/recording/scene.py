@@ -41,7 +41,7 @@ def spot_colors(states: list[style.SpotState]) -> np.ndarray:
 def log_scene(rec: rr.RecordingStream, lot: Lot, vehicle: VehicleConfig, spots: pd.DataFrame) -> None:
     """Log everything that does not change during a run (static)."""
     rec.log(style.LOT, rr.Transform3D(mat3x3=np.diag([1.0, -1.0, 1.0])), static=True)
-    rect = np.stack([_spot_corners(row) for row in spots.itertuples()])
+    rect = np.stack([spot_corners(row) for row in spots.itertuples()])
     ids = [str(int(i)) for i in spots["spot_id"]]
     rec.log(style.SPOTS, rr.LineStrips2D(closed(rect), radii=0.06, draw_order=style.ORDER_LOT), static=True)
     rec.log(style.SPOTS, rr.AnyValues(spot_id=ids), static=True)
@@ -82,7 +82,7 @@ def log_grid_placement(rec: rr.RecordingStream, origin_x: float, origin_y: float
         for k, rgba in style.GRID_RGBA.items()]), static=True)
 
 
-def _spot_corners(row: object) -> np.ndarray:
+def spot_corners(row: object) -> np.ndarray:
     x, y = float(getattr(row, "x_center")), float(getattr(row, "y_center"))
     w, d = float(getattr(row, "width")), float(getattr(row, "depth"))
     return np.array([[x - w / 2, y - d / 2], [x + w / 2, y - d / 2], [x + w / 2, y + d / 2], [x - w / 2, y + d / 2]])
