@@ -17,7 +17,7 @@ from fleetpark_cosim.geometry import VehicleShape, body_corners
 from fleetpark_cosim.grid import (Grid, GridError, ManeuverFootprints, PathFootprints, bits_from_cells,
                                   cells_of_bits, lane_footprints, preview_distance_m, union_except,
                                   union_prefix, union_suffix)
-from fleetpark_cosim.layout import LaneId, Lot, ParkPose, build_lot
+from fleetpark_cosim.layout import LaneId, Lot, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 AREA_EPS = 1e-12   # m^2: an intersection smaller than this is a touch
