@@ -1,0 +1,33 @@
+"""`fleetpark report DIR`: figures, CSVs and report.md from a sweep folder's results."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from .build import ReportError, make_report
+from .stats import BootstrapSettings
+
+
+def register(subparsers: Any) -> None:
+    """Add the `report` subcommand; its handler is `args.func(args) -> int` (exit code)."""
+    p: argparse.ArgumentParser = subparsers.add_parser(
+        "report", help="figures and report.md from a sweep folder",
+        description="Write the sweep's figures (PNG, with the CSV behind each) and report.md.")
+    p.add_argument("dir", type=Path, help="sweep folder (the --out of fleetpark sweep)")
+    p.add_argument("--out", type=Path, help="report folder (default: DIR/report)")
+    p.add_argument("--bootstrap", type=int, default=BootstrapSettings.resamples,
+                   help="bootstrap resamples per confidence interval")
+    p.add_argument("--seed", type=int, default=BootstrapSettings.seed, help="seed of the bootstrap")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.bootstrap < 100:
+        raise ReportError(f"--bootstrap: at least 100 resamples, got {args.bootstrap}")
+    if args.seed < 0:
+        raise ReportError(f"--seed: must be >= 0, got {args.seed}")
+    report = make_report(args.dir, args.out, BootstrapSettings(resamples=args.bootstrap, seed=args.seed))
+    print(f"{report.report_md} ({len(report.figures)} figures)")
+    return 0
