@@ -72,10 +72,13 @@ def best_vs_headway(stats: pd.DataFrame, metric: str, playback: str, out_dir: Pa
     ax = fig.subplots()
     for (pol, lanes), g in data.groupby(["policy", "lanes"]):
         g = g.sort_values("mean_headway_s")
-        err = [g[f"{metric}_mean"] - g[f"{metric}_q25"], g[f"{metric}_q75"] - g[f"{metric}_mean"]]
         label = f"{NAMES.get(pol, pol)} {lanes}L" + (" (best Δp)" if pol in ("is", "fs") else "")
-        ax.errorbar(g["mean_headway_s"], g[f"{metric}_mean"], yerr=err, color=COLORS.get(pol, "k"),
-                    linestyle=LANE_STYLE.get(int(lanes), ":"), marker="o", capsize=3, label=label)
+        color = COLORS.get(pol, "k")
+        ax.plot(g["mean_headway_s"], g[f"{metric}_mean"], color=color,
+                linestyle=LANE_STYLE.get(int(lanes), ":"), marker="o", label=label)
+        # the mean can lie outside a skewed sample's interquartile range: draw the range itself
+        ax.vlines(g["mean_headway_s"], g[f"{metric}_q25"], g[f"{metric}_q75"], color=color, alpha=0.5,
+                  linestyle=LANE_STYLE.get(int(lanes), ":"))
     ax.set_xlabel("1/λ (s)")
     ax.set_ylabel(METRIC_LABELS[metric])
     ax.set_title(f"Best {METRIC_LABELS[metric]} over Δp, {playback} playback (bars: IQR)")
