@@ -43,8 +43,8 @@ class RunStatus(str, Enum):
 
     OK = "ok"              # every vehicle parked
     FAILED = "failed"      # the run raised, its worker died twice, or it ended in an unknown state
-    STALLED = "stalled"    # the simulation ended before every vehicle parked (deadlock, time limit)
-    TIMEOUT = "timeout"    # the run exceeded the sweep's wall-clock limit and was killed
+    STALLED = "stalled"    # the run stopped before every vehicle parked (an unresolved deadlock)
+    TIMEOUT = "timeout"    # the simulated-time limit was reached, or the wall-clock limit killed the run
 
 
 @dataclass(frozen=True, order=True)
