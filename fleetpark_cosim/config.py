@@ -118,6 +118,14 @@ class ManeuverConfig:
     forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
     safety_distance_m: float = 0.05      # d_min of the optimization
     replan_time_limit_s: float = 1.0     # online re-plan (deadlock resolution) wall-time limit
+    corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
+                                          # aisle of the target spot's centre
+    min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
+    max_samples: int = 66                # clamped to [min_samples, max_samples] (the authors' 50-66)
+    warm_start_sample_s: float = 0.3     # s of warm-start time per sample when choosing the sample count
+    time_weight: float = 1.0             # objective: weight (1/s) of the maneuver duration
+    effort_weight: float = 1.0           # objective: weight of the integral of accel^2 + steer_rate^2
+    build_processes: int = 2             # parallel processes for `fleetpark maneuvers build`
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,76 @@
+"""`fleetpark maneuvers build | check | export`: the library's command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ..config import load_config
+from ..paths import DEFAULT_CONFIG
+from .export import export_csv
+from .library import LibraryError, ManeuverLibrary, check_maneuver
+
+_HEADER = f"{'case':<24}{'samples':>8}{'duration_s':>11}{'path_m':>8}{'gears':>6}{'clearance_m':>12}  status"
+
+
+def _row(m, report) -> str:
+    status = "ok" if report.passed else "FAIL: " + "; ".join(report.failures)
+    return (f"{m.case.name:<24}{m.n_samples:>8d}{m.duration_s:>11.2f}{m.path_length_m:>8.2f}"
+            f"{m.gear_changes:>6d}{report.min_clearance_m:>12.3f}  {status}")
+
+
+def build_handler(args: argparse.Namespace) -> int:
+    """Solve every case, print the check table, write the library only if every check passes."""
+    cfg = load_config(args.config)
+    t0 = time.perf_counter()
+    lib = ManeuverLibrary.build(cfg)
+    print(_HEADER)
+    for m in lib:
+        print(_row(m, m.info.checks))
+    failed = lib.failed_cases()
+    if failed:
+        raise LibraryError(f"maneuver build failed its checks for {', '.join(c.name for c in failed)}; "
+                           f"library not written")
+    path = cfg.resolve_path(cfg.maneuvers.library)
+    lib.save(path)
+    print(f"wrote {path} (library {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+def check_handler(args: argparse.Namespace) -> int:
+    """Re-run every check on the stored library; exit 1 if any fails."""
+    cfg = load_config(args.config)
+    lib = ManeuverLibrary.load(cfg)
+    print(_HEADER)
+    ok = True
+    for m in lib:
+        report = check_maneuver(cfg, m)
+        ok &= report.passed
+        print(_row(m, report))
+    print(f"library {lib.library_id}: {'all checks passed' if ok else 'CHECKS FAILED'}")
+    return 0 if ok else 1
+
+
+def export_handler(args: argparse.Namespace) -> int:
+    """Write one CSV per maneuver (maneuver frame) into OUT_DIR."""
+    cfg = load_config(args.config)
+    lib = ManeuverLibrary.load(cfg)
+    paths = export_csv(lib, Path(args.out_dir).expanduser().resolve())
+    print(f"wrote {len(paths)} maneuvers to {paths[0].parent}", file=sys.stdout)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add `maneuvers` with its sub-commands build, check, export."""
+    p = subparsers.add_parser("maneuvers", help="build, check or export the parking maneuver library")
+    sub = p.add_subparsers(dest="maneuvers_command", required=True)
+    for name, handler, text in (("build", build_handler, "solve every maneuver and write the library"),
+                                ("check", check_handler, "re-run every check on the stored library"),
+                                ("export", export_handler, "write one CSV per maneuver")):
+        q = sub.add_parser(name, help=text)
+        if name == "export":
+            q.add_argument("out_dir", metavar="OUT_DIR", help="folder for the CSV files")
+        q.add_argument("--config", default=str(DEFAULT_CONFIG), help="scenario TOML (default: the paper's)")
+        q.set_defaults(func=handler)

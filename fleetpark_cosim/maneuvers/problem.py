@@ -1,0 +1,196 @@
+"""The maneuver optimal-control problem in CasADi, solved with IPOPT (H-OBCA style).
+
+Decision variables: states s_k = (x, y, heading, v), k = 0..N; controls u_k = (steer, accel),
+k = 0..N-1; one sampling time h (free final time T = N h); for every obstacle polygon
+{p : A p <= b} and sample k >= 1 the OBCA dual variables lambda >= 0 and mu >= 0.
+
+    min  w_T N h + w_E h sum_k (accel_k^2 + ((steer_{k+1} - steer_k) / h)^2)
+    s.t. s_{k+1} = midpoint_step(s_k, u_k, h)           (kinematic bicycle, rear axle)
+         s_0 = start (v = 0), s_N = goal (v = 0)
+         |steer| <= max, |accel| <= max, v_min <= v <= v_max, |steer_{k+1} - steer_k| <= rate h
+         every body corner inside every keep-in half-plane (exact for a rectangle)
+         -g^T mu + (A t_k - b)^T lambda >= d_min,  G^T mu + R_k^T A^T lambda = 0,  ||A^T lambda||^2 <= 1
+The body is {R_k z + t_k : G z <= g}: the rectangle around the rear axle t_k = (x_k, y_k).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from ..config import VehicleConfig
+from ..geometry import Pose2D, VehicleShape
+from .model import midpoint_step
+from .scene import Scene
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """IPOPT settings, explicit so a library records exactly how it was solved."""
+
+    tol: float = 1e-8
+    constr_viol_tol: float = 1e-9
+    acceptable_tol: float = 1e-6
+    max_iter: int = 3000
+    max_wall_time_s: float = 1e6        # the re-plan sets its time limit here
+    h_min_s: float = 0.02               # bounds of the sampling time
+    h_max_s: float = 1.0
+
+    def ipopt(self) -> dict:
+        return {"ipopt.tol": self.tol, "ipopt.constr_viol_tol": self.constr_viol_tol,
+                "ipopt.acceptable_tol": self.acceptable_tol, "ipopt.max_iter": self.max_iter,
+                "ipopt.max_wall_time": self.max_wall_time_s, "ipopt.print_level": 0,
+                "ipopt.sb": "yes", "print_time": False}
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Vehicle bounds of the optimization (SPEC "Maneuver library")."""
+
+    max_steer: float
+    max_accel: float
+    min_speed: float
+    max_speed: float
+    max_steer_rate: float
+    wheelbase: float
+
+    @classmethod
+    def from_vehicle(cls, v: VehicleConfig) -> "Limits":
+        return cls(v.max_steer_rad, v.max_accel_mps2, v.min_speed_mps, v.max_speed_mps,
+                   v.max_steer_rate_radps, v.wheelbase_m)
+
+
+@dataclass(frozen=True)
+class OcpResult:
+    """IPOPT's answer. states (N+1, 4), controls (N, 2), h (s)."""
+
+    success: bool
+    status: str
+    iterations: int
+    solve_time_s: float
+    objective: float
+    states: np.ndarray
+    controls: np.ndarray
+    h: float
+    info: dict = field(default_factory=dict)
+
+
+def _halfspaces(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A (k, 2) with unit outward rows and b (k,) with poly = {p : A p <= b} (counter-clockwise poly)."""
+    e = np.roll(poly, -1, axis=0) - poly
+    A = np.stack([e[:, 1], -e[:, 0]], axis=1)
+    A = A / np.linalg.norm(A, axis=1)[:, None]
+    return A, np.sum(A * poly, axis=1)
+
+
+def _dual_guess(poses: np.ndarray, A: np.ndarray, b: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """lambda on the obstacle edge that separates best, mu to match: (n, k) and (n, 4)."""
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    local = np.array([[g[0], g[1]], [g[0], -g[3]], [-g[2], -g[3]], [-g[2], g[1]]])
+    wx = poses[:, 0, None] + c[:, None] * local[:, 0] - s[:, None] * local[:, 1]
+    wy = poses[:, 1, None] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
+    sep = (A[None, :, None, 0] * wx[:, None] + A[None, :, None, 1] * wy[:, None]).min(-1) - b[None]
+    j = sep.argmax(axis=1)
+    lam = np.zeros((len(poses), len(b)))
+    lam[np.arange(len(poses)), j] = 1.0
+    a = A[j]
+    q = -np.stack([c * a[:, 0] + s * a[:, 1], -s * a[:, 0] + c * a[:, 1]], axis=1)  # -R^T a
+    mu = np.concatenate([np.maximum(q, 0), np.maximum(-q, 0)], axis=1)
+    return lam, mu
+
+
+def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, limits: Limits,
+                   init_states: np.ndarray, init_controls: np.ndarray, init_h: float,
+                   time_weight: float, effort_weight: float,
+                   options: SolverOptions = SolverOptions()) -> OcpResult:
+    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h)."""
+    N = len(init_controls)
+    X = ca.SX.sym("X", 4, N + 1)
+    U = ca.SX.sym("U", 2, N)
+    h = ca.SX.sym("h")
+    g_vec = np.array([shape.front_m, shape.half_width_m, shape.rear_m, shape.half_width_m])
+    G = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+    w, w0, lbw, ubw = [], [], [], []
+    cons, lbg, ubg = [], [], []
+
+    def var(sym: ca.SX, init: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> None:
+        w.append(ca.vec(sym))
+        w0.append(np.asarray(init, dtype=float).ravel(order="F"))
+        lbw.append(np.broadcast_to(lb, sym.shape).ravel(order="F"))
+        ubw.append(np.broadcast_to(ub, sym.shape).ravel(order="F"))
+
+    def con(expr: ca.SX, lo: float, hi: float) -> None:
+        cons.append(ca.vec(expr))
+        n = expr.numel()
+        lbg.append(np.full(n, lo))
+        ubg.append(np.full(n, hi))
+
+    inf = np.inf
+    lbx = np.tile(np.array([[-inf], [-inf], [-inf], [limits.min_speed]]), (1, N + 1))
+    ubx = np.tile(np.array([[inf], [inf], [inf], [limits.max_speed]]), (1, N + 1))
+    for k, pose in ((0, start), (N, goal)):
+        lbx[:, k] = ubx[:, k] = [pose.x, pose.y, pose.heading, 0.0]
+    init_states = init_states.copy()
+    init_states[0, :] = lbx[:, 0]
+    init_states[-1, :] = lbx[:, N]
+    var(X, init_states.T, lbx, ubx)
+    umax = np.array([[limits.max_steer], [limits.max_accel]])
+    var(U, np.clip(init_controls.T, -umax, umax), -umax, umax)
+    var(h, np.array([np.clip(init_h, options.h_min_s, options.h_max_s)]), np.array(options.h_min_s),
+        np.array(options.h_max_s))
+
+    for k in range(N):
+        con(X[:, k + 1] - midpoint_step(X[:, k], U[:, k], h, limits.wheelbase), 0.0, 0.0)
+    dsteer = U[0, 1:] - U[0, :-1]
+    if N > 1:
+        con(dsteer - limits.max_steer_rate * h, -inf, 0.0)
+        con(-dsteer - limits.max_steer_rate * h, -inf, 0.0)
+
+    cth, sth = ca.cos(X[2, 1:]), ca.sin(X[2, 1:])
+    corners = [(g_vec[0], g_vec[1]), (g_vec[0], -g_vec[3]), (-g_vec[2], -g_vec[3]), (-g_vec[2], g_vec[1])]
+    for hp in scene.half_planes:
+        for cx, cy in corners:
+            px = X[0, 1:] + cth * cx - sth * cy
+            py = X[1, 1:] + sth * cx + cth * cy
+            con(hp.a[0] * px + hp.a[1] * py, -inf, hp.b - hp.margin)
+
+    for poly in scene.polygons:
+        A, b = _halfspaces(np.asarray(poly, dtype=float))
+        K = len(b)
+        lam = ca.SX.sym("lam", K, N)
+        mu = ca.SX.sym("mu", 4, N)
+        lam0, mu0 = _dual_guess(init_states[1:, :3], A, b, g_vec)
+        var(lam, lam0.T, np.zeros((K, 1)), np.full((K, 1), inf))
+        var(mu, mu0.T, np.zeros((4, 1)), np.full((4, 1), inf))
+        t = X[:2, 1:]
+        At = ca.mtimes(ca.DM(A), t)                                   # (K, N)
+        c1 = -ca.mtimes(ca.DM(g_vec).T, mu) + ca.sum1((At - ca.DM(b)) * lam)
+        con(c1, scene.polygon_margin, inf)
+        ATl = ca.mtimes(ca.DM(A.T), lam)                              # (2, N)
+        # G^T mu + R^T A^T lambda = 0
+        r0 = mu[0, :] - mu[2, :] + cth * ATl[0, :] + sth * ATl[1, :]
+        r1 = mu[1, :] - mu[3, :] - sth * ATl[0, :] + cth * ATl[1, :]
+        con(r0, 0.0, 0.0)
+        con(r1, 0.0, 0.0)
+        con(ATl[0, :] ** 2 + ATl[1, :] ** 2, -inf, 1.0)
+
+    effort = ca.sumsqr(U[1, :]) * h + (ca.sumsqr(dsteer) / h if N > 1 else 0)
+    J = time_weight * N * h + effort_weight * effort
+    nlp = {"x": ca.vertcat(*w), "f": J, "g": ca.vertcat(*cons)}
+    t0 = time.perf_counter()
+    solver = ca.nlpsol("maneuver", "ipopt", nlp, options.ipopt())
+    sol = solver(x0=np.concatenate(w0), lbx=np.concatenate(lbw), ubx=np.concatenate(ubw),
+                 lbg=np.concatenate(lbg), ubg=np.concatenate(ubg))
+    elapsed = time.perf_counter() - t0
+    stats = solver.stats()
+    z = np.asarray(sol["x"]).ravel()
+    n_x = 4 * (N + 1)
+    states = z[:n_x].reshape(N + 1, 4)
+    controls = z[n_x:n_x + 2 * N].reshape(N, 2)
+    h_opt = float(z[n_x + 2 * N])
+    return OcpResult(bool(stats.get("success", False)), str(stats.get("return_status", "")),
+                     int(stats.get("iter_count", -1)), elapsed, float(sol["f"]), states, controls, h_opt,
+                     {"n_variables": int(z.size), "n_constraints": int(sum(len(x) for x in lbg))})

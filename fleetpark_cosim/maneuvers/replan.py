@@ -1,0 +1,88 @@
+"""Online re-plan for deadlock resolution: the library's optimizer from a vehicle's current pose.
+
+The problem is the library's (same model, bounds, free space and checks) in the maneuver frame of
+the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
+stand (v = 0) at its start pose, as it does in a deadlock. The warm-start search gets part of the
+time limit, IPOPT the rest (max_wall_time).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import ScenarioConfig
+from ..geometry import Pose2D, wrap_angle
+from ..layout import Lot, ParkPose, Spot
+from .cases import FrameGeometry, ManeuverError, row_sign_of_spot_y
+from .placement import points_to_maneuver_frame, pose_to_maneuver_frame, to_world
+from .scene import optimization_scene
+from .solve import SearchFailed, solve_from
+
+SEARCH_SHARE = 0.6   # part of the time limit the warm-start search may use
+
+
+@dataclass(frozen=True)
+class ReplanResult:
+    """ok: a checked maneuver was found; poses (N, 3) world rear-axle x, y, heading; t_s (N,) from 0."""
+
+    ok: bool
+    poses: np.ndarray | None
+    t_s: np.ndarray | None
+    reason: str
+    wall_time_s: float = 0.0
+
+
+def _convex_ccw(poly: np.ndarray, i: int) -> np.ndarray:
+    p = np.asarray(poly, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or len(p) < 3 or not np.isfinite(p).all():
+        raise ManeuverError(f"replan obstacle {i}: expected a (k >= 3, 2) array of finite points, got "
+                            f"shape {p.shape}")
+    e = np.roll(p, -1, axis=0) - p
+    cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+    if (cross < -1e-12).all():
+        p, cross = p[::-1].copy(), -cross
+    if not (cross >= -1e-12).all() or cross.sum() <= 0:
+        raise ManeuverError(f"replan obstacle {i}: the polygon is not convex")
+    return p
+
+
+def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkPose,
+           obstacles: list[np.ndarray], time_limit_s: float) -> ReplanResult:
+    """A new maneuver from world pose `start` into `spot` ending in `pose`, avoiding `obstacles`.
+
+    obstacles: convex world polygons (k, 2). Returns ok=False with a reason when no checked maneuver
+    is found within time_limit_s (s); raises ManeuverError only for malformed input.
+    """
+    t0 = time.perf_counter()
+    if not time_limit_s > 0:
+        raise ManeuverError(f"replan time_limit_s: must be positive, got {time_limit_s}")
+    polys_world = [_convex_ccw(p, i) for i, p in enumerate(obstacles)]
+    geo = FrameGeometry.from_config(cfg)
+    row_sign = row_sign_of_spot_y(spot.Y)
+    local_start = pose_to_maneuver_frame(lot, spot, start)
+    local_start = Pose2D(local_start.x, local_start.y, float(wrap_angle(local_start.heading)))
+    polys = [points_to_maneuver_frame(lot, spot, p) for p in polys_world]
+    scene = optimization_scene(geo, row_sign).with_polygons(polys)
+    goal = geo.end_pose(row_sign, pose)
+
+    def fail(reason: str) -> ReplanResult:
+        return ReplanResult(False, None, None, reason, time.perf_counter() - t0)
+
+    try:
+        sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys,
+                         search_deadline=t0 + SEARCH_SHARE * time_limit_s, solve_deadline=t0 + time_limit_s)
+    except SearchFailed as exc:
+        return fail(f"warm-start search: {exc}")
+    if time.perf_counter() - t0 > time_limit_s:
+        return fail(f"time limit {time_limit_s} s exceeded")
+    if not sol.ocp.success:
+        return fail(f"optimizer: {sol.ocp.status}")
+    if not sol.checks.passed:
+        return fail("checks failed: " + "; ".join(sol.checks.failures))
+    s = sol.ocp.states
+    wx, wy, wh = to_world(lot, spot, s[:, 0], s[:, 1], s[:, 2])
+    t = sol.ocp.h * np.arange(len(s))
+    return ReplanResult(True, np.stack([wx, wy, wh], axis=1), t, "ok", time.perf_counter() - t0)

@@ -1,0 +1,375 @@
+"""Warm start: a small Hybrid A* that finds a collision-free path and its gear pattern by itself.
+
+The search expands arcs of fixed length at a few steering angles, forward and reverse, on a
+(x, y, heading) lattice; a 2-D Dijkstra distance to the goal for the rear axle (which stays at
+least min(half width, rear overhang) from any obstacle) is its heuristic. When a node is close to
+the goal in position and heading, a straight connection to the exact goal pose ends the search.
+The path is then timed with a trapezoidal speed profile per gear segment and sampled on a uniform
+time grid for the optimizer.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry import Pose2D, VehicleShape, body_corners, wrap_angle
+from .collision import axis_separation, half_plane_margin
+from .scene import Scene
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    """Hybrid A* settings (algorithm resolution, not part of the vehicle model)."""
+
+    xy_resolution_m: float = 0.3
+    heading_bins: int = 72
+    step_m: float = 0.8                  # arc length of one motion primitive
+    check_spacing_m: float = 0.27        # collision checks along a primitive
+    steer_levels: int = 5                # steering angles in [-max, max]
+    reverse_factor: float = 1.5          # cost multiplier of reverse motion
+    gear_change_cost_m: float = 3.0
+    steer_cost_m: float = 0.2            # per primitive, times |steer| / max
+    steer_change_cost_m: float = 0.3     # per primitive, times |change| / max
+    heuristic_weight: float = 2.5
+    goal_xy_tol_m: float = 0.35
+    goal_heading_tol_rad: float = 0.12
+    extra_margin_m: float = 0.02         # on top of each obstacle's own margin
+    max_expansions: int = 40000
+
+
+@dataclass(frozen=True)
+class WarmPath:
+    """A dense collision-free path: poses (M, 3), per-point gear (+1/-1) and steer (rad) of the arc to it."""
+
+    poses: np.ndarray
+    gear: np.ndarray
+    steer: np.ndarray
+    expansions: int
+
+    @property
+    def arc_length(self) -> np.ndarray:
+        d = np.linalg.norm(np.diff(self.poses[:, :2], axis=0), axis=1)
+        return np.concatenate([[0.0], np.cumsum(d)])
+
+    @property
+    def gear_changes(self) -> int:
+        g = self.gear[1:]
+        return int(np.count_nonzero(g[1:] != g[:-1]))
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    """The warm start on a uniform time grid: states (N+1, 4), controls (N, 2), sample time h (s)."""
+
+    states: np.ndarray
+    controls: np.ndarray
+    h: float
+    path: WarmPath
+
+
+class SearchFailed(Exception):
+    """Hybrid A* found no path (message says why)."""
+
+
+class CollisionChecker:
+    """Fast body-versus-scene test for many rear-axle poses (closed-form rectangle projections)."""
+
+    def __init__(self, scene: Scene, shape: VehicleShape, extra_margin: float) -> None:
+        self.shape = shape
+        self.hp_a = np.array([hp.a for hp in scene.half_planes], dtype=float).reshape(-1, 2)
+        self.hp_b = np.array([hp.b - hp.margin - extra_margin for hp in scene.half_planes])
+        self.polys = [np.asarray(p, dtype=float) for p in scene.polygons]
+        self.margin = scene.polygon_margin + extra_margin
+        self.normals = []
+        self.proj = []
+        for poly in self.polys:
+            e = np.roll(poly, -1, axis=0) - poly
+            n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]
+            self.normals.append(n)
+            pr = poly @ n.T                                  # (k vertices, k axes)
+            self.proj.append((pr.min(axis=0), pr.max(axis=0)))
+
+    def free(self, poses: np.ndarray) -> np.ndarray:
+        """Boolean (P,): the body at each pose keeps every margin."""
+        s = self.shape
+        c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        half_l, off = s.length_m / 2.0, s.center_offset_m
+        cx, cy = poses[:, 0] + off * c, poses[:, 1] + off * sn     # body centre
+        ok = np.ones(len(poses), dtype=bool)
+        if len(self.hp_a):
+            au = self.hp_a[:, 0][None] * c[:, None] + self.hp_a[:, 1][None] * sn[:, None]
+            an = -self.hp_a[:, 0][None] * sn[:, None] + self.hp_a[:, 1][None] * c[:, None]
+            reach = self.hp_a[:, 0][None] * cx[:, None] + self.hp_a[:, 1][None] * cy[:, None] \
+                + np.abs(au) * half_l + np.abs(an) * s.half_width_m
+            ok &= (reach <= self.hp_b[None]).all(axis=1)
+        for poly, n, (pmin, pmax) in zip(self.polys, self.normals, self.proj):
+            # polygon axes
+            wu = n[:, 0][None] * c[:, None] + n[:, 1][None] * sn[:, None]
+            wn = -n[:, 0][None] * sn[:, None] + n[:, 1][None] * c[:, None]
+            bc = n[:, 0][None] * cx[:, None] + n[:, 1][None] * cy[:, None]
+            ext = np.abs(wu) * half_l + np.abs(wn) * s.half_width_m
+            gap = np.maximum(bc - ext - pmax[None], pmin[None] - bc - ext).max(axis=1)
+            # the body's two axes
+            pu = poly[:, 0][None] * c[:, None] + poly[:, 1][None] * sn[:, None]
+            pn = -poly[:, 0][None] * sn[:, None] + poly[:, 1][None] * c[:, None]
+            bu = cx * c + cy * sn
+            bn = -cx * sn + cy * c
+            gu = np.maximum(bu - half_l - pu.max(1), pu.min(1) - bu - half_l)
+            gn = np.maximum(bn - s.half_width_m - pn.max(1), pn.min(1) - bn - s.half_width_m)
+            ok &= np.maximum(gap, np.maximum(gu, gn)) >= self.margin
+        return ok
+
+
+def collision_free(poses: np.ndarray, scene: Scene, shape: VehicleShape, extra_margin: float) -> np.ndarray:
+    """Boolean (P,) for rear-axle poses (P, 3): body keeps every obstacle's margin (reference version)."""
+    bodies = body_corners(poses[:, 0], poses[:, 1], poses[:, 2], shape)
+    ok = np.ones(len(poses), dtype=bool)
+    for hp in scene.half_planes:
+        ok &= half_plane_margin(bodies, hp) >= hp.margin + extra_margin
+    for poly in scene.polygons:
+        ok &= axis_separation(bodies, poly) >= scene.polygon_margin + extra_margin
+    return ok
+
+
+def _point_clearance(points: np.ndarray, scene: Scene) -> np.ndarray:
+    """Signed distance (m) of points (P, 2) to the nearest obstacle (negative inside)."""
+    d = np.full(len(points), np.inf)
+    for hp in scene.half_planes:
+        d = np.minimum(d, hp.b - points @ np.asarray(hp.a))
+    for poly in scene.polygons:
+        e = np.roll(poly, -1, axis=0) - poly
+        n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]
+        inside = ((points[:, None, :] - poly[None]) * n[None]).sum(-1).max(axis=1)
+        ab = e[None]
+        t = np.clip(((points[:, None, :] - poly[None]) * ab).sum(-1) / (e * e).sum(-1)[None], 0, 1)
+        dist = np.linalg.norm(points[:, None, :] - (poly[None] + t[..., None] * ab), axis=-1).min(axis=1)
+        d = np.minimum(d, np.where(inside < 0, inside, dist))
+    return d
+
+
+class _Heuristic:
+    """Dijkstra distance (m) to the goal for the rear axle over a grid of the free space."""
+
+    def __init__(self, scene: Scene, goal: Pose2D, shape: VehicleShape, res: float, bounds: tuple) -> None:
+        x0, x1, y0, y1 = bounds
+        self.res, self.x0, self.y0 = res, x0, y0
+        nx, ny = int(math.ceil((x1 - x0) / res)) + 1, int(math.ceil((y1 - y0) / res)) + 1
+        gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny), indexing="ij")
+        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        r = min(shape.half_width_m, shape.rear_m)
+        free = (_point_clearance(pts, scene) >= r - res).reshape(nx, ny)
+        dist = np.full((nx, ny), np.inf)
+        gi, gj = self._cell(goal.x, goal.y)
+        gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
+        free[gi, gj] = True
+        dist[gi, gj] = 0.0
+        heap = [(0.0, gi, gj)]
+        steps = [(di, dj, res * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+        while heap:
+            d, i, j = heapq.heappop(heap)
+            if d > dist[i, j]:
+                continue
+            for di, dj, c in steps:
+                a, b = i + di, j + dj
+                if 0 <= a < nx and 0 <= b < ny and free[a, b] and d + c < dist[a, b]:
+                    dist[a, b] = d + c
+                    heapq.heappush(heap, (d + c, a, b))
+        self.dist = dist
+
+    def _cell(self, x: float, y: float) -> tuple[int, int]:
+        return int(round((x - self.x0) / self.res)), int(round((y - self.y0) / self.res))
+
+    def __call__(self, x: float, y: float) -> float:
+        i, j = self._cell(x, y)
+        if 0 <= i < self.dist.shape[0] and 0 <= j < self.dist.shape[1]:
+            return float(self.dist[i, j])
+        return math.inf
+
+
+def _arcs(x: float, y: float, th: float, steers: np.ndarray, gears: np.ndarray, length: float,
+          n_sub: int, wheelbase: float) -> np.ndarray:
+    """Poses (n_prim, n_sub, 3) along arcs of `length` for each (steer, gear) pair."""
+    u = np.linspace(length / n_sub, length, n_sub)[None, :] * gears[:, None]   # signed arc length
+    k = np.tan(steers)[:, None] / wheelbase
+    th1 = th + k * u
+    straight = np.abs(k) < 1e-9
+    ks = np.where(straight, 1.0, k)
+    xs = np.where(straight, x + u * math.cos(th), x + (np.sin(th1) - math.sin(th)) / ks)
+    ys = np.where(straight, y + u * math.sin(th), y - (np.cos(th1) - math.cos(th)) / ks)
+    return np.stack([xs, ys, th1], axis=-1)
+
+
+def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, wheelbase: float,
+                 max_steer: float, bounds: tuple[float, float, float, float],
+                 settings: SearchSettings = SearchSettings(), deadline: float | None = None) -> WarmPath:
+    """A collision-free path from start to exactly goal; raises SearchFailed.
+
+    bounds: (x_min, x_max, y_min, y_max) of the heuristic grid (m); deadline: time.perf_counter() value.
+    """
+    st = settings
+    n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
+    steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
+    prim_steer = np.concatenate([steer_set, steer_set])
+    prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
+    start_arr = np.array([[start.x, start.y, start.heading]])
+    search_check = CollisionChecker(scene, shape, st.extra_margin_m)
+    final_check = CollisionChecker(scene, shape, 0.0)
+    if not final_check.free(start_arr)[0]:
+        raise SearchFailed("the start pose is within the safety distance of an obstacle or outside the free space")
+    heur = _Heuristic(scene, goal, shape, st.xy_resolution_m, bounds)
+    h0 = heur(start.x, start.y)
+    if not math.isfinite(h0):
+        raise SearchFailed("the goal is not reachable from the start in the free space")
+
+    r_min = wheelbase / math.tan(max_steer)
+
+    def heuristic(x: float, y: float, th: float) -> float:
+        # both terms are lower bounds of the remaining path length: the point-robot distance, and
+        # the arc length needed to turn the remaining heading at the minimum radius
+        return max(heur(x, y), r_min * abs(float(wrap_angle(th - goal.heading))))
+
+    def key(x: float, y: float, th: float) -> tuple[int, int, int]:
+        b = int(round(float(wrap_angle(th)) / (2 * math.pi) * st.heading_bins)) % st.heading_bins
+        return int(round(x / st.xy_resolution_m)), int(round(y / st.xy_resolution_m)), b
+
+    # node: (x, y, th, gear, steer, parent, poses of the arc into it)
+    nodes: list[tuple[float, float, float, int, float, int, np.ndarray]] = [
+        (start.x, start.y, start.heading, 0, 0.0, -1, start_arr)]
+    best_g = {key(start.x, start.y, start.heading): 0.0}
+    g_of = [0.0]
+    heap = [(st.heuristic_weight * h0, 0)]
+    expansions = 0
+    while heap:
+        _, idx = heapq.heappop(heap)
+        x, y, th, gear, steer, _, _ = nodes[idx]
+        g = g_of[idx]
+        if best_g.get(key(x, y, th), math.inf) < g - 1e-9:
+            continue
+        expansions += 1
+        if expansions > st.max_expansions:
+            raise SearchFailed(f"no path within {st.max_expansions} expansions")
+        if deadline is not None and expansions % 64 == 0 and time.perf_counter() > deadline:
+            raise SearchFailed("time limit reached during the warm-start search")
+        if math.hypot(x - goal.x, y - goal.y) <= st.goal_xy_tol_m and \
+                abs(float(wrap_angle(th - goal.heading))) <= st.goal_heading_tol_rad:
+            final = _final_connection(x, y, th, goal, n_sub)
+            if final_check.free(final).all():
+                return _assemble(nodes, idx, final, x, y, th, goal, expansions)
+        arcs = _arcs(x, y, th, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)
+        ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:2]).all(1)
+        for p in np.flatnonzero(ok):
+            nx_, ny_, nth = arcs[p, -1]
+            pg, ps = int(prim_gear[p]), float(prim_steer[p])
+            cost = st.step_m * (st.reverse_factor if pg < 0 else 1.0)
+            cost += st.steer_cost_m * abs(ps) / max_steer
+            cost += st.steer_change_cost_m * abs(ps - steer) / max_steer
+            if gear != 0 and pg != gear:
+                cost += st.gear_change_cost_m
+            ng = g + cost
+            k = key(nx_, ny_, nth)
+            if ng >= best_g.get(k, math.inf) - 1e-9:
+                continue
+            hh = heuristic(nx_, ny_, nth)
+            if not math.isfinite(hh):
+                continue
+            best_g[k] = ng
+            nodes.append((float(nx_), float(ny_), float(nth), pg, ps, idx, arcs[p]))
+            g_of.append(ng)
+            heapq.heappush(heap, (ng + st.heuristic_weight * hh, len(nodes) - 1))
+    raise SearchFailed("the search space was exhausted without reaching the goal")
+
+
+def _final_connection(x: float, y: float, th: float, goal: Pose2D, n_sub: int) -> np.ndarray:
+    """Poses interpolated from a node to the exact goal (the heading unwrapped towards the node's)."""
+    gth = th + float(wrap_angle(goal.heading - th))
+    n = max(2, int(math.ceil(math.hypot(goal.x - x, goal.y - y) / 0.1)) + 1)
+    s = np.linspace(0.0, 1.0, n)[1:]
+    return np.stack([x + s * (goal.x - x), y + s * (goal.y - y), th + s * (gth - th)], axis=1)
+
+
+def _assemble(nodes: list, idx: int, final: np.ndarray, x: float, y: float, th: float, goal: Pose2D,
+              expansions: int) -> WarmPath:
+    chain = []
+    i = idx
+    while i >= 0:
+        chain.append(nodes[i])
+        i = nodes[i][5]
+    chain.reverse()
+    poses = [chain[0][6]]
+    gear = [np.zeros(1)]
+    steer = [np.zeros(1)]
+    for n in chain[1:]:
+        poses.append(n[6])
+        gear.append(np.full(len(n[6]), n[3], dtype=float))
+        steer.append(np.full(len(n[6]), n[4]))
+    along = (goal.x - x) * math.cos(th) + (goal.y - y) * math.sin(th)
+    last_gear = chain[-1][3] if len(chain) > 1 else 1
+    fgear = (1.0 if along >= 0 else -1.0) if abs(along) > 1e-6 else float(last_gear)
+    poses.append(final)
+    gear.append(np.full(len(final), fgear))
+    steer.append(np.zeros(len(final)))
+    P = np.concatenate(poses)
+    G = np.concatenate(gear)
+    G[0] = G[1] if len(G) > 1 else 1.0
+    return WarmPath(P, G, np.concatenate(steer), expansions)
+
+
+def time_path(path: WarmPath, v_forward: float, v_reverse: float, accel: float, n_min: int, n_max: int,
+              sample_s: float) -> WarmStart:
+    """Trapezoidal speed profile per gear segment (stop at each gear change), sampled uniformly in time.
+
+    The number of stored samples (intervals + 1) is ceil(duration / sample_s) + 1 clamped to [n_min, n_max].
+    """
+    s = path.arc_length
+    gear = path.gear
+    # segments of constant gear: index ranges into the dense path
+    bounds = [0]
+    for i in range(1, len(gear) - 1):
+        if gear[i + 1] != gear[i]:
+            bounds.append(i)
+    bounds.append(len(gear) - 1)
+    segs = []
+    t_acc = 0.0
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        length = s[b] - s[a]
+        vmax = v_forward if gear[b] > 0 else v_reverse
+        if length >= vmax * vmax / accel:
+            T, vpk = length / vmax + vmax / accel, vmax
+        else:
+            vpk = math.sqrt(length * accel)
+            T = 2.0 * vpk / accel if length > 0 else 0.0
+        segs.append((t_acc, T, s[a], length, vpk, float(gear[b])))
+        t_acc += T
+    total = max(t_acc, 1e-3)
+    n = int(min(max(math.ceil(total / sample_s) + 1, n_min), n_max)) - 1
+    h = total / n
+    t = h * np.arange(n + 1)
+    arc = np.zeros(n + 1)
+    vel = np.zeros(n + 1)
+    for t0, T, s0, length, vpk, g in segs:
+        m = (t >= t0) & (t <= t0 + T)
+        tau = t[m] - t0
+        ta = vpk / accel
+        up, flat_end = tau <= ta, T - ta
+        sp = np.where(up, accel * tau, np.where(tau >= flat_end, accel * np.maximum(T - tau, 0.0), vpk))
+        dist = np.where(up, 0.5 * accel * tau ** 2,
+                        np.where(tau >= flat_end, length - 0.5 * accel * np.maximum(T - tau, 0.0) ** 2,
+                                 0.5 * accel * ta ** 2 + vpk * (tau - ta)))
+        arc[m] = s0 + np.clip(dist, 0.0, length)
+        vel[m] = g * sp
+    arc[-1], vel[-1], vel[0] = s[-1], 0.0, 0.0
+    heading = np.unwrap(path.poses[:, 2])
+    xs = np.interp(arc, s, path.poses[:, 0])
+    ys = np.interp(arc, s, path.poses[:, 1])
+    hs = np.interp(arc, s, heading)
+    idx = np.clip(np.searchsorted(s, arc[:-1], side="right"), 0, len(s) - 1)
+    steer = path.steer[idx]
+    acc = np.diff(vel) / h
+    states = np.stack([xs, ys, hs, vel], axis=1)
+    controls = np.stack([steer, np.clip(acc, -accel, accel)], axis=1)
+    return WarmStart(states, controls, h, path)
