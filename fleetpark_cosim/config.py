@@ -140,6 +140,9 @@ class SumoConfig:
     min_gap_m: float = 2.5               # SUMO car-following gap on the approach (SUMO's default)
     accel_mps2: float = 2.6              # approach car-following (SUMO's passenger defaults)
     decel_mps2: float = 4.5
+    sigma: float = 0.0                   # Krauss driver imperfection in [0, 1]; 0: deterministic queue
+    depart_speed_mps: float = 0.0        # speed of an arrival inserted at the back of the queue
+    parking_maneuver: bool = True        # baseline: SUMO's --parking.maneuver entering times
 
 
 @dataclass(frozen=True)

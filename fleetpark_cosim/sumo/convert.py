@@ -1,0 +1,75 @@
+"""The one place where SUMO's conventions meet the project's.
+
+SUMO: a vehicle's position is the centre of its front bumper; its angle is a compass heading in
+degrees (0 = north, clockwise); lanes are indices counted from the right (0 = rightmost).
+Project: a pose is the rear axle (x, y in metres) with the heading in radians counter-clockwise
+from +x (SPEC "World frame"); outputs use the body centre; lanes are LaneId.
+
+All functions are pure and vectorise over numpy arrays.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..geometry import Pose2D, VehicleShape, rear_axle_to_center, wrap_angle
+from ..layout import LaneId
+
+
+def heading_to_sumo_angle(heading_rad: np.ndarray | float) -> np.ndarray | float:
+    """Compass angle in degrees, [0, 360), of a heading in radians CCW from +x."""
+    return np.mod(90.0 - np.degrees(heading_rad), 360.0)
+
+
+def sumo_angle_to_heading(angle_deg: np.ndarray | float) -> np.ndarray | float:
+    """Heading in radians CCW from +x, [-pi, pi), of a compass angle in degrees."""
+    return wrap_angle(np.radians(90.0 - np.asarray(angle_deg, dtype=float)))
+
+
+def rear_axle_to_front(x: np.ndarray | float, y: np.ndarray | float, heading: np.ndarray | float,
+                       shape: VehicleShape) -> tuple[np.ndarray, np.ndarray]:
+    """Front-bumper centre of rear-axle positions (metres)."""
+    return np.asarray(x) + shape.front_m * np.cos(heading), np.asarray(y) + shape.front_m * np.sin(heading)
+
+
+def front_to_rear_axle(x: np.ndarray | float, y: np.ndarray | float, heading: np.ndarray | float,
+                       shape: VehicleShape) -> tuple[np.ndarray, np.ndarray]:
+    """Rear-axle position of front-bumper centres (metres)."""
+    return np.asarray(x) - shape.front_m * np.cos(heading), np.asarray(y) - shape.front_m * np.sin(heading)
+
+
+def pose_to_sumo(pose: Pose2D, shape: VehicleShape) -> tuple[float, float, float]:
+    """SUMO's (x, y, angle) -- front bumper, compass degrees -- of a rear-axle pose."""
+    c, s = math.cos(pose.heading), math.sin(pose.heading)
+    angle = (90.0 - math.degrees(pose.heading)) % 360.0
+    return pose.x + shape.front_m * c, pose.y + shape.front_m * s, angle
+
+
+def sumo_to_pose(x: float, y: float, angle_deg: float, shape: VehicleShape) -> Pose2D:
+    """Rear-axle pose of SUMO's front-bumper position and compass angle."""
+    heading = float(sumo_angle_to_heading(angle_deg))
+    return Pose2D(x - shape.front_m * math.cos(heading), y - shape.front_m * math.sin(heading), heading)
+
+
+def sumo_to_center(x: float, y: float, angle_deg: float, shape: VehicleShape) -> tuple[float, float, float]:
+    """Body centre (x, y) and heading (radians) of SUMO's front-bumper position and compass angle."""
+    p = sumo_to_pose(x, y, angle_deg, shape)
+    cx, cy = rear_axle_to_center(p.x, p.y, p.heading, shape)
+    return float(cx), float(cy), p.heading
+
+
+_LANE_INDEX = {LaneId.OUTER: 0, LaneId.INNER: 1}  # SUMO counts lanes from the right: outer first
+
+
+def sumo_lane_index(lane: LaneId) -> int:
+    """SUMO's lane index of one of our lanes on a lot or approach edge."""
+    return _LANE_INDEX[lane]
+
+
+def lane_from_sumo_index(index: int) -> LaneId:
+    for lane, i in _LANE_INDEX.items():
+        if i == index:
+            return lane
+    raise ValueError(f"SUMO lane index {index} is not a lot lane (0 = outer, 1 = inner)")

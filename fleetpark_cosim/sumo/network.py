@@ -1,0 +1,402 @@
+"""The SUMO network of a lot: plain XML written from the lot geometry, built with netconvert.
+
+Pieces (ids are stable; a wider network can connect to `approach` and `exit`):
+
+    edge        from node        to node       what
+    approach    approach_start   entrance      the road before the entrance gate (outside queue)
+    lot_near    entrance         near_end      the near aisle, driving +x
+    lot_uturn   near_end         far_start     the U-turn
+    lot_far     far_start        outlet        the far aisle, driving -x
+    exit        outlet           exit_end      the road after the outlet gate
+
+Every edge has two lanes, spread around the edge's shape (the aisle centre line): SUMO lane 0
+is the right-hand one, which is the outer lane (LaneId.OUTER), lane 1 the inner one. With a
+U-turn centre line of radius (R_inner + R_outer) / 2 the two lane centre lines are exactly the
+lot's LanePath centre lines (radius R_inner and R_outer). Each junction has a custom shape: a
+straight line across the road at the node, so netconvert neither cuts the lanes back nor bends
+them, and the internal lanes have zero length.
+
+Further files: the 88 spots as parkingArea spaces (one parkingArea per row of a section), the
+vehicle types and the route (see `VehicleTypeId`), and a .sumocfg that opens in sumo-gui.
+`ensure_network` rebuilds only when the stamp file's hash of the inputs differs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import math
+import os
+import subprocess
+import tempfile
+from dataclasses import asdict, dataclass
+from enum import Enum
+from pathlib import Path
+from typing import Iterator
+from xml.sax.saxutils import quoteattr
+
+from ..config import ScenarioConfig
+from ..layout import LaneId, Lot, SectionId, Spot, geometry_hash
+from .binaries import sumo_binary
+from .convert import heading_to_sumo_angle, sumo_lane_index
+
+# Bump when the files this module writes change for the same inputs (forces a rebuild).
+BUILDER_VERSION = 2
+# Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
+# error below 0.3 mm on a 7 m radius.
+ARC_STEP_RAD = math.radians(1.0)
+# Coordinates in the written files: 0.1 mm.
+PRECISION = 4
+
+
+class NetworkError(ValueError):
+    """A lot that the SUMO network cannot represent, or a netconvert failure."""
+
+
+class EdgeId(str, Enum):
+    APPROACH = "approach"
+    LOT_NEAR = "lot_near"
+    LOT_UTURN = "lot_uturn"
+    LOT_FAR = "lot_far"
+    EXIT = "exit"
+
+
+class NodeId(str, Enum):
+    APPROACH_START = "approach_start"
+    ENTRANCE = "entrance"
+    NEAR_END = "near_end"
+    FAR_START = "far_start"
+    OUTLET = "outlet"
+    EXIT_END = "exit_end"
+
+
+class VehicleTypeId(str, Enum):
+    DRIVEN = "fleet"          # driven by SUMO's car following (the approach, SUMO alone, the baseline)
+    PLACED = "fleet_placed"   # placed by the controller with moveToXY (see bridge.py)
+
+
+ROUTE_ID = "fleet_through"
+ROUTE_EDGES: tuple[EdgeId, ...] = (EdgeId.APPROACH, EdgeId.LOT_NEAR, EdgeId.LOT_UTURN, EdgeId.LOT_FAR,
+                                   EdgeId.EXIT)
+LOT_EDGES: tuple[EdgeId, ...] = (EdgeId.LOT_NEAR, EdgeId.LOT_UTURN, EdgeId.LOT_FAR)
+# Limits of the placed type: SUMO must neither warn about nor limit what moveToXY does.
+PLACED_MAX_SPEED_MPS = 1000.0
+# Edge speed limit: above every vehicle's maxSpeed, so that the vehicle types alone set the speeds
+# (SUMO-driven vehicles drive at v_ref) and SUMO does not judge placed vehicles by the lane's limit.
+EDGE_SPEED_MPS = 1000.0
+PLACED_DECEL_MPS2 = 10000.0
+
+
+@dataclass(frozen=True)
+class NetworkFiles:
+    """The built files of one lot (absolute paths) and the hash of their inputs."""
+
+    directory: Path
+    net: Path           # lot.net.xml
+    parking: Path       # lot.parking.add.xml: one parkingArea per row and section, a space per spot
+    fleet: Path         # fleet.add.xml: vehicle types and the route
+    sumocfg: Path       # lot.sumocfg (opens in sumo-gui)
+    stamp: Path         # lot.stamp.json
+    input_hash: str
+
+
+def network_files(directory: Path, input_hash: str = "") -> NetworkFiles:
+    d = Path(directory)
+    return NetworkFiles(d, d / "lot.net.xml", d / "lot.parking.add.xml", d / "fleet.add.xml",
+                        d / "lot.sumocfg", d / "lot.stamp.json", input_hash)
+
+
+def input_hash(cfg: ScenarioConfig) -> str:
+    """Hash of everything the files depend on: lot and body geometry, vehicle-type values, step."""
+    payload = {
+        "builder": BUILDER_VERSION,
+        "lot": asdict(cfg.lot),
+        "body": [cfg.vehicle.length_m, cfg.vehicle.width_m],
+        "v_ref_mps": cfg.timing.v_ref_mps,
+        "dt_s": cfg.timing.dt_s,
+        "sumo": [cfg.sumo.min_gap_m, cfg.sumo.accel_mps2, cfg.sumo.decel_mps2, cfg.sumo.sigma],
+    }
+    return geometry_hash(payload)
+
+
+def ensure_network(cfg: ScenarioConfig, lot: Lot) -> NetworkFiles:
+    """The network files in cfg.sumo.net_dir, rebuilt if their stamp's hash differs from the inputs'.
+
+    Safe for concurrent callers (sweep workers): the check and build hold a lock file, and the
+    stamp is written last, so a half-written folder is never taken as current.
+    """
+    directory = cfg.resolve_path(cfg.sumo.net_dir)
+    wanted = input_hash(cfg)
+    files = network_files(directory, wanted)
+    if _stamp_hash(files.stamp) == wanted:
+        return files
+    directory.mkdir(parents=True, exist_ok=True)
+    with _locked(_lock_path(directory)):
+        if _stamp_hash(files.stamp) != wanted:
+            build_network(cfg, lot, directory)
+    return files
+
+
+def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFiles:
+    """Write the plain XML, run netconvert, write the additional files, sumocfg and stamp."""
+    check_representable(lot)
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    files = network_files(directory, input_hash(cfg))
+    plain = {"nod": directory / "lot.nod.xml", "edg": directory / "lot.edg.xml", "con": directory / "lot.con.xml"}
+    _write(plain["nod"], nodes_xml(lot, cfg))
+    _write(plain["edg"], edges_xml(lot, cfg))
+    _write(plain["con"], connections_xml())
+    with tempfile.TemporaryDirectory(dir=directory) as tmp:
+        out = Path(tmp) / "lot.net.xml"
+        cmd = [str(sumo_binary("netconvert")),
+               "--node-files", str(plain["nod"]), "--edge-files", str(plain["edg"]),
+               "--connection-files", str(plain["con"]), "--output-file", str(out),
+               "--offset.disable-normalization", "true",  # keep the lot's own coordinates
+               "--no-turnarounds", "true",
+               "--geometry.remove", "false",
+               "--precision", str(PRECISION),
+               "--output.street-names", "false",
+               "--no-warnings", "true"]
+        result = subprocess.run(cmd, capture_output=True, text=True)
+        if result.returncode != 0:
+            raise NetworkError(f"netconvert failed ({result.returncode}): {result.stderr.strip()[:500]}")
+        os.replace(out, files.net)
+    _write(files.parking, parking_xml(lot))
+    _write(files.fleet, fleet_xml(cfg))
+    _write(files.sumocfg, sumocfg_xml(cfg, files))
+    _write(files.stamp, json.dumps({"input_hash": files.input_hash, "layout_id": lot.geometry_id()},
+                                   indent=2) + "\n")
+    return files
+
+
+def check_representable(lot: Lot) -> None:
+    """A two-lane edge needs both lanes' U-turn arcs to share their centres (R_outer - R_inner = lane width)."""
+    c = lot.config
+    if not math.isclose(c.outer_turn_radius_m - c.inner_turn_radius_m, c.lane_width_m, abs_tol=1e-9):
+        raise NetworkError(f"lot.outer_turn_radius_m: {c.outer_turn_radius_m} m; the SUMO network needs "
+                           f"outer - inner turn radius = lane width ({c.inner_turn_radius_m} + "
+                           f"{c.lane_width_m} m)")
+
+
+# --------------------------------------------------------------------------- geometry
+
+@dataclass(frozen=True)
+class _Frame:
+    """Key coordinates of the lot's driving corridor."""
+
+    x_gate: float      # x of the entrance and outlet gates
+    x_turn: float      # x where the aisles end and the U-turn begins
+    y_near: float      # near aisle centre line
+    y_far: float       # far aisle centre line
+    radius: float      # U-turn radius of the centre line
+    half_road: float   # from the centre line to a road edge
+
+
+def _frame(lot: Lot) -> _Frame:
+    c = lot.config
+    near, far = lot.aisle(SectionId.NEAR), lot.aisle(SectionId.FAR)
+    return _Frame(c.x_start_m, c.x_start_m + c.columns * c.spot_width_m, near.center_y, far.center_y,
+                  (c.inner_turn_radius_m + c.outer_turn_radius_m) / 2.0, c.lane_width_m)
+
+
+def uturn_centre_line(lot: Lot) -> list[tuple[float, float]]:
+    """The U-turn's centre line as a polyline: quarter circle, straight piece, quarter circle."""
+    f = _frame(lot)
+    c_low, c_high = f.y_near + f.radius, f.y_far - f.radius
+    n = max(2, math.ceil((math.pi / 2) / ARC_STEP_RAD))
+    pts = [(f.x_turn + f.radius * math.cos(-math.pi / 2 + (math.pi / 2) * i / n),
+            c_low + f.radius * math.sin(-math.pi / 2 + (math.pi / 2) * i / n)) for i in range(n + 1)]
+    pts += [(f.x_turn + f.radius * math.cos((math.pi / 2) * i / n),
+             c_high + f.radius * math.sin((math.pi / 2) * i / n)) for i in range(n + 1)]
+    if c_high - c_low < 1e-9:  # no straight piece: drop the duplicated joint
+        pts.pop(n + 1)
+    pts[0] = (f.x_turn, f.y_near)
+    pts[-1] = (f.x_turn, f.y_far)
+    return pts
+
+
+def _fmt(v: float) -> str:
+    s = f"{v:.{PRECISION}f}".rstrip("0").rstrip(".")
+    return "0" if s in ("-0", "") else s
+
+
+def _shape(points: list[tuple[float, float]]) -> str:
+    return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in points)
+
+
+def node_positions(lot: Lot) -> dict[NodeId, tuple[float, float]]:
+    f, c = _frame(lot), lot.config
+    return {
+        NodeId.APPROACH_START: (f.x_gate - c.approach_length_m, f.y_near),
+        NodeId.ENTRANCE: (f.x_gate, f.y_near),
+        NodeId.NEAR_END: (f.x_turn, f.y_near),
+        NodeId.FAR_START: (f.x_turn, f.y_far),
+        NodeId.OUTLET: (f.x_gate, f.y_far),
+        NodeId.EXIT_END: (f.x_gate - c.exit_length_m, f.y_far),
+    }
+
+
+_EDGE_NODES: dict[EdgeId, tuple[NodeId, NodeId]] = {
+    EdgeId.APPROACH: (NodeId.APPROACH_START, NodeId.ENTRANCE),
+    EdgeId.LOT_NEAR: (NodeId.ENTRANCE, NodeId.NEAR_END),
+    EdgeId.LOT_UTURN: (NodeId.NEAR_END, NodeId.FAR_START),
+    EdgeId.LOT_FAR: (NodeId.FAR_START, NodeId.OUTLET),
+    EdgeId.EXIT: (NodeId.OUTLET, NodeId.EXIT_END),
+}
+
+
+def nodes_xml(lot: Lot, cfg: ScenarioConfig) -> str:
+    half = _frame(lot).half_road
+    lines = ['<nodes>']
+    for node, (x, y) in node_positions(lot).items():
+        # A custom shape across the road: netconvert keeps the lanes as drawn, internal lanes have length 0.
+        shape = _shape([(x, y + half), (x, y - half)])
+        lines.append(f'    <node id="{node.value}" x="{_fmt(x)}" y="{_fmt(y)}" type="priority" '
+                     f'radius="0" shape="{shape}"/>')
+    lines.append('</nodes>')
+    return "\n".join(lines) + "\n"
+
+
+def edges_xml(lot: Lot, cfg: ScenarioConfig) -> str:
+    c = lot.config
+    pos = node_positions(lot)
+    lines = ['<edges>']
+    for edge, (a, b) in _EDGE_NODES.items():
+        shape = ""
+        if edge is EdgeId.LOT_UTURN:
+            shape = f' shape="{_shape(uturn_centre_line(lot))}"'
+        else:
+            shape = f' shape="{_shape([pos[a], pos[b]])}"'
+        lines.append(f'    <edge id="{edge.value}" from="{a.value}" to="{b.value}" numLanes="2" '
+                     f'width="{_fmt(c.lane_width_m)}" speed="{_fmt(EDGE_SPEED_MPS)}" '
+                     f'spreadType="center"{shape}/>')
+    lines.append('</edges>')
+    return "\n".join(lines) + "\n"
+
+
+def connections_xml() -> str:
+    lines = ['<connections>']
+    for e1, e2 in zip(ROUTE_EDGES, ROUTE_EDGES[1:]):
+        for lane in (0, 1):
+            lines.append(f'    <connection from="{e1.value}" to="{e2.value}" fromLane="{lane}" toLane="{lane}"/>')
+    lines.append('</connections>')
+    return "\n".join(lines) + "\n"
+
+
+def row_lane(spot: Spot) -> LaneId:
+    """The lane a spot's row lies next to: row Y = 0 is next to the inner lane."""
+    return LaneId.INNER if spot.Y == 0 else LaneId.OUTER
+
+
+def row_edge(spot: Spot) -> EdgeId:
+    return EdgeId.LOT_NEAR if spot.section is SectionId.NEAR else EdgeId.LOT_FAR
+
+
+def parking_area_id(section: SectionId, Y: int) -> str:
+    return f"pa_{section.value}_{Y}"
+
+
+def space_xml(spot: Spot, lot: Lot) -> str:
+    """A parking space: body centred in the spot, long side across the aisle, facing away from the lane."""
+    # Row Y = 0 lies left of the driving direction (aisle-local +y), row Y = 1 right of it.
+    _, _, heading = lot.aisle(spot.section).to_world(0.0, 0.0, math.pi / 2 if spot.Y == 0 else -math.pi / 2)
+    heading = float(heading)
+    return (f'        <space x="{_fmt(spot.x_center)}" y="{_fmt(spot.y_center)}" width="{_fmt(spot.width)}" '
+            f'length="{_fmt(spot.depth)}" angle="{_fmt(heading_to_sumo_angle(heading))}"/>')
+
+
+def parking_xml(lot: Lot, spot_ids: set[int] | None = None, area_attrs: str = "") -> str:
+    """One parkingArea per row of a section on the lane next to the row; a space per spot.
+
+    spot_ids: only these spots get a space (the baseline leaves out occupied ones); None: all.
+    """
+    lines = ['<additional>']
+    aisle_len = lot.config.columns * lot.config.spot_width_m
+    for section in (SectionId.NEAR, SectionId.FAR):
+        for Y in (0, 1):
+            spots = [s for s in lot.spots if s.section is section and s.Y == Y
+                     and (spot_ids is None or s.spot_id in spot_ids)]
+            if not spots:
+                continue
+            lane = f"{row_edge(spots[0]).value}_{sumo_lane_index(row_lane(spots[0]))}"
+            lines.append(f'    <parkingArea id="{parking_area_id(section, Y)}" lane="{lane}" startPos="0" '
+                         f'endPos="{_fmt(aisle_len)}" roadsideCapacity="0" friendlyPos="true"{area_attrs}>')
+            lines += [space_xml(s, lot) for s in spots]
+            lines.append('    </parkingArea>')
+    lines.append('</additional>')
+    return "\n".join(lines) + "\n"
+
+
+def fleet_xml(cfg: ScenarioConfig) -> str:
+    """The two vehicle types (same body) and the route through the lot."""
+    veh, sumo = cfg.vehicle, cfg.sumo
+    body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
+    driven = (f'    <vType id="{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
+              f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" accel="{_fmt(sumo.accel_mps2)}" '
+              f'decel="{_fmt(sumo.decel_mps2)}" sigma="{_fmt(sumo.sigma)}" speedFactor="1" speedDev="0" '
+              f'color="0.2,0.5,1"/>')
+    # Placed vehicles: moveToXY decides where they are, so SUMO's speed and deceleration limits
+    # must not warn about their steps (eq. 1 stops from v_ref within one step), and a collision
+    # is a real overlap of bodies (collisionMinGapFactor 0). A SUMO-driven follower reads the
+    # leader's large apparentDecel and so keeps a gap it could stop in if the leader stops at once.
+    placed = (f'    <vType id="{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
+              f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
+              f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
+              f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
+              f'collisionMinGapFactor="0" color="1,0.6,0"/>')
+    route = f'    <route id="{ROUTE_ID}" edges="{" ".join(e.value for e in ROUTE_EDGES)}"/>'
+    return "\n".join(['<additional>', driven, placed, route, '</additional>']) + "\n"
+
+
+def sumocfg_xml(cfg: ScenarioConfig, files: NetworkFiles) -> str:
+    """A configuration that opens the lot in sumo-gui (no demand: the runs add their vehicles)."""
+    additional = f"{files.parking.name},{files.fleet.name}"
+    return "\n".join([
+        '<configuration>',
+        '    <input>',
+        f'        <net-file value={quoteattr(files.net.name)}/>',
+        f'        <additional-files value={quoteattr(additional)}/>',
+        '    </input>',
+        '    <time>',
+        f'        <step-length value="{_fmt(cfg.timing.dt_s)}"/>',
+        '    </time>',
+        '    <processing>',
+        '        <collision.action value="warn"/>',
+        '        <time-to-teleport value="-1"/>',
+        '    </processing>',
+        '</configuration>',
+    ]) + "\n"
+
+
+# --------------------------------------------------------------------------- files
+
+def _stamp_hash(stamp: Path) -> str | None:
+    try:
+        return json.loads(stamp.read_text()).get("input_hash")
+    except (OSError, ValueError):
+        return None
+
+
+def _write(path: Path, text: str) -> None:
+    """Write atomically (a concurrent reader sees the old or the new file, never half of one)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _lock_path(directory: Path) -> Path:
+    """A lock file outside the (committed) network folder, one per folder."""
+    key = geometry_hash({"dir": str(directory.resolve())})
+    return Path(tempfile.gettempdir()) / f"fleetpark-sumo-net-{key}.lock"
+
+
+@contextlib.contextmanager
+def _locked(lock_path: Path) -> Iterator[None]:
+    with open(lock_path, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)

@@ -1,0 +1,98 @@
+<additional>
+    <parkingArea id="pa_near_0" lane="lot_near_1" startPos="0" endPos="66" roadsideCapacity="0" friendlyPos="true">
+        <space x="-31.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-28.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-25.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-22.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-19.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-16.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-13.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-10.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-7.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-4.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="-1.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="1.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="4.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="7.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="10.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="13.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="16.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="19.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="22.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="25.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="28.5" y="5.5" width="3" length="5" angle="0"/>
+        <space x="31.5" y="5.5" width="3" length="5" angle="0"/>
+    </parkingArea>
+    <parkingArea id="pa_near_1" lane="lot_near_0" startPos="0" endPos="66" roadsideCapacity="0" friendlyPos="true">
+        <space x="-31.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-28.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-25.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-22.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-19.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-16.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-13.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-10.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-7.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-4.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="-1.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="1.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="4.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="7.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="10.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="13.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="16.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="19.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="22.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="25.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="28.5" y="-5.5" width="3" length="5" angle="180"/>
+        <space x="31.5" y="-5.5" width="3" length="5" angle="180"/>
+    </parkingArea>
+    <parkingArea id="pa_far_0" lane="lot_far_1" startPos="0" endPos="66" roadsideCapacity="0" friendlyPos="true">
+        <space x="-31.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-28.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-25.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-22.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-19.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-16.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-13.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-10.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-7.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-4.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="-1.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="1.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="4.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="7.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="10.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="13.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="16.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="19.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="22.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="25.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="28.5" y="10.5" width="3" length="5" angle="180"/>
+        <space x="31.5" y="10.5" width="3" length="5" angle="180"/>
+    </parkingArea>
+    <parkingArea id="pa_far_1" lane="lot_far_0" startPos="0" endPos="66" roadsideCapacity="0" friendlyPos="true">
+        <space x="-31.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-28.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-25.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-22.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-19.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-16.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-13.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-10.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-7.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-4.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="-1.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="1.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="4.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="7.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="10.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="13.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="16.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="19.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="22.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="25.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="28.5" y="21.5" width="3" length="5" angle="0"/>
+        <space x="31.5" y="21.5" width="3" length="5" angle="0"/>
+    </parkingArea>
+</additional>
