@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13T17:31:23.382394+00:00 by Eclipse SUMO netconvert 1.28.0
+<!-- generated on 2026-12-13T17:34:27.601227+00:00 by Eclipse SUMO netconvert 1.28.0
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -11,7 +11,7 @@
 
     <output>
         <precision value="4"/>
-        <output-file value="/work/main/sumo_net/tmpqyv_r_n2/lot.net.xml"/>
+        <output-file value="/work/main/sumo_net/tmpw7vuwy83/lot.net.xml"/>
         <output.street-names value="false"/>
     </output>
 

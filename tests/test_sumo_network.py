@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+import re
 import libsumo
 import numpy as np
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
-from fleetpark_cosim.sumo.convert import sumo_lane_index
+from fleetpark_cosim.sumo.convert import sumo_lane_index, sumo_to_center
 from fleetpark_cosim.sumo.network import (EdgeId, NetworkError, build_network, ensure_network, input_hash,
                                           parking_area_id)
 
@@ -71,9 +73,16 @@ def test_lane_shapes_follow_the_lane_paths(built) -> None:
 def test_parking_areas_hold_every_spot_once(built) -> None:
     _, lot, net = built
     text = net.parking.read_text()
-    assert text.count("<space ") == len(lot.spots) == 88
-    for spot in lot.spots:
-        assert f'x="{spot.x_center:g}" y="{spot.y_center:g}"' in text
+    spaces = re.findall(r'<space x="([-\d.]+)" y="([-\d.]+)" width="3" length="5" angle="([\d.]+)"/>', text)
+    assert len(spaces) == text.count("<space ") == len(lot.spots) == 88
+    shape = load_config(DEFAULT_CONFIG).vehicle.shape
+    centres = set()
+    for x, y, angle in spaces:
+        # SUMO parks a vehicle with its front bumper at the space and its angle = space angle + 180
+        cx, cy, heading = sumo_to_center(float(x), float(y), float(angle) + 180.0, shape)
+        centres.add((round(cx, 6), round(cy, 6)))
+        assert abs(math.sin(heading)) == pytest.approx(1.0)  # long side along y
+    assert centres == {(round(s.x_center, 6), round(s.y_center, 6)) for s in lot.spots}
     assert text.count("<parkingArea ") == 4
     assert f'id="{parking_area_id(lot.spots[0].section, 0)}" lane="lot_near_1"' in text
 

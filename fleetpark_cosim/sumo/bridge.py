@@ -219,6 +219,10 @@ class SumoBridge:
         self._placed.discard(vehicle_id)
         self._driven.pop(vehicle_id, None)
 
+    def expected_vehicles(self) -> int:
+        """Vehicles on the road or still to be inserted (0 once every arrival has left the network)."""
+        return self._api.simulation.getMinExpectedNumber()
+
     def pose_of(self, vehicle_id: str) -> Pose2D:
         """SUMO's current pose of any vehicle on the road, as a rear-axle pose (tests, checks)."""
         x, y = self._get_position(vehicle_id)

@@ -42,10 +42,12 @@ from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
-BUILDER_VERSION = 2
+BUILDER_VERSION = 3
 # Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
 # error below 0.3 mm on a 7 m radius.
 ARC_STEP_RAD = math.radians(1.0)
+# A parked vehicle's reported angle is the space's angle plus this (measured with SUMO 1.28).
+SPACE_ANGLE_OFFSET_DEG = 180.0
 # Coordinates in the written files: 0.1 mm.
 PRECISION = 4
 
@@ -163,7 +165,7 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
         if result.returncode != 0:
             raise NetworkError(f"netconvert failed ({result.returncode}): {result.stderr.strip()[:500]}")
         os.replace(out, files.net)
-    _write(files.parking, parking_xml(lot))
+    _write(files.parking, parking_xml(lot, cfg.vehicle.length_m))
     _write(files.fleet, fleet_xml(cfg))
     _write(files.sumocfg, sumocfg_xml(cfg, files))
     _write(files.stamp, json.dumps({"input_hash": files.input_hash, "layout_id": lot.geometry_id()},
@@ -298,16 +300,22 @@ def parking_area_id(section: SectionId, Y: int) -> str:
     return f"pa_{section.value}_{Y}"
 
 
-def space_xml(spot: Spot, lot: Lot) -> str:
-    """A parking space: body centred in the spot, long side across the aisle, facing away from the lane."""
+def space_xml(spot: Spot, lot: Lot, vehicle_length_m: float, angle_offset_deg: float) -> str:
+    """A parking space for a body centred in the spot, long side across the aisle, facing away from the lane.
+
+    SUMO puts a parked vehicle's position (its front bumper) at the space's x, y.
+    """
     # Row Y = 0 lies left of the driving direction (aisle-local +y), row Y = 1 right of it.
     _, _, heading = lot.aisle(spot.section).to_world(0.0, 0.0, math.pi / 2 if spot.Y == 0 else -math.pi / 2)
     heading = float(heading)
-    return (f'        <space x="{_fmt(spot.x_center)}" y="{_fmt(spot.y_center)}" width="{_fmt(spot.width)}" '
-            f'length="{_fmt(spot.depth)}" angle="{_fmt(heading_to_sumo_angle(heading))}"/>')
+    x = spot.x_center + vehicle_length_m / 2 * math.cos(heading)
+    y = spot.y_center + vehicle_length_m / 2 * math.sin(heading)
+    angle = (float(heading_to_sumo_angle(heading)) + angle_offset_deg) % 360.0
+    return (f'        <space x="{_fmt(x)}" y="{_fmt(y)}" width="{_fmt(spot.width)}" '
+            f'length="{_fmt(spot.depth)}" angle="{_fmt(angle)}"/>')
 
 
-def parking_xml(lot: Lot, spot_ids: set[int] | None = None, area_attrs: str = "") -> str:
+def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = None) -> str:
     """One parkingArea per row of a section on the lane next to the row; a space per spot.
 
     spot_ids: only these spots get a space (the baseline leaves out occupied ones); None: all.
@@ -322,8 +330,8 @@ def parking_xml(lot: Lot, spot_ids: set[int] | None = None, area_attrs: str = ""
                 continue
             lane = f"{row_edge(spots[0]).value}_{sumo_lane_index(row_lane(spots[0]))}"
             lines.append(f'    <parkingArea id="{parking_area_id(section, Y)}" lane="{lane}" startPos="0" '
-                         f'endPos="{_fmt(aisle_len)}" roadsideCapacity="0" friendlyPos="true"{area_attrs}>')
-            lines += [space_xml(s, lot) for s in spots]
+                         f'endPos="{_fmt(aisle_len)}" roadsideCapacity="0" friendlyPos="true">')
+            lines += [space_xml(s, lot, vehicle_length_m, SPACE_ANGLE_OFFSET_DEG) for s in spots]
             lines.append('    </parkingArea>')
     lines.append('</additional>')
     return "\n".join(lines) + "\n"

@@ -1,0 +1,68 @@
+"""SUMO alone and SUMO's own parking (the baseline), with the real SUMO."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from fleetpark_cosim.allocation import initial_occupancy
+from fleetpark_cosim.arrivals import run_streams
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.layout import LaneId, build_lot
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+from fleetpark_cosim.sumo.alone import run_sumo_alone
+from fleetpark_cosim.sumo.baseline import BaselineError, run_sumo_parking
+from fleetpark_cosim.sumo.bridge import Arrival
+from fleetpark_cosim.sumo.network import ensure_network
+
+
+@pytest.fixture(scope="module")
+def setup():
+    cfg = load_config(DEFAULT_CONFIG)
+    lot = build_lot(cfg.lot)
+    return cfg, lot, ensure_network(cfg, lot)
+
+
+def test_sumo_alone_drives_everyone_through_and_out(setup) -> None:
+    cfg, lot, net = setup
+    arrivals = [Arrival(f"v{i}", round(0.1 + 2.0 * i, 1), LaneId.INNER if i % 2 else LaneId.OUTER)
+                for i in range(4)]
+    res = run_sumo_alone(cfg, lot, net, arrivals, seed=2)
+    # the last vehicle arrives at 6.1 s at the gate and drives the lot's edges and the exit at v_ref
+    # (plus its start from rest); SUMO measures both lanes along the edge's centre line
+    c = cfg.lot
+    route = 2 * c.columns * c.spot_width_m + (math.pi * 5.5 + 5.0) + c.exit_length_m
+    assert res.n_vehicles == 4
+    assert res.steps == round(res.sim_time_s / cfg.timing.dt_s)
+    assert 6.1 + route / cfg.timing.v_ref_mps < res.sim_time_s < 6.1 + route / cfg.timing.v_ref_mps + 5.0
+    assert 0 < res.start_wall_s < res.wall_time_s
+
+
+def test_baseline_parks_a_handful_of_vehicles_in_free_spots(setup) -> None:
+    cfg, lot, net = setup
+    seed = 11
+    arrivals = [Arrival(f"b{i}", round(0.5 + 1.5 * i, 1), lane)
+                for i, lane in enumerate([LaneId.INNER, LaneId.OUTER, LaneId.INNER, LaneId.INNER, LaneId.OUTER])]
+    res = run_sumo_parking(cfg, lot, net, arrivals, seed)
+    df = res["vehicles"]
+    occupied = initial_occupancy(lot, cfg.lot.initially_free, run_streams(seed)["occupancy"])
+    assert res["status"] == "completed"
+    assert res["n_parked"] == res["n_vehicles"] == 5
+    assert (res["collisions"], res["teleports"]) == (0, 0)
+    # every vehicle in its own spot, and only in spots that were free
+    assert df["spot_id"].is_unique
+    assert not set(df["spot_id"]) & set(occupied)
+    assert (df["arrival_s"] <= df["enter_lot_s"]).all() and (df["enter_lot_s"] < df["parked_s"]).all()
+    assert res["mtt_s"] == pytest.approx(float((df["parked_s"] - df["arrival_s"]).mean()))
+    # the queue: the five arrive within 6.5 s, and SUMO's parking takes longer than that each
+    assert 1 <= res["mql"] <= 4
+    assert res["sim_time_s"] == pytest.approx(df["parked_s"].max())
+
+
+def test_baseline_rejects_more_vehicles_than_free_spots(setup) -> None:
+    cfg, lot, net = setup
+    arrivals = [Arrival(f"x{i}", 0.1 * (i + 1), LaneId.INNER) for i in range(3)]
+    occupied = frozenset(s.spot_id for s in lot.spots[2:])
+    with pytest.raises(BaselineError, match="3 vehicles but only 2 free spots"):
+        run_sumo_parking(cfg, lot, net, arrivals, seed=0, occupied=occupied)
