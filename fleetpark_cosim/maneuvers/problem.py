@@ -15,6 +15,7 @@ The body is {R_k z + t_k : G z <= g}: the rectangle around the rear axle t_k = (
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -102,90 +103,177 @@ def _dual_guess(poses: np.ndarray, A: np.ndarray, b: np.ndarray, g: np.ndarray) 
     return lam, mu
 
 
-def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, limits: Limits,
-                   init_states: np.ndarray, init_controls: np.ndarray, init_h: float,
-                   time_weight: float, effort_weight: float,
-                   options: SolverOptions = SolverOptions()) -> OcpResult:
-    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h)."""
-    N = len(init_controls)
+@dataclass(frozen=True)
+class _Structure:
+    """What fixes the NLP's shape; everything else (start, goal, obstacles, margins) is a parameter."""
+
+    n: int
+    poly_sizes: tuple[int, ...]
+    n_half_planes: int
+    shape: VehicleShape
+    limits: Limits
+    time_weight: float
+    effort_weight: float
+    options: SolverOptions
+
+
+class _Deadline(ca.Callback):
+    """IPOPT iteration callback that stops the solve once time.perf_counter() passes `deadline`.
+
+    Lets a compiled solver be reused under a different time limit on every call (IPOPT's own
+    max_wall_time is fixed when the solver is built). Set `deadline` right before each solve.
+    """
+
+    def __init__(self, nx: int, ng: int, n_params: int) -> None:
+        ca.Callback.__init__(self)
+        self.nx, self.ng, self.n_params = nx, ng, n_params
+        self.deadline = float("inf")
+        self.construct("deadline", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return "stop"
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        name = ca.nlpsol_out(i)
+        if name == "f":
+            return ca.Sparsity.scalar()
+        if name in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if name in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        if name == "lam_p":
+            return ca.Sparsity.dense(self.n_params)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg: list) -> list:
+        return [1 if time.perf_counter() > self.deadline else 0]
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    solver: ca.Function
+    lbg: np.ndarray
+    ubg: np.ndarray
+    n_params: int
+    deadline: _Deadline
+
+
+@functools.lru_cache(maxsize=32)
+def _compile(st: _Structure) -> _Compiled:
+    """Build the NLP once per structure (building takes longer than a re-plan's solve).
+
+    A pure function of its frozen argument, memoised: a re-plan with the same number of samples and
+    obstacles reuses the solver; starts, goals and obstacles enter as bounds and parameters.
+    """
+    N, lim, shape = st.n, st.limits, st.shape
     X = ca.SX.sym("X", 4, N + 1)
     U = ca.SX.sym("U", 2, N)
     h = ca.SX.sym("h")
     g_vec = np.array([shape.front_m, shape.half_width_m, shape.rear_m, shape.half_width_m])
-    G = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
-    w, w0, lbw, ubw = [], [], [], []
+    w = [ca.vec(X), ca.vec(U), h]
+    params = []
     cons, lbg, ubg = [], [], []
-
-    def var(sym: ca.SX, init: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> None:
-        w.append(ca.vec(sym))
-        w0.append(np.asarray(init, dtype=float).ravel(order="F"))
-        lbw.append(np.broadcast_to(lb, sym.shape).ravel(order="F"))
-        ubw.append(np.broadcast_to(ub, sym.shape).ravel(order="F"))
+    inf = np.inf
 
     def con(expr: ca.SX, lo: float, hi: float) -> None:
         cons.append(ca.vec(expr))
-        n = expr.numel()
-        lbg.append(np.full(n, lo))
-        ubg.append(np.full(n, hi))
+        lbg.append(np.full(expr.numel(), lo))
+        ubg.append(np.full(expr.numel(), hi))
 
+    for k in range(N):
+        con(X[:, k + 1] - midpoint_step(X[:, k], U[:, k], h, lim.wheelbase), 0.0, 0.0)
+    dsteer = U[0, 1:] - U[0, :-1]
+    if N > 1:
+        con(dsteer - lim.max_steer_rate * h, -inf, 0.0)
+        con(-dsteer - lim.max_steer_rate * h, -inf, 0.0)
+    cth, sth = ca.cos(X[2, 1:]), ca.sin(X[2, 1:])
+    corners = [(g_vec[0], g_vec[1]), (g_vec[0], -g_vec[3]), (-g_vec[2], -g_vec[3]), (-g_vec[2], g_vec[1])]
+    for _ in range(st.n_half_planes):
+        hp = ca.SX.sym("hp", 3)                                      # a_x, a_y, b - margin
+        params.append(hp)
+        for cx, cy in corners:
+            px = X[0, 1:] + cth * cx - sth * cy
+            py = X[1, 1:] + sth * cx + cth * cy
+            con(hp[0] * px + hp[1] * py - hp[2], -inf, 0.0)
+    d_min = ca.SX.sym("d_min")
+    params.append(d_min)
+    for K in st.poly_sizes:
+        A = ca.SX.sym("A", K, 2)
+        b = ca.SX.sym("b", K)
+        params += [ca.vec(A), b]
+        lam = ca.SX.sym("lam", K, N)
+        mu = ca.SX.sym("mu", 4, N)
+        w += [ca.vec(lam), ca.vec(mu)]
+        At = ca.mtimes(A, X[:2, 1:])                                  # (K, N)
+        c1 = -ca.mtimes(ca.DM(g_vec).T, mu) + ca.sum1((At - ca.repmat(b, 1, N)) * lam)
+        con(c1 - d_min, 0.0, inf)
+        ATl = ca.mtimes(A.T, lam)                                     # (2, N)
+        # G^T mu + R^T A^T lambda = 0
+        con(mu[0, :] - mu[2, :] + cth * ATl[0, :] + sth * ATl[1, :], 0.0, 0.0)
+        con(mu[1, :] - mu[3, :] - sth * ATl[0, :] + cth * ATl[1, :], 0.0, 0.0)
+        con(ATl[0, :] ** 2 + ATl[1, :] ** 2, -inf, 1.0)
+    effort = ca.sumsqr(U[1, :]) * h + (ca.sumsqr(dsteer) / h if N > 1 else 0)
+    J = st.time_weight * N * h + st.effort_weight * effort
+    P = ca.vertcat(*params)
+    Wv, G = ca.vertcat(*w), ca.vertcat(*cons)
+    nlp = {"x": Wv, "f": J, "g": G, "p": P}
+    stop = _Deadline(int(Wv.numel()), int(G.numel()), int(P.numel()))
+    solver = ca.nlpsol("maneuver", "ipopt", nlp, {**st.options.ipopt(), "iteration_callback": stop})
+    return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()), stop)
+
+
+def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, limits: Limits,
+                   init_states: np.ndarray, init_controls: np.ndarray, init_h: float,
+                   time_weight: float, effort_weight: float,
+                   options: SolverOptions = SolverOptions(), deadline: float | None = None) -> OcpResult:
+    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h).
+
+    deadline: a time.perf_counter() value at which IPOPT is stopped (status User_Requested_Stop).
+    """
+    N = len(init_controls)
+    polys = [np.asarray(p, dtype=float) for p in scene.polygons]
+    st = _Structure(N, tuple(len(p) for p in polys), len(scene.half_planes), shape, limits,
+                    float(time_weight), float(effort_weight), options)
+    t0 = time.perf_counter()
+    comp = _compile(st)
+    build_s = time.perf_counter() - t0
+    g_vec = np.array([shape.front_m, shape.half_width_m, shape.rear_m, shape.half_width_m])
     inf = np.inf
     lbx = np.tile(np.array([[-inf], [-inf], [-inf], [limits.min_speed]]), (1, N + 1))
     ubx = np.tile(np.array([[inf], [inf], [inf], [limits.max_speed]]), (1, N + 1))
     for k, pose in ((0, start), (N, goal)):
         lbx[:, k] = ubx[:, k] = [pose.x, pose.y, pose.heading, 0.0]
-    init_states = init_states.copy()
-    init_states[0, :] = lbx[:, 0]
-    init_states[-1, :] = lbx[:, N]
-    var(X, init_states.T, lbx, ubx)
-    umax = np.array([[limits.max_steer], [limits.max_accel]])
-    var(U, np.clip(init_controls.T, -umax, umax), -umax, umax)
-    var(h, np.array([np.clip(init_h, options.h_min_s, options.h_max_s)]), np.array(options.h_min_s),
-        np.array(options.h_max_s))
-
-    for k in range(N):
-        con(X[:, k + 1] - midpoint_step(X[:, k], U[:, k], h, limits.wheelbase), 0.0, 0.0)
-    dsteer = U[0, 1:] - U[0, :-1]
-    if N > 1:
-        con(dsteer - limits.max_steer_rate * h, -inf, 0.0)
-        con(-dsteer - limits.max_steer_rate * h, -inf, 0.0)
-
-    cth, sth = ca.cos(X[2, 1:]), ca.sin(X[2, 1:])
-    corners = [(g_vec[0], g_vec[1]), (g_vec[0], -g_vec[3]), (-g_vec[2], -g_vec[3]), (-g_vec[2], g_vec[1])]
-    for hp in scene.half_planes:
-        for cx, cy in corners:
-            px = X[0, 1:] + cth * cx - sth * cy
-            py = X[1, 1:] + sth * cx + cth * cy
-            con(hp.a[0] * px + hp.a[1] * py, -inf, hp.b - hp.margin)
-
-    for poly in scene.polygons:
-        A, b = _halfspaces(np.asarray(poly, dtype=float))
-        K = len(b)
-        lam = ca.SX.sym("lam", K, N)
-        mu = ca.SX.sym("mu", 4, N)
-        lam0, mu0 = _dual_guess(init_states[1:, :3], A, b, g_vec)
-        var(lam, lam0.T, np.zeros((K, 1)), np.full((K, 1), inf))
-        var(mu, mu0.T, np.zeros((4, 1)), np.full((4, 1), inf))
-        t = X[:2, 1:]
-        At = ca.mtimes(ca.DM(A), t)                                   # (K, N)
-        c1 = -ca.mtimes(ca.DM(g_vec).T, mu) + ca.sum1((At - ca.DM(b)) * lam)
-        con(c1, scene.polygon_margin, inf)
-        ATl = ca.mtimes(ca.DM(A.T), lam)                              # (2, N)
-        # G^T mu + R^T A^T lambda = 0
-        r0 = mu[0, :] - mu[2, :] + cth * ATl[0, :] + sth * ATl[1, :]
-        r1 = mu[1, :] - mu[3, :] - sth * ATl[0, :] + cth * ATl[1, :]
-        con(r0, 0.0, 0.0)
-        con(r1, 0.0, 0.0)
-        con(ATl[0, :] ** 2 + ATl[1, :] ** 2, -inf, 1.0)
-
-    effort = ca.sumsqr(U[1, :]) * h + (ca.sumsqr(dsteer) / h if N > 1 else 0)
-    J = time_weight * N * h + effort_weight * effort
-    nlp = {"x": ca.vertcat(*w), "f": J, "g": ca.vertcat(*cons)}
-    t0 = time.perf_counter()
-    solver = ca.nlpsol("maneuver", "ipopt", nlp, options.ipopt())
-    sol = solver(x0=np.concatenate(w0), lbx=np.concatenate(lbw), ubx=np.concatenate(ubw),
-                 lbg=np.concatenate(lbg), ubg=np.concatenate(ubg))
-    elapsed = time.perf_counter() - t0
-    stats = solver.stats()
+    xs = init_states.copy()
+    xs[0, :], xs[-1, :] = lbx[:, 0], lbx[:, N]
+    umax = np.array([limits.max_steer, limits.max_accel])
+    x0 = [xs.ravel(), np.clip(init_controls, -umax, umax).ravel(),
+          [np.clip(init_h, options.h_min_s, options.h_max_s)]]
+    lb = [lbx.T.ravel(), np.tile(-umax, N), [options.h_min_s]]
+    ub = [ubx.T.ravel(), np.tile(umax, N), [options.h_max_s]]
+    par = [np.array([hp.a[0], hp.a[1], hp.b - hp.margin]) for hp in scene.half_planes]
+    par.append(np.array([scene.polygon_margin]))
+    for poly in polys:
+        A, b = _halfspaces(poly)
+        par += [A.ravel(order="F"), b]
+        lam0, mu0 = _dual_guess(xs[1:, :3], A, b, g_vec)
+        x0 += [lam0.ravel(), mu0.ravel()]
+        lb += [np.zeros(lam0.size + mu0.size)]
+        ub += [np.full(lam0.size + mu0.size, inf)]
+    t1 = time.perf_counter()
+    comp.deadline.deadline = float("inf") if deadline is None else deadline
+    sol = comp.solver(x0=np.concatenate(x0), lbx=np.concatenate(lb), ubx=np.concatenate(ub),
+                      lbg=comp.lbg, ubg=comp.ubg, p=np.concatenate(par))
+    elapsed = time.perf_counter() - t1
+    stats = comp.solver.stats()
     z = np.asarray(sol["x"]).ravel()
     n_x = 4 * (N + 1)
     states = z[:n_x].reshape(N + 1, 4)
@@ -193,4 +281,4 @@ def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShap
     h_opt = float(z[n_x + 2 * N])
     return OcpResult(bool(stats.get("success", False)), str(stats.get("return_status", "")),
                      int(stats.get("iter_count", -1)), elapsed, float(sol["f"]), states, controls, h_opt,
-                     {"n_variables": int(z.size), "n_constraints": int(sum(len(x) for x in lbg))})
+                     {"n_variables": int(z.size), "n_constraints": int(comp.lbg.size), "build_s": build_s})

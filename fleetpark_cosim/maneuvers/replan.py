@@ -17,11 +17,22 @@ from ..config import ScenarioConfig
 from ..geometry import Pose2D, wrap_angle
 from ..layout import Lot, ParkPose, Spot
 from .cases import FrameGeometry, ManeuverError, row_sign_of_spot_y
+from .problem import SolverOptions
 from .placement import points_to_maneuver_frame, pose_to_maneuver_frame, to_world
 from .scene import optimization_scene
 from .solve import SearchFailed, solve_from
+from .warmstart import SearchSettings
 
 SEARCH_SHARE = 0.6   # part of the time limit the warm-start search may use
+# a coarser, greedier search than the library's: a re-plan must answer within about a second
+REPLAN_SEARCH = SearchSettings(step_m=1.0, check_spacing_m=0.34, heuristic_weight=3.0)
+CHECK_RESERVE_S = 0.1  # part of the time limit kept for the checks after IPOPT
+# the library's builds needed 0.01-0.04 m more than d_min at the samples to keep the fine clearance
+# >= 0; a re-plan has no time for refinement re-solves, so it starts tightened
+INITIAL_TIGHTENING_M = 0.04
+# the library's sampling times are 0.28-0.33 s; a re-plan's motion between samples is kept as fine, so
+# that the same tightening covers it (a coarser grid cuts corners by tens of centimetres)
+REPLAN_OPTIONS = SolverOptions(h_max_s=0.35)
 
 
 @dataclass(frozen=True)
@@ -72,8 +83,13 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
         return ReplanResult(False, None, None, reason, time.perf_counter() - t0)
 
     try:
-        sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys,
-                         search_deadline=t0 + SEARCH_SHARE * time_limit_s, solve_deadline=t0 + time_limit_s)
+        sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys, search=REPLAN_SEARCH,
+                         options=REPLAN_OPTIONS,
+                         search_deadline=t0 + SEARCH_SHARE * time_limit_s,
+                         solve_deadline=t0 + time_limit_s - CHECK_RESERVE_S,
+                         initial_tightening_m=INITIAL_TIGHTENING_M,
+                         # one sample count for every re-plan, so the compiled problem is reused
+                         samples=(cfg.maneuvers.max_samples, cfg.maneuvers.max_samples))
     except SearchFailed as exc:
         return fail(f"warm-start search: {exc}")
     if time.perf_counter() - t0 > time_limit_s:

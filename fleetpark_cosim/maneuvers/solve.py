@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,10 +40,14 @@ def search_bounds(geo: FrameGeometry) -> tuple[float, float, float, float]:
 def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pose2D, row_sign: int,
                scene: Scene, extra_polygons: list[np.ndarray] | None = None,
                search: SearchSettings = SearchSettings(), options: SolverOptions = SolverOptions(),
-               search_deadline: float | None = None, solve_deadline: float | None = None) -> Solution:
+               search_deadline: float | None = None, solve_deadline: float | None = None,
+               samples: tuple[int, int] | None = None, initial_tightening_m: float = 0.0) -> Solution:
     """Search, optimize and check; raises SearchFailed when no warm start exists.
 
-    Deadlines are time.perf_counter() values: the search stops at the first, IPOPT at the second.
+    Deadlines are time.perf_counter() values: the search stops at the first, IPOPT at the second, and
+    no refinement re-solve starts that would end after it.
+    samples: (min, max) stored samples instead of the config's; initial_tightening_m: margin (m) added
+    to d_min at the samples from the first solve on.
     """
     lim = Limits.from_vehicle(cfg.vehicle)
     man = cfg.maneuvers
@@ -55,25 +59,24 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
     t0 = time.perf_counter()
     path = hybrid_astar(start, goal, scene, geo.shape, lim.wheelbase, lim.max_steer, search_bounds(geo),
                         search, search_deadline)
-    warm = time_path(path, lim.max_speed, -lim.min_speed, lim.max_accel, man.min_samples, man.max_samples,
-                     man.warm_start_sample_s)
+    n_min, n_max = samples if samples is not None else (man.min_samples, man.max_samples)
+    warm = time_path(path, lim.max_speed, -lim.min_speed, lim.max_accel, n_min, n_max, man.warm_start_sample_s)
     t_ws = time.perf_counter() - t0
     # the goal heading in the same 2-pi branch as the warm start's end
     goal_u = Pose2D(goal.x, goal.y, float(warm.states[-1, 2]))
     start_u = Pose2D(start.x, start.y, float(warm.states[0, 2]))
     init = (warm.states, warm.controls, warm.h)
-    tightening = 0.0
+    tightening = initial_tightening_m
     for _ in range(MAX_REFINEMENTS + 1):
-        opts = options
-        if solve_deadline is not None:
-            remaining = max(solve_deadline - time.perf_counter(), 1e-3)
-            opts = SolverOptions(**{**asdict(options), "max_wall_time_s": remaining})
         ocp = solve_maneuver(start_u, goal_u, scene.tightened(tightening), geo.shape, lim, *init,
-                             man.time_weight, man.effort_weight, opts)
+                             man.time_weight, man.effort_weight, options, solve_deadline)
         checks = run_checks(ocp.states, ocp.controls, ocp.h, start_u, goal_u, row_sign, geo, lim,
                             ocp.success, extra_polygons)
         shortfall = -checks.min_clearance_m
-        if not ocp.success or shortfall <= 0 or checks.passed:
+        # a refinement costs about one more solve
+        out_of_time = solve_deadline is not None and \
+            time.perf_counter() + ocp.solve_time_s >= solve_deadline
+        if not ocp.success or shortfall <= 0 or checks.passed or out_of_time:
             break
         # the body cut a corner between samples: keep that much more distance at the samples
         tightening += shortfall + REFINEMENT_BUFFER_M

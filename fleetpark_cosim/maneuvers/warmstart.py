@@ -32,12 +32,13 @@ class SearchSettings:
     check_spacing_m: float = 0.27        # collision checks along a primitive
     steer_levels: int = 5                # steering angles in [-max, max]
     reverse_factor: float = 1.5          # cost multiplier of reverse motion
-    gear_change_cost_m: float = 3.0
+    gear_change_cost_m: float = 2.0
     steer_cost_m: float = 0.2            # per primitive, times |steer| / max
     steer_change_cost_m: float = 0.3     # per primitive, times |change| / max
     heuristic_weight: float = 2.5
-    goal_xy_tol_m: float = 0.35
+    goal_xy_tol_m: float = 0.35          # lateral offset from the goal's axis for the straight connection
     goal_heading_tol_rad: float = 0.12
+    goal_reach_m: float = 6.0            # longest straight connection to the goal along its heading
     extra_margin_m: float = 0.02         # on top of each obstacle's own margin
     max_expansions: int = 40000
 
@@ -77,51 +78,58 @@ class SearchFailed(Exception):
 
 
 class CollisionChecker:
-    """Fast body-versus-scene test for many rear-axle poses (closed-form rectangle projections)."""
+    """Fast body-versus-scene test for many rear-axle poses (closed-form rectangle projections).
+
+    All polygons are stacked (padded by repeating a vertex and a normal, which changes nothing), so a
+    call costs a fixed number of numpy operations whatever the number of obstacles.
+    """
 
     def __init__(self, scene: Scene, shape: VehicleShape, extra_margin: float) -> None:
         self.shape = shape
         self.hp_a = np.array([hp.a for hp in scene.half_planes], dtype=float).reshape(-1, 2)
         self.hp_b = np.array([hp.b - hp.margin - extra_margin for hp in scene.half_planes])
-        self.polys = [np.asarray(p, dtype=float) for p in scene.polygons]
         self.margin = scene.polygon_margin + extra_margin
-        self.normals = []
-        self.proj = []
-        for poly in self.polys:
+        polys = [np.asarray(p, dtype=float) for p in scene.polygons]
+        self.n_poly = len(polys)
+        k = max((len(p) for p in polys), default=1)
+        self.verts = np.zeros((self.n_poly, k, 2))
+        self.normals = np.zeros((self.n_poly, k, 2))
+        for i, poly in enumerate(polys):
             e = np.roll(poly, -1, axis=0) - poly
             n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]
-            self.normals.append(n)
-            pr = poly @ n.T                                  # (k vertices, k axes)
-            self.proj.append((pr.min(axis=0), pr.max(axis=0)))
+            pad = k - len(poly)
+            self.verts[i] = np.concatenate([poly, np.repeat(poly[-1:], pad, axis=0)])
+            self.normals[i] = np.concatenate([n, np.repeat(n[-1:], pad, axis=0)])
+        pr = np.einsum("mvd,mad->mva", self.verts, self.normals)       # (M, vertices, axes)
+        self.pmin, self.pmax = pr.min(axis=1), pr.max(axis=1)           # (M, axes)
 
     def free(self, poses: np.ndarray) -> np.ndarray:
         """Boolean (P,): the body at each pose keeps every margin."""
         s = self.shape
         c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-        half_l, off = s.length_m / 2.0, s.center_offset_m
+        half_l, hw, off = s.length_m / 2.0, s.half_width_m, s.center_offset_m
         cx, cy = poses[:, 0] + off * c, poses[:, 1] + off * sn     # body centre
         ok = np.ones(len(poses), dtype=bool)
         if len(self.hp_a):
-            au = self.hp_a[:, 0][None] * c[:, None] + self.hp_a[:, 1][None] * sn[:, None]
-            an = -self.hp_a[:, 0][None] * sn[:, None] + self.hp_a[:, 1][None] * c[:, None]
-            reach = self.hp_a[:, 0][None] * cx[:, None] + self.hp_a[:, 1][None] * cy[:, None] \
-                + np.abs(au) * half_l + np.abs(an) * s.half_width_m
-            ok &= (reach <= self.hp_b[None]).all(axis=1)
-        for poly, n, (pmin, pmax) in zip(self.polys, self.normals, self.proj):
-            # polygon axes
-            wu = n[:, 0][None] * c[:, None] + n[:, 1][None] * sn[:, None]
-            wn = -n[:, 0][None] * sn[:, None] + n[:, 1][None] * c[:, None]
-            bc = n[:, 0][None] * cx[:, None] + n[:, 1][None] * cy[:, None]
-            ext = np.abs(wu) * half_l + np.abs(wn) * s.half_width_m
-            gap = np.maximum(bc - ext - pmax[None], pmin[None] - bc - ext).max(axis=1)
-            # the body's two axes
-            pu = poly[:, 0][None] * c[:, None] + poly[:, 1][None] * sn[:, None]
-            pn = -poly[:, 0][None] * sn[:, None] + poly[:, 1][None] * c[:, None]
-            bu = cx * c + cy * sn
-            bn = -cx * sn + cy * c
-            gu = np.maximum(bu - half_l - pu.max(1), pu.min(1) - bu - half_l)
-            gn = np.maximum(bn - s.half_width_m - pn.max(1), pn.min(1) - bn - s.half_width_m)
-            ok &= np.maximum(gap, np.maximum(gu, gn)) >= self.margin
+            ax, ay = self.hp_a[:, 0], self.hp_a[:, 1]
+            au = ax * c[:, None] + ay * sn[:, None]
+            an = ay * c[:, None] - ax * sn[:, None]
+            reach = ax * cx[:, None] + ay * cy[:, None] + np.abs(au) * half_l + np.abs(an) * hw
+            ok &= (reach <= self.hp_b).all(axis=1)
+        if self.n_poly:
+            nx, ny = self.normals[..., 0], self.normals[..., 1]        # (M, K)
+            C, S = c[:, None, None], sn[:, None, None]
+            ext = np.abs(nx * C + ny * S) * half_l + np.abs(ny * C - nx * S) * hw
+            bc = nx * cx[:, None, None] + ny * cy[:, None, None]
+            gap = np.maximum(bc - ext - self.pmax, self.pmin - bc - ext).max(axis=2)   # (P, M)
+            vx, vy = self.verts[..., 0], self.verts[..., 1]
+            pu = vx * C + vy * S
+            pn = vy * C - vx * S
+            bu = (cx * c + cy * sn)[:, None]
+            bn = (cy * c - cx * sn)[:, None]
+            gu = np.maximum(bu - half_l - pu.max(2), pu.min(2) - bu - half_l)
+            gn = np.maximum(bn - hw - pn.max(2), pn.min(2) - bn - hw)
+            ok &= (np.maximum(gap, np.maximum(gu, gn)) >= self.margin).all(axis=1)
         return ok
 
 
@@ -191,6 +199,11 @@ class _Heuristic:
         return math.inf
 
 
+def _wrap(a: float) -> float:
+    """Scalar angle wrapped to [-pi, pi) (math, not numpy: called per node)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
 def _arcs(x: float, y: float, th: float, steers: np.ndarray, gears: np.ndarray, length: float,
           n_sub: int, wheelbase: float) -> np.ndarray:
     """Poses (n_prim, n_sub, 3) along arcs of `length` for each (steer, gear) pair."""
@@ -216,6 +229,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
     prim_steer = np.concatenate([steer_set, steer_set])
     prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
+    templ = _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)  # (n_prim, n_sub, 3)
     start_arr = np.array([[start.x, start.y, start.heading]])
     search_check = CollisionChecker(scene, shape, st.extra_margin_m)
     final_check = CollisionChecker(scene, shape, 0.0)
@@ -227,15 +241,18 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         raise SearchFailed("the goal is not reachable from the start in the free space")
 
     r_min = wheelbase / math.tan(max_steer)
+    gc, gs = math.cos(goal.heading), math.sin(goal.heading)
 
     def heuristic(x: float, y: float, th: float) -> float:
         # both terms are lower bounds of the remaining path length: the point-robot distance, and
         # the arc length needed to turn the remaining heading at the minimum radius
-        return max(heur(x, y), r_min * abs(float(wrap_angle(th - goal.heading))))
+        return max(heur(x, y), r_min * abs(_wrap(th - goal.heading)))
+
+    inv_xy, inv_th = 1.0 / st.xy_resolution_m, st.heading_bins / (2 * math.pi)
 
     def key(x: float, y: float, th: float) -> tuple[int, int, int]:
-        b = int(round(float(wrap_angle(th)) / (2 * math.pi) * st.heading_bins)) % st.heading_bins
-        return int(round(x / st.xy_resolution_m)), int(round(y / st.xy_resolution_m)), b
+        b = math.floor(_wrap(th) * inv_th + 0.5) % st.heading_bins
+        return math.floor(x * inv_xy + 0.5), math.floor(y * inv_xy + 0.5), b
 
     # node: (x, y, th, gear, steer, parent, poses of the arc into it)
     nodes: list[tuple[float, float, float, int, float, int, np.ndarray]] = [
@@ -255,12 +272,19 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
             raise SearchFailed(f"no path within {st.max_expansions} expansions")
         if deadline is not None and expansions % 64 == 0 and time.perf_counter() > deadline:
             raise SearchFailed("time limit reached during the warm-start search")
-        if math.hypot(x - goal.x, y - goal.y) <= st.goal_xy_tol_m and \
-                abs(float(wrap_angle(th - goal.heading))) <= st.goal_heading_tol_rad:
+        # a straight connection to the goal: heading nearly the goal's, on the goal's axis line
+        dx, dy = goal.x - x, goal.y - y
+        lateral = abs(-dx * gs + dy * gc)
+        if lateral <= st.goal_xy_tol_m and abs(dx * gc + dy * gs) <= st.goal_reach_m and \
+                abs(_wrap(th - goal.heading)) <= st.goal_heading_tol_rad:
             final = _final_connection(x, y, th, goal, n_sub)
             if final_check.free(final).all():
                 return _assemble(nodes, idx, final, x, y, th, goal, expansions)
-        arcs = _arcs(x, y, th, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)
+        c, s = math.cos(th), math.sin(th)
+        arcs = np.empty_like(templ)
+        arcs[..., 0] = x + c * templ[..., 0] - s * templ[..., 1]
+        arcs[..., 1] = y + s * templ[..., 0] + c * templ[..., 1]
+        arcs[..., 2] = th + templ[..., 2]
         ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:2]).all(1)
         for p in np.flatnonzero(ok):
             nx_, ny_, nth = arcs[p, -1]
@@ -286,7 +310,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
 
 def _final_connection(x: float, y: float, th: float, goal: Pose2D, n_sub: int) -> np.ndarray:
     """Poses interpolated from a node to the exact goal (the heading unwrapped towards the node's)."""
-    gth = th + float(wrap_angle(goal.heading - th))
+    gth = th + _wrap(goal.heading - th)
     n = max(2, int(math.ceil(math.hypot(goal.x - x, goal.y - y) / 0.1)) + 1)
     s = np.linspace(0.0, 1.0, n)[1:]
     return np.stack([x + s * (goal.x - x), y + s * (goal.y - y), th + s * (gth - th)], axis=1)
