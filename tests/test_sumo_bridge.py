@@ -59,9 +59,11 @@ def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
         for a in arrivals[1:]:
             assert libsumo.vehicle.getLaneIndex(a.vehicle_id) == (1 if a.lane is LaneId.INNER else 0)
             v = by_id[a.vehicle_id]
+            assert _same_pose(v.pose, bridge.pose_of(a.vehicle_id))  # what SUMO itself reports
             if v.front_to_gate_m > 0:  # on the approach: on the lane's centre line, heading +x
                 assert v.pose.y == pytest.approx(1.5 if a.lane is LaneId.INNER else -1.5, abs=1e-6)
                 assert v.pose.heading == pytest.approx(0.0, abs=1e-9)
+                assert v.pose.x + cfg.vehicle.shape.front_m + v.front_to_gate_m == pytest.approx(cfg.lot.x_start_m)
         inner = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.INNER]
         outer = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.OUTER]
         # the inner queue stands behind the held vehicle, in arrival order, at least minGap apart

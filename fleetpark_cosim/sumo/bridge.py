@@ -17,16 +17,17 @@ Vehicles SUMO drives keep SUMO's own collision check with their type's minGap.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from types import ModuleType
 from typing import Protocol, Sequence
 
 from ..config import ConfigError, ScenarioConfig
 from ..geometry import Pose2D
-from ..layout import LaneId, Lot
+from ..layout import LaneId, Lot, SectionId
 from .binaries import sumo_binary
 from .convert import pose_to_sumo, sumo_lane_index, sumo_to_pose
-from .network import ROUTE_ID, NetworkFiles, VehicleTypeId
+from .network import ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId
 
 # moveToXY keepRoute bits: 1 = stay on the route's edges, 2 = exact position, off-road allowed.
 KEEP_ROUTE_ON_LANE = 3   # on the route's lanes, at the exact position (the front leaves the centre line in curves)
@@ -35,6 +36,7 @@ OFF_ROAD_MATCH_M = 0.0
 SPEED_MODE_PLACED = 0      # no safe-speed, acceleration, deceleration or right-of-way checks
 LANE_CHANGE_MODE_KEEP = 0  # never change lanes on SUMO's own initiative
 REMOVE_PARKING = 1         # libsumo's REMOVE_PARKING reason code
+FAST_AFTER_PLACEMENTS = 2  # moveToXY placements on a straight piece before moveTo takes over
 
 
 class ArrivalLike(Protocol):
@@ -121,6 +123,56 @@ def open_sumo(cmd: list[str], gui: bool) -> ModuleType:
     return libsumo
 
 
+class StraightLanes:
+    """Where a pose lies on a straight lane piece (approach, aisles, exit), as SUMO lane and position.
+
+    On a straight piece SUMO's lane position of the front bumper says all: the bridge moves such
+    vehicles with moveTo + setSpeed (a few us) instead of moveToXY's route mapping (about 20 us).
+    """
+
+    def __init__(self, lot: Lot, approach_length_m: float, exit_length_m: float) -> None:
+        c = lot.config
+        self._near = lot.aisle(SectionId.NEAR)
+        self._far = lot.aisle(SectionId.FAR)
+        self._x0 = c.x_start_m
+        self._x1 = c.x_start_m + c.columns * c.spot_width_m
+        self._half = c.lane_width_m / 2.0
+        self._approach = approach_length_m
+        self._exit = exit_length_m
+
+    def locate(self, x_front: float, y_front: float, heading: float) -> tuple[str, float] | None:
+        """(SUMO lane id, lane position of the front) if the body lies on a straight lane piece, else None."""
+        if abs(math.sin(heading)) > 1e-9:
+            return None
+        aisle = self._near if math.cos(heading) > 0 else self._far
+        # Aisle.to_local in plain math (numpy scalars cost microseconds here)
+        lx, ly = aisle.direction * x_front, aisle.direction * (y_front - aisle.center_y)
+        if abs(abs(ly) - self._half) > 1e-6:
+            return None
+        index = 1 if ly > 0 else 0  # inner lane at local +y is SUMO lane 1
+        if aisle is self._near:
+            if lx <= self._x0:
+                edge, pos = EdgeId.APPROACH, self._approach + (lx - self._x0)
+            elif lx <= self._x1:
+                edge, pos = EdgeId.LOT_NEAR, lx - self._x0
+            else:
+                return None  # the front is in the U-turn
+        else:
+            if -self._x1 <= lx <= -self._x0:
+                edge, pos = EdgeId.LOT_FAR, lx + self._x1
+            elif lx > -self._x0:
+                edge, pos = EdgeId.EXIT, lx + self._x0
+            else:
+                return None
+        if pos < 0.0:
+            return None
+        return f"{edge.value}_{index}", pos
+
+
+def _to_gate(v: ApproachVehicle) -> float:
+    return v.front_to_gate_m
+
+
 class SumoBridge:
     """One run's SUMO: inserts the arrivals, drives the approach, shows the controller's poses."""
 
@@ -142,8 +194,19 @@ class SumoBridge:
         self._departed = api.simulation.getDepartedIDList
         self._arrived = api.simulation.getArrivedIDList
         self._driven: dict[str, float] = {}  # vehicle -> lane position of its front at insertion
+        self._seen: dict[str, ApproachVehicle] = {}  # last answer per vehicle: reused while it stands
+        # The approach is straight, along the lane's heading at the gate: a vehicle's pose on it
+        # follows from its distance to the gate alone (one getter instead of three).
+        self._gate_pose: dict[str, tuple[float, float, float]] = {}
+        gate = {lane: tuple(float(v[0]) for v in lot.lane(lane).pose_at(0.0)) for lane in LaneId}
         self._placed: set[str] = set()
         self._moved: set[str] = set()         # placed since the last step (a moveToXY is pending)
+        self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
+        self._on_straight: dict[str, tuple[str, float, int]] = {}  # vehicle -> (lane, position, placements)
+        self._speed_set: set[str] = set()     # vehicles whose speed the bridge set (moveTo path)
+        self._dt = cfg.timing.dt_s
+        self._move_to = api.vehicle.moveTo
+        self._set_speed = api.vehicle.setSpeed
         self._leaving: list[str] = []         # to remove right after the next step
         depart_speed = repr(cfg.sumo.depart_speed_mps)
         for a in arrivals:
@@ -152,6 +215,7 @@ class SumoBridge:
             veh.add(a.vehicle_id, ROUTE_ID, typeID=VehicleTypeId.DRIVEN.value, depart=repr(float(a.t_s)),
                     departLane=str(sumo_lane_index(a.lane)), departPos="last", departSpeed=depart_speed)
             veh.setLaneChangeMode(a.vehicle_id, LANE_CHANGE_MODE_KEEP)
+            self._gate_pose[a.vehicle_id] = gate[a.lane]
 
     @property
     def time_s(self) -> float:
@@ -170,16 +234,30 @@ class SumoBridge:
             self._driven[vid] = self._api.vehicle.getLanePosition(vid)
         for vid in self._arrived():  # reached the end of the exit road (SUMO alone)
             self._driven.pop(vid, None)
+            self._seen.pop(vid, None)
             self._placed.discard(vid)
 
     def approaching(self) -> list[ApproachVehicle]:
         """Inserted vehicles SUMO still drives, nearest to the gate first."""
         out = []
+        seen = self._seen
+        front_m = self._shape.front_m
         for vid, start in self._driven.items():
-            x, y = self._get_position(vid)
-            pose = sumo_to_pose(x, y, self._get_angle(vid), self._shape)
-            out.append(ApproachVehicle(vid, pose, self._gate_s - start - self._get_distance(vid)))
-        out.sort(key=lambda v: v.front_to_gate_m)
+            to_gate = self._gate_s - start - self._get_distance(vid)
+            last = seen.get(vid)
+            if last is not None and last.front_to_gate_m == to_gate:
+                out.append(last)
+                continue
+            if to_gate >= 0.0:
+                gx, gy, gh = self._gate_pose[vid]
+                back = to_gate + front_m
+                pose = Pose2D(gx - back * math.cos(gh), gy - back * math.sin(gh), gh)
+            else:  # past the gate and still driven by SUMO (nobody took it over)
+                x, y = self._get_position(vid)
+                pose = sumo_to_pose(x, y, self._get_angle(vid), self._shape)
+            seen[vid] = av = ApproachVehicle(vid, pose, to_gate)
+            out.append(av)
+        out.sort(key=_to_gate)
         return out
 
     def take_over(self, vehicle_id: str) -> None:
@@ -187,6 +265,7 @@ class SumoBridge:
         if vehicle_id not in self._driven:
             raise KeyError(f"vehicle {vehicle_id!r} is not driven by SUMO")
         del self._driven[vehicle_id]
+        self._seen.pop(vehicle_id, None)
         veh = self._api.vehicle
         veh.setSpeedMode(vehicle_id, SPEED_MODE_PLACED)
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
@@ -200,6 +279,29 @@ class SumoBridge:
         exactly, off the road. Call once per step per controlled vehicle.
         """
         x, y, angle = pose_to_sumo(pose, self._shape)
+        hit = self._straight.locate(x, y, pose.heading) if on_lane else None
+        if hit is not None:
+            last = self._on_straight.get(vehicle_id)
+            runs = last[2] + 1 if last is not None and last[0] == hit[0] else 1
+            self._on_straight[vehicle_id] = (hit[0], hit[1], runs)
+            if runs > FAST_AFTER_PLACEMENTS:
+                speed = (hit[1] - last[1]) / self._dt
+                start = hit[1] - speed * self._dt
+                if speed >= 0.0 and start >= 0.0:
+                    # Put it where it was and give it the speed that takes it to the new position in
+                    # this step (speed mode 0: exactly speed * dt), so followers see its true speed.
+                    self._move_to(vehicle_id, hit[0], start)
+                    self._set_speed(vehicle_id, speed)
+                    self._speed_set.add(vehicle_id)
+                    return
+            # The first placements on this straight piece go through moveToXY, which maps the
+            # vehicle and zeroes its lateral offset and lateral speed (in the U-turn the front
+            # bumper is off the lane's centre line; moveTo right after that misplaces it once).
+        else:
+            self._on_straight.pop(vehicle_id, None)
+        if vehicle_id in self._speed_set:
+            self._speed_set.discard(vehicle_id)
+            self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
         self._moved.add(vehicle_id)
         if on_lane:
             self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
@@ -218,6 +320,9 @@ class SumoBridge:
             self._api.vehicle.remove(vehicle_id, REMOVE_PARKING)
         self._placed.discard(vehicle_id)
         self._driven.pop(vehicle_id, None)
+        self._seen.pop(vehicle_id, None)
+        self._on_straight.pop(vehicle_id, None)
+        self._speed_set.discard(vehicle_id)
 
     def expected_vehicles(self) -> int:
         """Vehicles on the road or still to be inserted (0 once every arrival has left the network)."""

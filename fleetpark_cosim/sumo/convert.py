@@ -49,7 +49,8 @@ def pose_to_sumo(pose: Pose2D, shape: VehicleShape) -> tuple[float, float, float
 
 def sumo_to_pose(x: float, y: float, angle_deg: float, shape: VehicleShape) -> Pose2D:
     """Rear-axle pose of SUMO's front-bumper position and compass angle."""
-    heading = float(sumo_angle_to_heading(angle_deg))
+    # math, not numpy: this runs for every SUMO-driven vehicle every step
+    heading = (math.radians(90.0 - angle_deg) + math.pi) % (2.0 * math.pi) - math.pi
     return Pose2D(x - shape.front_m * math.cos(heading), y - shape.front_m * math.sin(heading), heading)
 
 
