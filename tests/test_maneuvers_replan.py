@@ -1,0 +1,70 @@
+"""Online re-plan: from a vehicle's pose mid-maneuver, around another vehicle, or an explicit failure."""
+
+import numpy as np
+import pytest
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.geometry import Pose2D, body_corners, polygons_overlap
+from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
+from fleetpark_cosim.maneuvers import ManeuverCase, ManeuverError, ManeuverLibrary, place_maneuver, replan
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+
+
+@pytest.fixture(scope="module")
+def world():
+    cfg = load_config(DEFAULT_CONFIG)
+    return cfg, build_lot(cfg.lot), ManeuverLibrary.load(cfg)
+
+
+def _other_car(cfg, lot, spot, lane, ahead_m):
+    aisle = lot.aisle(spot.section)
+    x, y, h = aisle.to_world(lot.spot_local_x(spot) + ahead_m, aisle.lane_offset(lane), 0.0)
+    return body_corners(float(x), float(y), float(h), cfg.vehicle.shape)
+
+
+def test_replan_from_mid_maneuver_around_a_vehicle(world):
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.FAR, 6, 1)                      # far aisle: rotated frame
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    P = place_maneuver(m, lot, spot)
+    start = Pose2D(*P[20])
+    other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
+    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], time_limit_s=10.0)
+    assert res.ok, res.reason
+    assert res.poses[0] == pytest.approx([start.x, start.y, start.heading], abs=1e-4)
+    assert res.t_s[0] == 0.0 and np.all(np.diff(res.t_s) > 0)
+    last = body_corners(res.poses[-1, 0], res.poses[-1, 1], res.poses[-1, 2], cfg.vehicle.shape)
+    r = spot.rect
+    assert (last[:, 0] >= r.x_min - 1e-4).all() and (last[:, 0] <= r.x_max + 1e-4).all()
+    assert (last[:, 1] >= r.y_min - 1e-4).all() and (last[:, 1] <= r.y_max + 1e-4).all()
+    for b in body_corners(res.poses[:, 0], res.poses[:, 1], res.poses[:, 2], cfg.vehicle.shape):
+        assert not polygons_overlap(b, other)
+
+
+def test_blocked_spot_is_reported_not_raised(world):
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.NEAR, 10, 0)
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.FORWARD))
+    start = Pose2D(*place_maneuver(m, lot, spot)[0])
+    r = spot.rect
+    blocker = np.array([[r.x_min + 0.5, r.y_min + 1], [r.x_max - 0.5, r.y_min + 1],
+                        [r.x_max - 0.5, r.y_max - 1], [r.x_min + 0.5, r.y_max - 1]])
+    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [blocker], time_limit_s=1.0)
+    assert not res.ok and res.poses is None and res.reason
+
+
+def test_start_touching_an_obstacle_is_reported(world):
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.NEAR, 10, 0)
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    start = Pose2D(*place_maneuver(m, lot, spot)[0])
+    on_top = body_corners(start.x + 1.0, start.y, start.heading, cfg.vehicle.shape)
+    res = replan(cfg, lot, start, spot, ParkPose.REVERSE, [on_top], time_limit_s=1.0)
+    assert not res.ok and "start pose" in res.reason
+
+
+def test_malformed_obstacle_is_a_clear_error(world):
+    cfg, lot, lib = world
+    spot = lot.spots[3]
+    with pytest.raises(ManeuverError, match="replan obstacle 0"):
+        replan(cfg, lot, Pose2D(0, 0, 0), spot, ParkPose.FORWARD, [np.zeros((2, 2))], 1.0)
