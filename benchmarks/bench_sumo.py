@@ -60,12 +60,24 @@ def main() -> None:
     for _ in range(k):
         b.step()
     step_us = (time.perf_counter() - t) / k * 1e6
-    t = time.perf_counter()
-    for _ in range(k):
-        b.approaching()
-    appr_us = (time.perf_counter() - t) / k * 1e6
     b.close()
-    print(f"step with {n} SUMO-driven vehicles: {step_us:.1f} us; approaching(): {appr_us:.1f} us")
+    # approaching() once per step, as the loop calls it, on a held outside queue of 20
+    b = SumoBridge(cfg, lot, net, [Arrival("h", 0.1, LaneId.INNER)] + twenty[1:], seed)
+    for _ in range(3):
+        b.step()
+    held = b.approaching()[0]
+    b.take_over(held.vehicle_id)
+    total = 0.0
+    for i in range(k):
+        b.place(held.vehicle_id, held.pose, on_lane=True)
+        b.step()
+        t = time.perf_counter()
+        queue = b.approaching()
+        total += time.perf_counter() - t
+    appr_us = total / k * 1e6
+    b.close()
+    print(f"step with {n} SUMO-driven vehicles: {step_us:.1f} us; approaching() with a queue of "
+          f"{len(queue)}: {appr_us:.1f} us per step")
 
     # place(): moveToXY on the lane and off the road, per call
     b = SumoBridge(cfg, lot, net, [Arrival("p", 0.1, LaneId.INNER)], seed)
@@ -99,7 +111,7 @@ def main() -> None:
           f"{wall / r0.steps * 1e6:.1f} us per step)")
     print(f"start_ms={_median_ms(starts):.2f} load_ms={_median_ms(loads):.2f} step_us={step_us:.1f} "
           f"place_on_lane_us={times['on lane']:.1f} place_off_road_us={times['off road']:.1f} "
-          f"sumo_alone_wall_s={wall:.4f} sumo_alone_realtime_factor={r0.sim_time_s / wall:.0f}")
+          f"approaching_us={appr_us:.1f} sumo_alone_wall_s={wall:.4f} sumo_alone_realtime_factor={r0.sim_time_s / wall:.0f}")
 
 
 if __name__ == "__main__":
