@@ -80,8 +80,6 @@ def test_always_occupied_spots_start_in_the_u_turn(world):
     """The paper keeps the far spots right after the U-turn occupied: 6 m before them is still the turn."""
     cfg, lot, lib = world
     aisle_end = cfg.lot.x_start_m + cfg.lot.columns * cfg.lot.spot_width_m
-    assert lot.always_occupied
-    for sid in lot.always_occupied:
-        spot = lot.spots[sid]
-        start_x = spot.x_center - lot.aisle(spot.section).direction * cfg.maneuvers.start_offset_m
-        assert start_x > aisle_end
+    in_turn = {s.spot_id for s in lot.spots
+               if s.x_center - lot.aisle(s.section).direction * cfg.maneuvers.start_offset_m > aisle_end}
+    assert in_turn and in_turn == set(lot.always_occupied)
