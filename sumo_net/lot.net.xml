@@ -1,17 +1,17 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13T17:34:27.601227+00:00 by Eclipse SUMO netconvert 1.28.0
+<!-- generated on 2026-12-13T17:41:09.896085+00:00 by Eclipse SUMO netconvert 1.28.0
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
-        <node-files value="/work/main/sumo_net/lot.nod.xml"/>
-        <edge-files value="/work/main/sumo_net/lot.edg.xml"/>
-        <connection-files value="/work/main/sumo_net/lot.con.xml"/>
+        <node-files value="lot.nod.xml"/>
+        <edge-files value="lot.edg.xml"/>
+        <connection-files value="lot.con.xml"/>
     </input>
 
     <output>
         <precision value="4"/>
-        <output-file value="/work/main/sumo_net/tmpw7vuwy83/lot.net.xml"/>
+        <output-file value="lot.net.xml.new"/>
         <output.street-names value="false"/>
     </output>
 

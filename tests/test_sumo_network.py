@@ -99,6 +99,8 @@ def test_stamp_skips_rebuild_and_changes_with_the_geometry(built, tmp_path) -> N
     rebuilt = ensure_network(longer, build_lot(longer.lot))
     assert json.loads(rebuilt.stamp.read_text())["input_hash"] == input_hash(longer)
     assert 'shape="-283,0 -33,0"' in (rebuilt.directory / "lot.edg.xml").read_text()
+    # settings the files do not depend on leave the hash alone
+    assert input_hash(cfg.with_overrides(lot={"takeover_before_gate_m": 5.0})) == input_hash(cfg)
 
 
 def test_committed_paper_network_is_current() -> None:

@@ -30,7 +30,7 @@ import math
 import os
 import subprocess
 import tempfile
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 from typing import Iterator
@@ -42,7 +42,7 @@ from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
-BUILDER_VERSION = 3
+BUILDER_VERSION = 5
 # Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
 # error below 0.3 mm on a 7 m radius.
 ARC_STEP_RAD = math.radians(1.0)
@@ -90,6 +90,12 @@ EDGE_SPEED_MPS = 1000.0
 PLACED_DECEL_MPS2 = 10000.0
 
 
+# The lot settings the files depend on (not e.g. the takeover line or the initial occupancy).
+NETWORK_LOT_FIELDS = ("x_start_m", "columns", "spot_width_m", "spot_depth_m", "lane_width_m", "near_center_y_m",
+                      "far_center_y_m", "inner_turn_radius_m", "outer_turn_radius_m", "approach_length_m",
+                      "exit_length_m")
+
+
 @dataclass(frozen=True)
 class NetworkFiles:
     """The built files of one lot (absolute paths) and the hash of their inputs."""
@@ -113,7 +119,7 @@ def input_hash(cfg: ScenarioConfig) -> str:
     """Hash of everything the files depend on: lot and body geometry, vehicle-type values, step."""
     payload = {
         "builder": BUILDER_VERSION,
-        "lot": asdict(cfg.lot),
+        "lot": {k: getattr(cfg.lot, k) for k in NETWORK_LOT_FIELDS},
         "body": [cfg.vehicle.length_m, cfg.vehicle.width_m],
         "v_ref_mps": cfg.timing.v_ref_mps,
         "dt_s": cfg.timing.dt_s,
@@ -150,26 +156,26 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
     _write(plain["nod"], nodes_xml(lot, cfg))
     _write(plain["edg"], edges_xml(lot, cfg))
     _write(plain["con"], connections_xml())
-    with tempfile.TemporaryDirectory(dir=directory) as tmp:
-        out = Path(tmp) / "lot.net.xml"
-        cmd = [str(sumo_binary("netconvert")),
-               "--node-files", str(plain["nod"]), "--edge-files", str(plain["edg"]),
-               "--connection-files", str(plain["con"]), "--output-file", str(out),
-               "--offset.disable-normalization", "true",  # keep the lot's own coordinates
-               "--no-turnarounds", "true",
-               "--geometry.remove", "false",
-               "--precision", str(PRECISION),
-               "--output.street-names", "false",
-               "--no-warnings", "true"]
-        result = subprocess.run(cmd, capture_output=True, text=True)
-        if result.returncode != 0:
-            raise NetworkError(f"netconvert failed ({result.returncode}): {result.stderr.strip()[:500]}")
-        os.replace(out, files.net)
+    # A fixed name for netconvert's output keeps the net's header stable (ensure_network holds the lock).
+    out = directory / "lot.net.xml.new"
+    # Relative file names (run in the network folder): the net's header records them.
+    cmd = [str(sumo_binary("netconvert")),
+           "--node-files", plain["nod"].name, "--edge-files", plain["edg"].name,
+           "--connection-files", plain["con"].name, "--output-file", out.name,
+           "--offset.disable-normalization", "true",  # keep the lot's own coordinates
+           "--no-turnarounds", "true",
+           "--geometry.remove", "false",
+           "--precision", str(PRECISION),
+           "--output.street-names", "false",
+           "--no-warnings", "true"]
+    result = subprocess.run(cmd, capture_output=True, text=True, cwd=directory)
+    if result.returncode != 0:
+        raise NetworkError(f"netconvert failed ({result.returncode}): {result.stderr.strip()[:500]}")
+    os.replace(out, files.net)
     _write(files.parking, parking_xml(lot, cfg.vehicle.length_m))
     _write(files.fleet, fleet_xml(cfg))
     _write(files.sumocfg, sumocfg_xml(cfg, files))
-    _write(files.stamp, json.dumps({"input_hash": files.input_hash, "layout_id": lot.geometry_id()},
-                                   indent=2) + "\n")
+    _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
     return files
 
 
