@@ -75,3 +75,17 @@ def test_a_clear_straight_drive_passes_the_clearance_check(setting):
     report = run_checks(states, u, 0.5, Pose2D(*s0[:3]), Pose2D(*states[-1, :3]), 1, geo, lim, True)
     assert report.min_clearance_m == pytest.approx(0.5)       # body side at y = 2.5, spots at y = 3
     assert report.passed
+
+
+def test_fast_search_checker_agrees_with_the_exact_test(setting):
+    from fleetpark_cosim.maneuvers.scene import optimization_scene
+    from fleetpark_cosim.maneuvers.warmstart import CollisionChecker, collision_free
+    cfg, geo, lim = setting
+    pentagon = np.array([[0.0, 0.0], [1.0, -0.2], [1.5, 1.0], [0.5, 1.6], [-0.3, 0.8]])
+    scene = optimization_scene(geo, -1).with_polygons([pentagon])
+    rng = np.random.default_rng(7)
+    poses = np.column_stack([rng.uniform(-10, 10, 5000), rng.uniform(-8, 8, 5000), rng.uniform(-4, 4, 5000)])
+    fast = CollisionChecker(scene, geo.shape, 0.02).free(poses)
+    exact = collision_free(poses, scene, geo.shape, 0.02)
+    assert fast.sum() > 100 and (~fast).sum() > 100
+    assert np.array_equal(fast, exact)

@@ -56,9 +56,13 @@ class ManeuverInfo:
     checks: CheckReport
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Maneuver:
-    """One stored maneuver: samples in the maneuver frame (arrays (N,), SI units, t_s from 0)."""
+    """One stored maneuver: samples in the maneuver frame (arrays (N,), SI units, t_s from 0).
+
+    t_s (s), x, y (m), heading (rad, continuous), v (m/s), steer (rad), accel (m/s^2); the arrays are
+    read-only. Compared by identity (arrays have no single truth value).
+    """
 
     case: ManeuverCase
     t_s: np.ndarray
@@ -69,6 +73,10 @@ class Maneuver:
     steer: np.ndarray
     accel: np.ndarray
     info: ManeuverInfo
+
+    def __post_init__(self) -> None:
+        for name in _ARRAYS:
+            getattr(self, name).setflags(write=False)
 
     @property
     def n_samples(self) -> int:

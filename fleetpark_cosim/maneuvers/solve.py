@@ -54,6 +54,9 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
     if not 2 <= man.min_samples <= man.max_samples:
         raise ManeuverError(f"maneuvers.min_samples/max_samples: need 2 <= {man.min_samples} <= "
                             f"{man.max_samples}")
+    if not (man.time_weight >= 0 and man.effort_weight >= 0 and man.time_weight + man.effort_weight > 0):
+        raise ManeuverError(f"maneuvers.time_weight/effort_weight: need both >= 0 and one > 0, got "
+                            f"{man.time_weight} and {man.effort_weight}")
     if not man.warm_start_sample_s > 0:
         raise ManeuverError(f"maneuvers.warm_start_sample_s: must be positive, got {man.warm_start_sample_s}")
     t0 = time.perf_counter()

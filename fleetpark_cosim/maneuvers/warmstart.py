@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import Pose2D, VehicleShape, body_corners, wrap_angle
+from ..geometry import Pose2D, VehicleShape, body_corners
 from .collision import axis_separation, half_plane_margin
 from .scene import Scene
 
