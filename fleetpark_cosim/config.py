@@ -51,8 +51,9 @@ class LotConfig:
     inner_turn_radius_m: float = 4.0
     outer_turn_radius_m: float = 7.0
     grid_margin_before_gate_m: float = 12.0   # the grid also covers this much of the approach
-    takeover_before_gate_m: float = 2.0       # the controller takes a vehicle over when its front
-                                              # bumper is this far before the entrance gate
+    takeover_before_gate_m: float = 7.0       # the controller takes a vehicle over when its front
+                                              # bumper is this far before the entrance gate: behind every
+                                              # maneuver's footprint (checked when the lot is loaded)
     approach_length_m: float = 400.0     # SUMO road before the gate where the outside queue forms
     exit_length_m: float = 60.0          # SUMO road after the outlet gate
     initially_free: int = 48             # spots free at the start of a run (the others are parked)
@@ -135,6 +136,15 @@ class DeadlockConfig:
 
 
 @dataclass(frozen=True)
+class RulesConfig:
+    """How the yield rules read the paper where its equations and Algorithm 2 differ (docs/model.md)."""
+
+    # Algorithm 2 reserves the remaining maneuver B_M only of maneuvering vehicles whose own checks
+    # hold ("clear"); eqs. (5b, 6b) read as every maneuvering vehicle's B_M ("all").
+    reserve_maneuvers: Literal["clear", "all"] = "clear"
+
+
+@dataclass(frozen=True)
 class SumoConfig:
     net_dir: str = "../sumo_net"         # network files built from the lot (relative to the config file)
     min_gap_m: float = 2.5               # SUMO car-following gap on the approach (SUMO's default)
@@ -161,6 +171,7 @@ class ScenarioConfig:
     policy: PolicyConfig = field(default_factory=PolicyConfig)
     maneuvers: ManeuverConfig = field(default_factory=ManeuverConfig)
     deadlock: DeadlockConfig = field(default_factory=DeadlockConfig)
+    rules: RulesConfig = field(default_factory=RulesConfig)
     sumo: SumoConfig = field(default_factory=SumoConfig)
     run: RunConfig = field(default_factory=RunConfig)
     base_dir: str = "."                  # folder of the config file; set by the loader
@@ -356,6 +367,6 @@ def validate(cfg: ScenarioConfig) -> None:
 
 __all__ = [
     "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "ManeuverConfig",
-    "PolicyConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
+    "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
     "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

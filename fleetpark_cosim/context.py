@@ -7,10 +7,12 @@ indexes precomputed tables.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .controller import Replanned
 from .config import ArrivalConfig, ConfigError, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
 from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
@@ -39,13 +41,13 @@ class LibraryManeuvers:
             self._cache[key] = hit
         return hit
 
-    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose,
-               obstacles: list[np.ndarray]) -> tuple[np.ndarray, ManeuverFootprints] | None:
+    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> Replanned:
         result = replan(self.cfg, self.lot, start, spot, pose, obstacles,
                         self.cfg.maneuvers.replan_time_limit_s)
         if not result.ok or result.poses is None or result.t_s is None:
-            return None
-        return self._with_footprints(result.poses, result.t_s)
+            return Replanned(None, None, result.reason)
+        poses, fps = self._with_footprints(result.poses, result.t_s)
+        return Replanned(poses, fps)
 
     def _with_footprints(self, world: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, ManeuverFootprints]:
         poses = playback_poses(world, t_s, self.cfg.timing.playback, self.cfg.timing.dt_s)
@@ -89,4 +91,33 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
                                   cfg.grid.footprint_ds_m)
              for lane in LaneId}
     library = ManeuverLibrary.load(cfg)
-    return LotContext(lot, grid, paths, LibraryManeuvers(cfg, lot, grid, library))
+    maneuvers = LibraryManeuvers(cfg, lot, grid, library)
+    check_takeover_line(cfg, lot, grid, maneuvers)
+    return LotContext(lot, grid, paths, maneuvers)
+
+
+def check_takeover_line(cfg: ScenarioConfig, lot: Lot, grid: Grid, maneuvers: LibraryManeuvers) -> None:
+    """Vehicles SUMO drives up to the takeover line must stay clear of every maneuver's grid cells.
+
+    SUMO's car following knows nothing of reserved maneuvers, so the line where the controller
+    takes vehicles over must lie behind the footprint of every maneuver (the one into the spot
+    next to the entrance starts before the gate). Also warms the placed-maneuver cache.
+    """
+    gate_x = lot.entrance[0][0]
+    leftmost = math.inf
+    worst = None
+    for spot in lot.spots:
+        for lane in LaneId:
+            for pose in ParkPose:
+                _, fps = maneuvers.placed(spot, lane, pose)
+                cols = np.nonzero(grid.to_mask(fps.remaining[0]).any(axis=0))[0]
+                edge = grid.origin_x + cols.min() * grid.cell_m
+                if edge < leftmost:
+                    leftmost, worst = edge, spot
+    # A vehicle is taken over within one step past the line; its table body reaches ds/2 further.
+    front_x = gate_x - cfg.lot.takeover_before_gate_m + cfg.grid.footprint_ds_m / 2
+    if front_x > leftmost + 1e-9:
+        need = gate_x - leftmost + cfg.grid.footprint_ds_m / 2
+        raise ConfigError(f"lot.takeover_before_gate_m: {cfg.lot.takeover_before_gate_m} m lets vehicles wait "
+                          f"inside the maneuver area of spot {worst.spot_id} ({worst.section.value} X={worst.X} "
+                          f"Y={worst.Y}), which reaches x = {leftmost:g} m; need at least {need:.2f} m")

@@ -41,9 +41,21 @@ class ManeuverSource(Protocol):
     def placed(self, spot: Spot, lane: LaneId, pose: ParkPose) -> tuple[np.ndarray, ManeuverFootprints]:
         """Playback poses (M, 3), world rear axle, and their footprints for a library maneuver."""
 
-    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose,
-               obstacles: list[np.ndarray]) -> tuple[np.ndarray, ManeuverFootprints] | None:
-        """A new maneuver from `start` avoiding `obstacles`, or None if infeasible in time."""
+    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> "Replanned":
+        """A new maneuver from `start` avoiding `obstacles` (world polygons), or the reason there is none."""
+
+
+@dataclass(frozen=True)
+class Replanned:
+    """The answer of an online re-plan: playback poses and footprints, or why not."""
+
+    poses: np.ndarray | None
+    footprints: ManeuverFootprints | None
+    reason: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.poses is not None
 
 
 @dataclass
@@ -123,7 +135,8 @@ class Controller:
         self.preview_m = cfg.grid.preview_steps * self.step_m
         self.deadlocks = 0
         self.deadlocks_unresolved = 0
-        self._deadlock_stage = 0               # resolutions tried in the current deadlock episode
+        self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
+        self._tried = 0
         self._stalled_steps = 0
 
     # ------------------------------------------------------------------ admission
@@ -162,6 +175,7 @@ class Controller:
         reserved = 0
         reserved_before = [0] * n
         reach = 0
+        reserve_all = self.cfg.rules.reserve_maneuvers == "all"
         for i, a in enumerate(agents):
             reserved_before[i] = reserved
             if a.mode is Mode.MANEUVERING:
@@ -174,6 +188,7 @@ class Controller:
                     rule[i] = Rule.MANEUVER_MANEUVER.value
                 else:
                     go[i] = True
+                if go[i] or reserve_all:
                     reserved |= dm
         # Third loop: queuing vehicles check eqs. (5a, 5b) against the bodies and earlier reserved maneuvers.
         for i, a in enumerate(agents):
@@ -196,8 +211,7 @@ class Controller:
             out.deadlock = True
             self._resolve_deadlock(t_s, out)
             return out
-        self._deadlock_stage = 0
-        self._stalled_steps = 0
+        self._end_deadlock()
 
         for i, a in enumerate(agents):
             if go[i]:
@@ -267,47 +281,61 @@ class Controller:
 
     # ------------------------------------------------------------------ deadlocks
     def _resolve_deadlock(self, t_s: float, out: StepOutcome) -> None:
-        """Every active vehicle yields: try the configured resolutions in order, one per step."""
-        if self._deadlock_stage == 0 and self._stalled_steps == 0:
-            self.deadlocks += 1
-            out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
+        """Every active vehicle yields: apply the next resolution of this deadlock, one per step.
+
+        Candidates are the maneuvering vehicles in priority order (earliest arrival first); each gets
+        the configured resolutions in order (deadlock.resolve), the first candidate first.
+        """
+        if not self._resolutions:
+            if self._stalled_steps == 0:
+                self.deadlocks += 1
+                out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
+                self._resolutions = [(how, a) for a in self.agents if a.mode is Mode.MANEUVERING
+                                     for how in self.cfg.deadlock.resolve]
+                self._tried = 0
         self._stalled_steps += 1
         for a in self.agents:
             a.wait_steps += 1
-        steps = self.cfg.deadlock.resolve
-        target = next((a for a in self.agents if a.mode is Mode.MANEUVERING), None)
-        while self._deadlock_stage < len(steps):
-            how = steps[self._deadlock_stage]
-            self._deadlock_stage += 1
-            if target is not None and self._apply_resolution(how, target):
+        while self._tried < len(self._resolutions):
+            how, target = self._resolutions[self._tried]
+            self._tried += 1
+            done, why = self._apply_resolution(how, target)
+            if done:
                 self._stalled_steps = 0
-                out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED,
-                                        "alternative maneuver" if how == "alternative" else "re-planned maneuver"))
+                out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
                 return
-        if self._stalled_steps >= self.cfg.deadlock.stall_steps or target is None:
+            if why:
+                out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLUTION_FAILED, why))
+        if self._stalled_steps >= self.cfg.deadlock.stall_steps or not self._resolutions:
             self.deadlocks_unresolved += 1
             out.stalled = True
             out.events.append(Event(t_s, "", EventKind.UNRESOLVED, f"stuck={self._stuck_ids()}"))
 
-    def _apply_resolution(self, how: str, a: Agent) -> bool:
+    def _end_deadlock(self) -> None:
+        self._resolutions = []
+        self._tried = 0
+        self._stalled_steps = 0
+
+    def _apply_resolution(self, how: str, a: Agent) -> tuple[bool, str]:
+        """Try one resolution on one vehicle: (applied, what happened)."""
         assert a.plan is not None
         if how == "alternative":
-            # The library's alternative starts where this one did: only possible before it moved.
+            # The library's alternative starts where this one did: only possible before the vehicle moved.
             if a.alternative_used or a.plan.k != 0:
-                return False
+                return False, ""
             a.alternative_used = True
             a.pose_choice = OTHER_POSE[a.pose_choice]
             poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
             a.plan = ManeuverPlan(poses, fps)
-            return True
+            return True, f"alternative maneuver ({a.pose_choice.value})"
         obstacles = [self._cell_box(b) for b in self.agents if b is not a]
         result = self.maneuvers.replan(a.pose(), a.spot, a.pose_choice, obstacles)
-        if result is None:
-            return False
-        poses, fps = result
-        a.plan = ManeuverPlan(poses, fps)
+        if not result.ok:
+            return False, f"re-plan failed: {result.reason}"
+        assert result.poses is not None and result.footprints is not None
+        a.plan = ManeuverPlan(result.poses, result.footprints)
         a.replanned = True
-        return True
+        return True, f"re-planned maneuver ({len(result.poses)} samples)"
 
     def _cell_box(self, b: Agent) -> np.ndarray:
         """The bounding box of a vehicle's grid cells: what a re-plan must avoid to clear the grid rules."""

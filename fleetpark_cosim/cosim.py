@@ -77,6 +77,8 @@ class CoSimulation:
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoBridge | None = None
+        self.sim_time_s = 0.0
+        self.sumo_counters = None
 
     # ------------------------------------------------------------------ the loop
     def run(self, net) -> None:
@@ -94,6 +96,8 @@ class CoSimulation:
                     self.status = RunStatus.STALLED
                     break
         finally:
+            self.sim_time_s = self.bridge.time_s
+            self.sumo_counters = self.bridge.counters()
             self.bridge.close()
         for agent in self.controller.agents:  # vehicles still in the lot when the run ended
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
@@ -110,6 +114,11 @@ class CoSimulation:
         poses_before = self._controlled_poses() if self.log.detailed or self.recorder else None
         outcome = self.controller.step(t)
         events.extend(outcome.events)
+        if self.recorder is not None:
+            for e in outcome.events:
+                if e.kind is EventKind.RESOLVED:
+                    agent = next(a for a in self.controller.agents if a.vehicle_id == e.vehicle_id)
+                    self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         for agent in self.controller.agents:
             pose = agent.pose()
             bridge.place(agent.vehicle_id, pose, on_lane=agent.mode is Mode.QUEUING)
@@ -140,6 +149,8 @@ class CoSimulation:
             rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section.value, agent.spot.X, agent.spot.Y,
                                                       agent.spot.spot_id)
             events.append(event)
+            if self.recorder is not None:
+                self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
         return still_outside
 
@@ -149,6 +160,18 @@ class CoSimulation:
             a = self.arrivals[self.n_arrived]
             events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={a.lane.value}"))
             self.n_arrived += 1
+
+    def _plan_xy(self, agent: Agent) -> np.ndarray:
+        """Body-centre points of a vehicle's remaining plan: its lane up to the maneuver start, then the maneuver."""
+        if agent.plan is not None:
+            poses = agent.plan.poses[agent.plan.k:]
+        else:
+            s = np.append(np.arange(agent.s, agent.s_start, 0.5), agent.s_start)
+            x, y, h = agent.lane_path.pose_at(s)
+            maneuver, _ = self.ctx.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)
+            poses = np.vstack([np.column_stack([x, y, h]), maneuver])
+        cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
+        return np.column_stack([cx, cy])
 
     def _controlled_poses(self) -> list[tuple[Agent, float, float, float, Mode]]:
         out = []
@@ -220,9 +243,12 @@ class CoSimulation:
             "mtt_s": round(mtt, 6) if parked else None, "mql": self.log.max_queue,
             "n_vehicles": len(self.arrivals), "n_parked": len(parked),
             "deadlocks": self.controller.deadlocks, "deadlocks_unresolved": self.controller.deadlocks_unresolved,
-            "sim_time_s": round(self.bridge.time_s if self.bridge else 0.0, 9),
+            "sim_time_s": round(self.sim_time_s, 9),
             "wall_time_s": round(wall_time_s, 4), "status": self.status,
             "stuck_vehicles": self.controller.stuck_vehicles() if self.status != RunStatus.COMPLETED else [],
+            "sumo_collisions": self.sumo_counters.collisions if self.sumo_counters else None,
+            "sumo_teleports": self.sumo_counters.teleports if self.sumo_counters else None,
+            "sumo_emergency_braking": self.sumo_counters.emergency_braking if self.sumo_counters else None,
         }
         return {"settings": settings, "results": results}
 

@@ -30,6 +30,7 @@ class EventKind(str, Enum):
     MANEUVER_START = "maneuver_start"
     DEADLOCK = "deadlock"        # every active vehicle yields
     RESOLVED = "resolved"        # a deadlock resolution was applied (detail says which)
+    RESOLUTION_FAILED = "resolution_failed"  # a resolution could not be applied (detail says why)
     UNRESOLVED = "unresolved"    # the resolution failed; the run ends stalled
     PARKED = "parked"
 

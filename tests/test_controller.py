@@ -11,7 +11,7 @@ import pytest
 
 from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.controller import Controller, maneuver_start_s
+from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s
 from fleetpark_cosim.frames import EventKind, Mode
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
 from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
@@ -68,9 +68,9 @@ class ScriptedManeuvers:
     def replan(self, start, spot, pose, obstacles):
         self.replans += 1
         if self.replan_result is None:
-            return None
+            return Replanned(None, None, "infeasible")
         poses = self._poses(self.replan_result((start.x, start.y, start.heading), spot))
-        return poses, ManeuverFootprints(self.grid, poses, self.shape)
+        return Replanned(poses, ManeuverFootprints(self.grid, poses, self.shape))
 
 
 def into_spot(start, spot):
@@ -248,7 +248,7 @@ def test_deadlock_resolved_by_the_alternative_maneuver(world):
     ctl, _, m, q = _deadlock_scene(world, {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in})
     out = ctl.step(0.0)
     assert out.deadlock and not out.stalled
-    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["alternative maneuver"]
+    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["alternative maneuver (forward)"]
     assert m.pose_choice is ParkPose.FORWARD
     out = ctl.step(0.1)
     assert not out.deadlock and m.plan.k == 1
@@ -260,7 +260,8 @@ def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
                                         replan_result=into_spot)
     assert ctl.step(0.0).deadlock          # alternative tried: it sweeps over q as well
     out = ctl.step(0.1)
-    assert out.deadlock and [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["re-planned maneuver"]
+    assert out.deadlock
+    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["re-planned maneuver (21 samples)"]
     assert source.replans == 1
     out = ctl.step(0.2)
     assert not out.deadlock and m.plan.k == 1
@@ -281,3 +282,25 @@ def test_unresolvable_deadlock_ends_the_run_stalled(world):
     assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 1
     assert sorted(ctl.stuck_vehicles()) == ["m", "q"]
     assert any(e.kind is EventKind.UNRESOLVED for e in out.events)
+
+
+@pytest.mark.parametrize("reserve,q_yields", [("clear", False), ("all", True)])
+def test_reservation_of_a_yielding_maneuver_follows_rules_reserve_maneuvers(world, reserve, q_yields):
+    """Algorithm 2 ("clear"): a yielding maneuvering vehicle reserves nothing; eqs. 5b/6b read
+    literally ("all"): its remaining maneuver still holds later vehicles back."""
+    cfg, lot, grid, paths = world
+    world_r = (cfg.with_overrides(rules={"reserve_maneuvers": reserve}), lot, grid, paths)
+    spot = near_spot(lot, 4.5)
+    shapes = {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in}
+    ctl, _ = make_controller(world_r, {"m": spot, "q": near_spot(lot, 31.5), "b": near_spot(lot, 28.5)},
+                             shapes=shapes)
+    m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)
+    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)  # D(q) in m's reversing area only
+    b, _ = ctl.admit("b", 2, LaneId.INNER, ParkPose.FORWARD, 37.0, 0.0)  # body in m's way ahead
+    b.s_start = b.s
+    out = ctl.step(0.0)
+    assert [e.rule for e in yields(out, "m")] == ["6a"] and m.plan.k == 0
+    assert bool(yields(out, "q")) is q_yields
+    assert q.s == pytest.approx(20.2 if q_yields else 20.6)
+    if q_yields:
+        assert yields(out, "q")[0].rule == "5b"
