@@ -53,6 +53,7 @@ class ManeuverInfo:
     warm_start_expansions: int
     warm_start_gear_changes: int
     margin_tightening_m: float
+    back_line_margin_m: float
     checks: CheckReport
 
 
@@ -147,7 +148,7 @@ def build_case(cfg: ScenarioConfig, case: ManeuverCase) -> Maneuver:
     s = ocp.states
     info = ManeuverInfo(ocp.status, ocp.success, ocp.iterations, ocp.solve_time_s, ocp.objective,
                         sol.warm_start_time_s, sol.warm.path.expansions, sol.warm.path.gear_changes,
-                        sol.tightening_m, sol.checks)
+                        sol.tightening_m, sol.boundary_m, sol.checks)
     return Maneuver(case, t, s[:, 0].copy(), s[:, 1].copy(), s[:, 2].copy(), s[:, 3].copy(), steer, accel, info)
 
 

@@ -8,7 +8,7 @@ k = 0..N-1; one sampling time h (free final time T = N h); for every obstacle po
     s.t. s_{k+1} = midpoint_step(s_k, u_k, h)           (kinematic bicycle, rear axle)
          s_0 = start (v = 0), s_N = goal (v = 0)
          |steer| <= max, |accel| <= max, v_min <= v <= v_max, |steer_{k+1} - steer_k| <= rate h
-         every body corner inside every keep-in half-plane (exact for a rectangle)
+         every body corner inside every keep-in half-plane at k = 1..N-1 (exact for a rectangle)
          -g^T mu + (A t_k - b)^T lambda >= d_min,  G^T mu + R_k^T A^T lambda = 0,  ||A^T lambda||^2 <= 1
 The body is {R_k z + t_k : G z <= g}: the rectangle around the rear axle t_k = (x_k, y_k).
 """
@@ -197,12 +197,16 @@ def _compile(st: _Structure) -> _Compiled:
         con(-dsteer - lim.max_steer_rate * h, -inf, 0.0)
     cth, sth = ca.cos(X[2, 1:]), ca.sin(X[2, 1:])
     corners = [(g_vec[0], g_vec[1]), (g_vec[0], -g_vec[3]), (-g_vec[2], -g_vec[3]), (-g_vec[2], g_vec[1])]
+    # samples 1..N-1: the start and the goal are fixed (the goal's placement is the geometry's)
+    ci, si = cth[:-1], sth[:-1]
     for _ in range(st.n_half_planes):
-        hp = ca.SX.sym("hp", 3)                                      # a_x, a_y, b - margin
+        hp = ca.SX.sym("hp", 3)                                      # a_x, a_y, b - sample margin
         params.append(hp)
+        if N < 2:
+            continue
         for cx, cy in corners:
-            px = X[0, 1:] + cth * cx - sth * cy
-            py = X[1, 1:] + sth * cx + cth * cy
+            px = X[0, 1:N] + ci * cx - si * cy
+            py = X[1, 1:N] + si * cx + ci * cy
             con(hp[0] * px + hp[1] * py - hp[2], -inf, 0.0)
     d_min = ca.SX.sym("d_min")
     params.append(d_min)
@@ -259,7 +263,7 @@ def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShap
           [np.clip(init_h, options.h_min_s, options.h_max_s)]]
     lb = [lbx.T.ravel(), np.tile(-umax, N), [options.h_min_s]]
     ub = [ubx.T.ravel(), np.tile(umax, N), [options.h_max_s]]
-    par = [np.array([hp.a[0], hp.a[1], hp.b - hp.margin]) for hp in scene.half_planes]
+    par = [np.array([hp.a[0], hp.a[1], hp.b - hp.sample_margin]) for hp in scene.half_planes]
     par.append(np.array([scene.polygon_margin]))
     for poly in polys:
         A, b = _halfspaces(poly)

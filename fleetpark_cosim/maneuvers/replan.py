@@ -30,6 +30,7 @@ CHECK_RESERVE_S = 0.1  # part of the time limit kept for the checks after IPOPT
 # the library's builds needed 0.01-0.04 m more than d_min at the samples to keep the fine clearance
 # >= 0; a re-plan has no time for refinement re-solves, so it starts tightened
 INITIAL_TIGHTENING_M = 0.04
+INITIAL_BOUNDARY_M = 0.01   # the same for the back line (the samples before the goal)
 # the library's sampling times are 0.28-0.33 s; a re-plan's motion between samples is kept as fine, so
 # that the same tightening covers it (a coarser grid cuts corners by tens of centimetres)
 REPLAN_OPTIONS = SolverOptions(h_max_s=0.35)
@@ -87,7 +88,7 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
                          options=REPLAN_OPTIONS,
                          search_deadline=t0 + SEARCH_SHARE * time_limit_s,
                          solve_deadline=t0 + time_limit_s - CHECK_RESERVE_S,
-                         initial_tightening_m=INITIAL_TIGHTENING_M,
+                         initial_tightening_m=INITIAL_TIGHTENING_M, initial_boundary_m=INITIAL_BOUNDARY_M,
                          # one sample count for every re-plan, so the compiled problem is reused
                          samples=(cfg.maneuvers.max_samples, cfg.maneuvers.max_samples))
     except SearchFailed as exc:

@@ -21,12 +21,23 @@ from .cases import FrameGeometry
 
 @dataclass(frozen=True)
 class HalfPlane:
-    """Keep-in constraint a . p <= b for every body point p; margin (m) is the clearance required."""
+    """Keep-in constraint a . p <= b for every body point p; margin (m) is the clearance required.
+
+    interior_margin (m), if set, applies to the optimizer's samples before the last one instead:
+    reverse parking ends with the body on the back line (margin 0), and if the body bulges over the
+    line between samples on the way, the refinement keeps the samples before the goal that much away.
+    """
 
     a: tuple[float, float]
     b: float
     margin: float
     name: str
+    interior_margin: float | None = None
+
+    @property
+    def sample_margin(self) -> float:
+        """The margin at the optimizer's samples 1..N-1."""
+        return self.margin if self.interior_margin is None else self.interior_margin
 
 
 @dataclass(frozen=True)
@@ -45,9 +56,11 @@ class Scene:
                      self.polygon_margin)
 
 
-    def tightened(self, extra_m: float) -> "Scene":
-        """The same scene with every positive margin raised by extra_m (m); zero margins stay zero."""
-        hps = tuple(HalfPlane(hp.a, hp.b, hp.margin + extra_m if hp.margin > 0 else 0.0, hp.name)
+    def tightened(self, extra_m: float, boundary_extra_m: float = 0.0) -> "Scene":
+        """The scene with every positive margin raised by extra_m (m), and the samples before the
+        goal kept boundary_extra_m (m) from the zero-margin half-planes (the back line)."""
+        hps = tuple(HalfPlane(hp.a, hp.b, hp.margin + extra_m, hp.name) if hp.margin > 0 else
+                    HalfPlane(hp.a, hp.b, 0.0, hp.name, hp.sample_margin + boundary_extra_m)
                     for hp in self.half_planes)
         return Scene(hps, self.polygons, self.polygon_names, self.polygon_margin + extra_m)
 
@@ -72,7 +85,7 @@ def optimization_scene(geo: FrameGeometry, row_sign: int) -> Scene:
     half_planes = (
         # the other row's edge: body stays on the target row's side of it
         HalfPlane((0.0, -s), geo.lane_width, d, "other_row"),
-        # back line of the target row (reverse parking ends on it, so no margin)
+        # back line of the target row: reverse parking ends on it (no margin at the goal)
         HalfPlane((0.0, s), geo.lane_width + geo.spot_depth, 0.0, "back_line"),
         HalfPlane((-1.0, 0.0), L, d, "corridor_start"),
         HalfPlane((1.0, 0.0), L, d, "corridor_end"),

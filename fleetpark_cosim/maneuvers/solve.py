@@ -29,6 +29,7 @@ class Solution:
     checks: CheckReport
     warm_start_time_s: float
     tightening_m: float          # margin added to d_min at the samples to keep the fine clearance >= 0
+    boundary_m: float            # distance of the samples before the goal from the back line
 
 
 def search_bounds(geo: FrameGeometry) -> tuple[float, float, float, float]:
@@ -41,13 +42,15 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
                scene: Scene, extra_polygons: list[np.ndarray] | None = None,
                search: SearchSettings = SearchSettings(), options: SolverOptions = SolverOptions(),
                search_deadline: float | None = None, solve_deadline: float | None = None,
-               samples: tuple[int, int] | None = None, initial_tightening_m: float = 0.0) -> Solution:
+               samples: tuple[int, int] | None = None, initial_tightening_m: float = 0.0,
+               initial_boundary_m: float = 0.0) -> Solution:
     """Search, optimize and check; raises SearchFailed when no warm start exists.
 
     Deadlines are time.perf_counter() values: the search stops at the first, IPOPT at the second, and
     no refinement re-solve starts that would end after it.
     samples: (min, max) stored samples instead of the config's; initial_tightening_m: margin (m) added
-    to d_min at the samples from the first solve on.
+    to d_min at the samples from the first solve on; initial_boundary_m: distance (m) the samples
+    before the goal keep from the back line.
     """
     lim = Limits.from_vehicle(cfg.vehicle)
     man = cfg.maneuvers
@@ -70,21 +73,26 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
     start_u = Pose2D(start.x, start.y, float(warm.states[0, 2]))
     init = (warm.states, warm.controls, warm.h)
     tightening = initial_tightening_m
+    boundary = initial_boundary_m
     for _ in range(MAX_REFINEMENTS + 1):
-        ocp = solve_maneuver(start_u, goal_u, scene.tightened(tightening), geo.shape, lim, *init,
+        ocp = solve_maneuver(start_u, goal_u, scene.tightened(tightening, boundary), geo.shape, lim, *init,
                              man.time_weight, man.effort_weight, options, solve_deadline)
         checks = run_checks(ocp.states, ocp.controls, ocp.h, start_u, goal_u, row_sign, geo, lim,
                             ocp.success, extra_polygons)
         shortfall = -checks.min_clearance_m
+        over_line = -checks.boundary_margin_m
         # a refinement costs about one more solve
         out_of_time = solve_deadline is not None and \
             time.perf_counter() + ocp.solve_time_s >= solve_deadline
-        if not ocp.success or shortfall <= 0 or checks.passed or out_of_time:
+        if not ocp.success or checks.passed or out_of_time or (shortfall <= 0 and over_line <= 0):
             break
         # the body cut a corner between samples: keep that much more distance at the samples
-        tightening += shortfall + REFINEMENT_BUFFER_M
+        if shortfall > 0:
+            tightening += shortfall + REFINEMENT_BUFFER_M
+        if over_line > 0:
+            boundary += over_line + REFINEMENT_BUFFER_M
         init = (ocp.states, ocp.controls, ocp.h)
-    return Solution(ocp, warm, checks, t_ws, tightening)
+    return Solution(ocp, warm, checks, t_ws, tightening, boundary)
 
 
 __all__ = ["SearchFailed", "Solution", "search_bounds", "solve_from"]
