@@ -142,6 +142,10 @@ class RulesConfig:
     # Algorithm 2 reserves the remaining maneuver B_M only of maneuvering vehicles whose own checks
     # hold ("clear"); eqs. (5b, 6b) read as every maneuvering vehicle's B_M ("all").
     reserve_maneuvers: Literal["clear", "all"] = "clear"
+    # The point of a queuing vehicle that follows its lane centre line: the body centre (the body is
+    # symmetric about the path, so a turn sweeps it evenly), or the rear axle (a car's kinematics:
+    # the front swings outward in turns).
+    queue_reference: Literal["body_center", "rear_axle"] = "body_center"
 
 
 @dataclass(frozen=True)

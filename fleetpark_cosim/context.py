@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .controller import Replanned
+from .controller import Replanned, queue_shape
 from .config import ArrivalConfig, ConfigError, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
 from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
@@ -82,7 +82,7 @@ def _cached_context(cfg: ScenarioConfig) -> LotContext:
 def build_context(cfg: ScenarioConfig) -> LotContext:
     lot = build_lot(cfg.lot)
     grid = Grid.for_lot(lot, cfg.grid.cell_m)
-    shape = cfg.vehicle.shape
+    shape = queue_shape(cfg)
     takeover_s = -(cfg.lot.takeover_before_gate_m + shape.front_m)
     if cfg.grid.footprint_s_min_m > takeover_s:
         raise ConfigError(f"grid.footprint_s_min_m: {cfg.grid.footprint_s_min_m} m starts after the takeover "

@@ -20,6 +20,7 @@ AND/OR operations per vehicle.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -28,7 +29,7 @@ import numpy as np
 from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .config import ScenarioConfig
 from .frames import Event, EventKind, Mode, Rule
-from .geometry import Pose2D, body_corners
+from .geometry import Pose2D, VehicleShape, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
@@ -80,8 +81,9 @@ class Agent:
     spot: Spot
     lane_path: LanePath
     path: PathFootprints
-    s: float                     # rear-axle arc length along the lane path (queuing mode)
+    s: float                     # arc length of the queuing reference point along the lane path
     s_start: float               # where the maneuver starts
+    ref_offset: float            # rear axle -> queuing reference point, along the heading (m)
     mode: Mode = Mode.QUEUING
     plan: ManeuverPlan | None = None
     yielding: bool = False
@@ -98,11 +100,13 @@ class Agent:
         return self.path.body(self.path.index(self.s))
 
     def pose(self) -> Pose2D:
+        """The rear-axle pose (world frame)."""
         if self.mode is Mode.MANEUVERING or self.mode is Mode.PARKED:
             assert self.plan is not None
             x, y, h = self.plan.poses[self.plan.k]
             return Pose2D(float(x), float(y), float(h))
-        return Pose2D(*self.lane_path.pose_at_scalar(self.s))
+        x, y, h = self.lane_path.pose_at_scalar(self.s)
+        return Pose2D(x - self.ref_offset * math.cos(h), y - self.ref_offset * math.sin(h), h)
 
 
 @dataclass
@@ -131,6 +135,7 @@ class Controller:
         self.policy = policy
         self.lot_state = lot_state
         self.agents: list[Agent] = []          # active vehicles, in arrival order
+        self.ref_offset = queue_reference_offset(cfg)
         self.step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
         self.preview_m = cfg.grid.preview_steps * self.step_m
         self.deadlocks = 0
@@ -146,11 +151,11 @@ class Controller:
         spot = self.policy.assign(AssignmentRequest(vehicle_id, index, lane), self.lot_state)
         self.lot_state.assign(vehicle_id, spot)
         path = self.paths[lane]
-        s_start = maneuver_start_s(self.lot, lane, spot, self.cfg.maneuvers.start_offset_m)
+        s_start = maneuver_start_s(self.lot, lane, spot, self.cfg.maneuvers.start_offset_m, self.ref_offset)
         if s0 > s_start + 1e-6:
             raise ValueError(f"vehicle {vehicle_id} taken over at s={s0:.2f} m, past its maneuver start "
                              f"s={s_start:.2f} m (spot {spot.spot_id}); lower lot.takeover_before_gate_m")
-        agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start)
+        agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start, self.ref_offset)
         self.agents.append(agent)
         self.agents.sort(key=lambda a: a.index)
         event = Event(t_s, vehicle_id, EventKind.ASSIGNED,
@@ -353,11 +358,24 @@ class Controller:
         return [a.vehicle_id for a in self.agents]
 
 
-def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float) -> float:
-    """Arc length of the maneuver start: rear axle start_offset_m before the spot centre along the lane."""
+def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:
+    """Arc length of the maneuver start: rear axle start_offset_m before the spot centre along the lane
+    (the queuing reference point ref_offset ahead of it)."""
     aisle = lot.aisle(spot.section)
-    start_x = spot.x_center - aisle.direction * start_offset_m
+    start_x = spot.x_center - aisle.direction * (start_offset_m - ref_offset)
     return lot.lane(lane).s_of_x_in_aisle(aisle, start_x)
+
+
+def queue_reference_offset(cfg: ScenarioConfig) -> float:
+    """Distance from the rear axle forward to the point that follows the lane centre line (rules.queue_reference)."""
+    return cfg.vehicle.shape.center_offset_m if cfg.rules.queue_reference == "body_center" else 0.0
+
+
+def queue_shape(cfg: ScenarioConfig) -> VehicleShape:
+    """The body relative to the queuing reference point: what the lane footprint tables rasterise."""
+    shape = cfg.vehicle.shape
+    d = queue_reference_offset(cfg)
+    return VehicleShape(shape.front_m - d, shape.rear_m + d, shape.half_width_m)
 
 
 def _union(bits: list[int]) -> int:

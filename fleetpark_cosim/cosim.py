@@ -140,7 +140,7 @@ class CoSimulation:
             arrival = self.by_id[av.vehicle_id]
             self.bridge.take_over(av.vehicle_id)
             lane_path = self.ctx.lot.lane(arrival.lane)
-            s0 = lane_path.s_of_x_in_aisle(self.near_aisle, av.pose.x)
+            s0 = lane_path.s_of_x_in_aisle(self.near_aisle, av.pose.x + self.controller.ref_offset)
             agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
                                                  s0, t)
             self.entered.add(av.vehicle_id)
@@ -168,8 +168,10 @@ class CoSimulation:
         else:
             s = np.append(np.arange(agent.s, agent.s_start, 0.5), agent.s_start)
             x, y, h = agent.lane_path.pose_at(s)
+            d = agent.ref_offset
+            lane_poses = np.column_stack([x - d * np.cos(h), y - d * np.sin(h), h])
             maneuver, _ = self.ctx.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)
-            poses = np.vstack([np.column_stack([x, y, h]), maneuver])
+            poses = np.vstack([lane_poses, maneuver])
         cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
         return np.column_stack([cx, cy])
 

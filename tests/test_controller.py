@@ -11,7 +11,7 @@ import pytest
 
 from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s
+from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s, queue_shape
 from fleetpark_cosim.frames import EventKind, Mode
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
 from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
@@ -23,7 +23,9 @@ def world():
     cfg = load_config(DEFAULT_CONFIG)
     lot = build_lot(cfg.lot)
     grid = Grid.for_lot(lot, cfg.grid.cell_m)
-    paths = {lane: PathFootprints(grid, lot.lane(lane), cfg.vehicle.shape, -20.0, lot.lane(lane).length, 0.05)
+    # The rear axle follows the lane here, so scene positions read directly as rear-axle x = s - 33.
+    cfg = cfg.with_overrides(rules={"queue_reference": "rear_axle"})
+    paths = {lane: PathFootprints(grid, lot.lane(lane), queue_shape(cfg), -20.0, lot.lane(lane).length, 0.05)
              for lane in LaneId}
     return cfg, lot, grid, paths
 

@@ -208,14 +208,36 @@ class SumoBridge:
         self._move_to = api.vehicle.moveTo
         self._set_speed = api.vehicle.setSpeed
         self._leaving: list[str] = []         # to remove right after the next step
-        depart_speed = repr(cfg.sumo.depart_speed_mps)
+        self._depart_speed = repr(cfg.sumo.depart_speed_mps)
+        # An arrival on an empty approach lane appears with its front at the takeover line: the
+        # system boundary (SUMO's departPos "last" would put it at the lane's end, the gate).
+        self._entry_pos = repr(cfg.lot.approach_length_m - cfg.lot.takeover_before_gate_m)
+        self._lane_vehicles = api.lane.getLastStepVehicleNumber
+        self._pending = sorted(arrivals, key=lambda a: a.t_s)
+        self._next = 0
+        self._not_inserted: dict[int, set[str]] = {sumo_lane_index(lane): set() for lane in LaneId}
         for a in arrivals:
-            # departPos "last": behind the last vehicle on the lane, or at the lane's end (the gate)
-            # if the lane is empty; a vehicle that does not fit yet waits in SUMO's insertion backlog.
-            veh.add(a.vehicle_id, ROUTE_ID, typeID=VehicleTypeId.DRIVEN.value, depart=repr(float(a.t_s)),
-                    departLane=str(sumo_lane_index(a.lane)), departPos="last", departSpeed=depart_speed)
-            veh.setLaneChangeMode(a.vehicle_id, LANE_CHANGE_MODE_KEEP)
             self._gate_pose[a.vehicle_id] = gate[a.lane]
+
+    def _add_due_arrivals(self) -> None:
+        """Add the vehicles that arrive during the coming step, at the back of their lane's queue.
+
+        departPos "last" puts a vehicle behind the last one on its approach lane; on an empty lane it
+        starts at the takeover line. One that does not fit yet waits in SUMO's insertion backlog.
+        """
+        due = self._api.simulation.getTime() + self._dt * 1.5
+        veh = self._api.vehicle
+        while self._next < len(self._pending) and self._pending[self._next].t_s < due:
+            a = self._pending[self._next]
+            self._next += 1
+            lane = sumo_lane_index(a.lane)
+            waiting = self._not_inserted[lane]
+            occupied = bool(waiting) or self._lane_vehicles(f"{EdgeId.APPROACH.value}_{lane}") > 0
+            waiting.add(a.vehicle_id)
+            veh.add(a.vehicle_id, ROUTE_ID, typeID=VehicleTypeId.DRIVEN.value, depart=repr(float(a.t_s)),
+                    departLane=str(lane), departPos="last" if occupied else self._entry_pos,
+                    departSpeed=self._depart_speed)
+            veh.setLaneChangeMode(a.vehicle_id, LANE_CHANGE_MODE_KEEP)
 
     @property
     def time_s(self) -> float:
@@ -224,6 +246,7 @@ class SumoBridge:
 
     def step(self) -> None:
         """One simulationStep of cfg.timing.dt_s."""
+        self._add_due_arrivals()
         self._step()
         self._moved.clear()
         if self._leaving:
@@ -231,6 +254,8 @@ class SumoBridge:
                 self._api.vehicle.remove(vid, REMOVE_PARKING)
             self._leaving.clear()
         for vid in self._departed():
+            for waiting in self._not_inserted.values():
+                waiting.discard(vid)
             self._driven[vid] = self._api.vehicle.getLanePosition(vid)
         for vid in self._arrived():  # reached the end of the exit road (SUMO alone)
             self._driven.pop(vid, None)
@@ -326,7 +351,7 @@ class SumoBridge:
 
     def expected_vehicles(self) -> int:
         """Vehicles on the road or still to be inserted (0 once every arrival has left the network)."""
-        return self._api.simulation.getMinExpectedNumber()
+        return self._api.simulation.getMinExpectedNumber() + len(self._pending) - self._next
 
     def pose_of(self, vehicle_id: str) -> Pose2D:
         """SUMO's current pose of any vehicle on the road, as a rear-axle pose (tests, checks)."""
@@ -341,7 +366,18 @@ class SumoBridge:
                             int(get("", "stats.safety.emergencyBraking")))
 
     def close(self) -> None:
-        """End the run (idempotent)."""
+        """End the run (idempotent).
+
+        A run that ends early (stalled, timed out) leaves vehicles under our control: they are
+        removed first, after one more step that applies pending moves, so that SUMO neither warns
+        about them nor carries them into the next run of this process.
+        """
         if not self._closed:
             self._closed = True
+            if self._placed or self._driven:
+                if self._moved:
+                    self._step()
+                on_road = set(self._api.vehicle.getIDList())
+                for vid in sorted((self._placed | set(self._driven)) & on_road):
+                    self._api.vehicle.remove(vid, REMOVE_PARKING)
             self._api.close()
