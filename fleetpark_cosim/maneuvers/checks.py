@@ -81,11 +81,20 @@ def clearance(fine_states: np.ndarray, geo: FrameGeometry, polygons: list[np.nda
               names: list[str]) -> tuple[float, str, float]:
     """Minimum signed distance (m) to the polygons, the closest one's name, and the back-line margin (m)."""
     bodies = body_corners(fine_states[:, 0], fine_states[:, 1], fine_states[:, 2], geo.shape)
+    lo, hi = bodies.min(axis=1), bodies.max(axis=1)                   # (P, 2) bounding boxes
+    # box-to-box distance is a lower bound of the true distance: visit the nearest polygons first
+    # and skip those that cannot be closer than the best found
+    bounds = []
+    for poly in polygons:
+        gap = np.maximum(np.maximum(poly.min(axis=0) - hi, lo - poly.max(axis=0)), 0.0)
+        bounds.append(float(np.hypot(gap[:, 0], gap[:, 1]).min()))
     best, best_name = np.inf, ""
-    for poly, name in zip(polygons, names):
-        d = float(signed_distance(bodies, poly).min())
+    for i in np.argsort(bounds):
+        if bounds[i] >= best:
+            break
+        d = float(signed_distance(bodies, polygons[i]).min())
         if d < best:
-            best, best_name = d, name
+            best, best_name = d, names[i]
     margin = min(float(half_plane_margin(bodies, hp).min()) for hp in truth_half_planes(geo))
     return best, best_name, margin
 
