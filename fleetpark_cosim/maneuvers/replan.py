@@ -3,7 +3,7 @@
 The problem is the library's (same model, bounds, free space and checks) in the maneuver frame of
 the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
 stand (v = 0) at its start pose, as it does in a deadlock. The warm-start search gets part of the
-time limit, IPOPT the rest (max_wall_time).
+time limit, IPOPT the rest (stopped by a deadline callback), and the checks a small reserve.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ SEARCH_SHARE = 0.6   # part of the time limit the warm-start search may use
 # a coarser, greedier search than the library's: a re-plan must answer within about a second
 REPLAN_SEARCH = SearchSettings(step_m=1.0, check_spacing_m=0.34, heuristic_weight=3.0)
 CHECK_RESERVE_S = 0.1  # part of the time limit kept for the checks after IPOPT
-# the library's builds needed 0.01-0.04 m more than d_min at the samples to keep the fine clearance
+# the library's builds needed up to 0.047 m more than d_min at the samples to keep the fine clearance
 # >= 0; a re-plan has no time for refinement re-solves, so it starts tightened
 INITIAL_TIGHTENING_M = 0.04
 INITIAL_BOUNDARY_M = 0.01   # the same for the back line (the samples before the goal)
