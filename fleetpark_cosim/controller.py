@@ -92,6 +92,7 @@ class Agent:
     alternative_used: bool = False
     replanned: bool = False
     maneuver_start_s: float | None = None
+    _pose_cache: tuple[float, Pose2D] | None = None
 
     def body_bits(self) -> int:
         if self.mode is Mode.MANEUVERING:
@@ -105,8 +106,12 @@ class Agent:
             assert self.plan is not None
             x, y, h = self.plan.poses[self.plan.k]
             return Pose2D(float(x), float(y), float(h))
+        if self._pose_cache is not None and self._pose_cache[0] == self.s:
+            return self._pose_cache[1]
         x, y, h = self.lane_path.pose_at_scalar(self.s)
-        return Pose2D(x - self.ref_offset * math.cos(h), y - self.ref_offset * math.sin(h), h)
+        pose = Pose2D(x - self.ref_offset * math.cos(h), y - self.ref_offset * math.sin(h), h)
+        self._pose_cache = (self.s, pose)
+        return pose
 
 
 @dataclass

@@ -131,7 +131,9 @@ class CoSimulation:
     def _take_over(self, t: float, events: list[Event]) -> list:
         """Allocation mode for vehicles at the takeover line; returns the vehicles SUMO still drives."""
         still_outside = []
-        for av in self.bridge.approaching():
+        detailed = self.log.detailed or self.recorder is not None
+        candidates = self.bridge.approaching() if detailed else self.bridge.lead_vehicles()
+        for av in candidates:
             if av.vehicle_id in self.entered:
                 continue
             if av.front_to_gate_m > self.takeover_m + 1e-9:

@@ -204,6 +204,7 @@ class SumoBridge:
         self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
         self._on_straight: dict[str, tuple[str, float, int]] = {}  # vehicle -> (lane, position, placements)
         self._speed_set: set[str] = set()     # vehicles whose speed the bridge set (moveTo path)
+        self._held: dict[str, tuple[str, float]] = {}  # vehicles set to speed 0 at (lane, position)
         self._dt = cfg.timing.dt_s
         self._move_to = api.vehicle.moveTo
         self._set_speed = api.vehicle.setSpeed
@@ -218,6 +219,7 @@ class SumoBridge:
         self._not_inserted: dict[int, set[str]] = {sumo_lane_index(lane): set() for lane in LaneId}
         for a in arrivals:
             self._gate_pose[a.vehicle_id] = gate[a.lane]
+        self._lanes = set(gate.values())
 
     def _add_due_arrivals(self) -> None:
         """Add the vehicles that arrive during the coming step, at the back of their lane's queue.
@@ -264,10 +266,15 @@ class SumoBridge:
 
     def approaching(self) -> list[ApproachVehicle]:
         """Inserted vehicles SUMO still drives, nearest to the gate first."""
+        return self._approaching(self._driven)
+
+    def _approaching(self, vehicles) -> list[ApproachVehicle]:
         out = []
         seen = self._seen
         front_m = self._shape.front_m
-        for vid, start in self._driven.items():
+        driven = self._driven
+        for vid in vehicles:
+            start = driven[vid]
             to_gate = self._gate_s - start - self._get_distance(vid)
             last = seen.get(vid)
             if last is not None and last.front_to_gate_m == to_gate:
@@ -284,6 +291,19 @@ class SumoBridge:
             out.append(av)
         out.sort(key=_to_gate)
         return out
+
+    def lead_vehicles(self) -> list[ApproachVehicle]:
+        """The first vehicle SUMO drives in each approach lane (the only ones that can reach the
+        takeover line in the next step: nobody overtakes on the approach), nearest to the gate first."""
+        leads: dict[tuple[float, float, float], str] = {}
+        for vid in self._driven:
+            lane = self._gate_pose[vid]
+            if lane not in leads:
+                leads[lane] = vid
+                if len(leads) == len(self._lanes):
+                    break
+        wanted = set(leads.values())
+        return [v for v in self._approaching(wanted)]
 
     def take_over(self, vehicle_id: str) -> None:
         """From now on the controller places this vehicle; SUMO neither moves nor checks it by minGap."""
@@ -313,17 +333,24 @@ class SumoBridge:
                 speed = (hit[1] - last[1]) / self._dt
                 start = hit[1] - speed * self._dt
                 if speed >= 0.0 and start >= 0.0:
+                    if speed == 0.0 and self._held.get(vehicle_id) == hit:
+                        return  # still held at speed 0 where it stands: SUMO keeps it there
                     # Put it where it was and give it the speed that takes it to the new position in
                     # this step (speed mode 0: exactly speed * dt), so followers see its true speed.
                     self._move_to(vehicle_id, hit[0], start)
                     self._set_speed(vehicle_id, speed)
                     self._speed_set.add(vehicle_id)
+                    if speed == 0.0:
+                        self._held[vehicle_id] = hit
+                    else:
+                        self._held.pop(vehicle_id, None)
                     return
             # The first placements on this straight piece go through moveToXY, which maps the
             # vehicle and zeroes its lateral offset and lateral speed (in the U-turn the front
             # bumper is off the lane's centre line; moveTo right after that misplaces it once).
         else:
             self._on_straight.pop(vehicle_id, None)
+        self._held.pop(vehicle_id, None)
         if vehicle_id in self._speed_set:
             self._speed_set.discard(vehicle_id)
             self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
