@@ -106,7 +106,8 @@ class ArrivalConfig:
 
 @dataclass(frozen=True)
 class PolicyConfig:
-    name: str = "is"                     # rs | is | fs, or "module:attribute" of a user policy
+    name: str = "is"                     # rs | is | fs | sumo (SUMO's own parking, the baseline), or
+                                         # "module:attribute" of a user policy
     dp: int = 4                          # search interval Delta p (IS, FS)
     lanes: int = 1                       # lanes open: 1 (1L) or 2 (2L)
     one_lane: Literal["inner", "outer"] = "inner"  # the lane open under 1L
@@ -118,7 +119,9 @@ class ManeuverConfig:
     start_offset_m: float = 6.0          # maneuver start: rear axle this far before the spot centre
     forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
     safety_distance_m: float = 0.05      # d_min of the optimization
-    replan_time_limit_s: float = 1.0     # online re-plan (deadlock resolution) wall-time limit
+    replan_time_limit_s: float = 10.0    # online re-plan (deadlock resolution) wall-time limit: a safety
+                                         # net well above the ~0.5 s a re-plan takes, so that a run's outcome
+                                         # does not depend on the machine's load
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
@@ -347,8 +350,8 @@ def validate(cfg: ScenarioConfig) -> None:
         if not 0.0 <= p <= 1.0:
             raise ConfigError(f"arrivals.{name}: must be in [0, 1], got {p}")
     pol = cfg.policy
-    if pol.name not in ("rs", "is", "fs") and ":" not in pol.name:
-        raise ConfigError(f"policy.name: {pol.name!r} is not rs, is, fs or 'module:attribute'")
+    if pol.name not in ("rs", "is", "fs", "sumo") and ":" not in pol.name:
+        raise ConfigError(f"policy.name: {pol.name!r} is not rs, is, fs, sumo or 'module:attribute'")
     if not 0 <= pol.dp < lot.columns:
         raise ConfigError(f"policy.dp: {pol.dp} is not in [0, {lot.columns - 1}]")
     if pol.lanes not in (1, 2):

@@ -262,6 +262,10 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) 
 
     record: a recording.RecordingTarget to stream the run to Rerun (file, spawned or connected viewer).
     """
+    if cfg.policy.name == "sumo":
+        from .baseline_run import run_baseline
+
+        return run_baseline(cfg, out_dir)
     start = time.perf_counter()
     ctx = context_for(cfg)
     net = ensure_network(cfg, ctx.lot)
