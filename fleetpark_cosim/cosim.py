@@ -201,15 +201,17 @@ class CoSimulation:
         frames: list[VehicleFrame] = []
         for av in outside:
             cx, cy = rear_axle_to_center(av.pose.x, av.pose.y, av.pose.heading, self.shape)
-            frames.append(VehicleFrame(av.vehicle_id, float(cx), float(cy), av.pose.heading, Mode.OUTSIDE, False))
+            frames.append(VehicleFrame(av.vehicle_id, float(cx), float(cy), _wrap(av.pose.heading), Mode.OUTSIDE,
+                                       False))
         for agent, cx, cy, h, mode in poses_before:
-            frames.append(VehicleFrame(agent.vehicle_id, cx, cy, h, mode, agent.yielding))
+            frames.append(VehicleFrame(agent.vehicle_id, cx, cy, _wrap(h), mode, agent.yielding))
         t_next = round(t + self.cfg.timing.dt_s, 9)
         parked_frames = []
         for agent in outcome.parked:
             p = agent.pose()
             cx, cy = rear_axle_to_center(p.x, p.y, p.heading, self.shape)
-            parked_frames.append(VehicleFrame(agent.vehicle_id, float(cx), float(cy), p.heading, Mode.PARKED, False))
+            parked_frames.append(VehicleFrame(agent.vehicle_id, float(cx), float(cy), _wrap(p.heading), Mode.PARKED,
+                                              False))
         grid = self.ctx.grid
         bodies = grid.to_mask(outcome.body_bits)
         reach = grid.to_mask(outcome.reach_bits)
@@ -255,6 +257,11 @@ class CoSimulation:
             "sumo_emergency_braking": self.sumo_counters.emergency_braking if self.sumo_counters else None,
         }
         return {"settings": settings, "results": results}
+
+
+def _wrap(heading: float) -> float:
+    """Headings in the outputs are wrapped to [-pi, pi) (maneuvers keep theirs continuous)."""
+    return (heading + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:

@@ -123,6 +123,7 @@ def test_trajectories_cover_each_vehicle_from_insertion_to_parking(run_1l):
     traj = pd.read_parquet(out / "trajectories.parquet")
     vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
     dt = load_config(DEFAULT_CONFIG).timing.dt_s
+    assert traj["heading"].between(-np.pi, np.pi).all()
     for vid, rows in traj.groupby("vehicle_id"):
         t = rows["t_s"].to_numpy()
         assert np.allclose(np.diff(t), dt), vid          # a row at every step, no gaps

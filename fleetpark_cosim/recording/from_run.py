@@ -167,7 +167,10 @@ def _counts(run: RunFolder, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
 def frames(run: RunFolder) -> Iterator[StepFrame]:
     """The run's step frames in time order (one per occupancy row, else one per trajectory time)."""
     g = run.grid
-    times = run.occupancy_t if len(run.occupancy_t) else np.unique(run.trajectories["t_s"].to_numpy(float))
+    # Every step of the grid layers, and the times of trajectory rows after the last one (the final pose
+    # of the vehicle that parks in the run's last step).
+    times = np.union1d(np.round(run.occupancy_t, 9), np.round(run.trajectories["t_s"].to_numpy(float), 9))
+    layer_row = np.searchsorted(run.occupancy_t, times + TIME_TOL_S, side="right") - 1
     traj = run.trajectories.sort_values(["t_s"], kind="stable")
     t_col = traj["t_s"].to_numpy(float)
     step_of_row = np.searchsorted(times, t_col - TIME_TOL_S, side="left")
@@ -184,8 +187,8 @@ def frames(run: RunFolder) -> Iterator[StepFrame]:
     for k, t in enumerate(times):
         vehicles = [VehicleFrame(vid, x, y, h, modes[m], bool(yl))
                     for vid, x, y, h, m, yl in rows[bounds[k]:bounds[k + 1]]]
-        layers = [_unpack(run.layers[n][k], g) if len(run.occupancy_t) else blank
-                  for n in ("bodies", "reach", "reserved")]
+        row = layer_row[k]
+        layers = [_unpack(run.layers[n][row], g) if row >= 0 else blank for n in ("bodies", "reach", "reserved")]
         step_events = events[ev_bounds[k]:ev_bounds[k + 1]] if ev_bounds is not None else []
         yield StepFrame(float(t), vehicles, *layers, events=list(step_events),
                         outside_queue=int(outside[k]), in_lot=int(in_lot[k]), parked=int(parked[k]))

@@ -1,0 +1,61 @@
+"""Recordings of a real co-simulated run (SUMO in the loop): live stream and rebuild agree with the run folder."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+from fleetpark_cosim.recording import RecordingTarget, readback, record_run_dir, style
+
+from test_recording_rrd import POSE_ATOL, rerun_binary
+
+pytestmark = pytest.mark.sumo
+
+
+@pytest.fixture(scope="module")
+def recorded_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cosim_rec") / "run"
+    cfg = load_config(DEFAULT_CONFIG).with_overrides(arrivals={"vehicles": 6, "mean_headway_s": 1.0},
+                                                     run={"seed": 3})
+    summary = run_scenario(cfg, out, record=RecordingTarget(path=out / "recording.rrd"))
+    assert summary["results"]["status"] == "completed"
+    rebuilt = record_run_dir(out, out / "rebuilt.rrd")
+    return out, out / "recording.rrd", rebuilt
+
+
+def test_live_recording_passes_rerun_verify(recorded_run):
+    _, live, _ = recorded_run
+    res = subprocess.run([rerun_binary(), "rrd", "verify", str(live)], capture_output=True, text=True,
+                         timeout=60, env={**os.environ, "RERUN_ANALYTICS": "0"})
+    assert res.returncode == 0, res.stdout + res.stderr
+
+
+def test_live_recording_matches_the_trajectories_at_every_step(recorded_run):
+    out, live, _ = recorded_run
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    poses = readback.vehicle_poses(live)
+    assert set(poses["vehicle_id"]) == set(traj["vehicle_id"])
+    for vid, rows in traj.groupby("vehicle_id"):
+        shown = readback.latest_at(poses, vid, rows["t_s"].to_numpy())
+        np.testing.assert_allclose(shown, rows[["x", "y", "heading"]].to_numpy(float), atol=POSE_ATOL,
+                                   err_msg=vid)
+    static = readback.entity_paths(live, static=True)
+    assert {f"/{style.SPOTS}", f"/{style.LANES}", f"/{style.WALLS}"} <= static
+    assert any(p.startswith("/view/") for p in readback.blueprint_entities(live))
+
+
+def test_record_afterwards_gives_the_same_poses_as_live(recorded_run):
+    out, live, rebuilt = recorded_run
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    a, b = readback.vehicle_poses(live), readback.vehicle_poses(rebuilt)
+    times = np.unique(traj["t_s"].to_numpy())
+    for vid in set(traj["vehicle_id"]):
+        np.testing.assert_allclose(readback.latest_at(a, vid, times), readback.latest_at(b, vid, times),
+                                   atol=1e-6, equal_nan=True, err_msg=vid)
