@@ -52,8 +52,8 @@ def test_lane_shapes_follow_the_lane_paths(built) -> None:
             x, y, _ = path.pose_at(s)
             exact = np.stack([x, y], axis=1)
             k = sumo_lane_index(lane)
-            lanes = [f"{e.value}_{k}" for e in EdgeId]
-            lanes += [f":{node}_0_{k}" for node in ("entrance", "near_end", "far_start", "outlet")]
+            lanes = [f"{e.value}_{k}" for e in EdgeId]  # the network has no internal lanes
+            assert not [i for i in libsumo.lane.getIDList() if i.startswith(":")]
             for lane_id in lanes:
                 # every vertex SUMO uses lies on our centre line ...
                 assert _dist_to_polyline(_lane_shape(lane_id), exact).max() < TOL_M, lane_id

@@ -204,7 +204,8 @@ class SumoBridge:
         self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
         self._on_straight: dict[str, tuple[str, float, int]] = {}  # vehicle -> (lane, position, placements)
         self._speed_set: set[str] = set()     # vehicles whose speed the bridge set (moveTo path)
-        self._held: dict[str, tuple[str, float]] = {}  # vehicles set to speed 0 at (lane, position)
+        # vehicles SUMO moves by itself at a set speed: (lane, speed, lane position of the front)
+        self._cruising: dict[str, tuple[str, float, float]] = {}
         self._dt = cfg.timing.dt_s
         self._move_to = api.vehicle.moveTo
         self._set_speed = api.vehicle.setSpeed
@@ -333,24 +334,26 @@ class SumoBridge:
                 speed = (hit[1] - last[1]) / self._dt
                 start = hit[1] - speed * self._dt
                 if speed >= 0.0 and start >= 0.0:
-                    if speed == 0.0 and self._held.get(vehicle_id) == hit:
-                        return  # still held at speed 0 where it stands: SUMO keeps it there
+                    cruise = self._cruising.get(vehicle_id)
+                    if cruise is not None and cruise[0] == hit[0] and abs(cruise[1] - speed) < 1e-9 \
+                            and abs(cruise[2] + speed * self._dt - hit[1]) < 1e-6:
+                        # Same lane, same speed, and SUMO's own step (speed mode 0: exactly speed * dt)
+                        # takes it where it must be: no command needed.
+                        self._cruising[vehicle_id] = (hit[0], speed, hit[1])
+                        return
                     # Put it where it was and give it the speed that takes it to the new position in
                     # this step (speed mode 0: exactly speed * dt), so followers see its true speed.
                     self._move_to(vehicle_id, hit[0], start)
                     self._set_speed(vehicle_id, speed)
                     self._speed_set.add(vehicle_id)
-                    if speed == 0.0:
-                        self._held[vehicle_id] = hit
-                    else:
-                        self._held.pop(vehicle_id, None)
+                    self._cruising[vehicle_id] = (hit[0], speed, hit[1])
                     return
             # The first placements on this straight piece go through moveToXY, which maps the
             # vehicle and zeroes its lateral offset and lateral speed (in the U-turn the front
             # bumper is off the lane's centre line; moveTo right after that misplaces it once).
         else:
             self._on_straight.pop(vehicle_id, None)
-        self._held.pop(vehicle_id, None)
+        self._cruising.pop(vehicle_id, None)
         if vehicle_id in self._speed_set:
             self._speed_set.discard(vehicle_id)
             self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
@@ -374,6 +377,7 @@ class SumoBridge:
         self._driven.pop(vehicle_id, None)
         self._seen.pop(vehicle_id, None)
         self._on_straight.pop(vehicle_id, None)
+        self._cruising.pop(vehicle_id, None)
         self._speed_set.discard(vehicle_id)
 
     def expected_vehicles(self) -> int:

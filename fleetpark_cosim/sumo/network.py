@@ -14,7 +14,7 @@ is the right-hand one, which is the outer lane (LaneId.OUTER), lane 1 the inner 
 U-turn centre line of radius (R_inner + R_outer) / 2 the two lane centre lines are exactly the
 lot's LanePath centre lines (radius R_inner and R_outer). Each junction has a custom shape: a
 straight line across the road at the node, so netconvert neither cuts the lanes back nor bends
-them, and the internal lanes have zero length.
+them; the network has no internal lanes (vehicles pass from one edge's lane to the next directly).
 
 Further files: the 88 spots as parkingArea spaces (one parkingArea per row of a section), the
 vehicle types and the route (see `VehicleTypeId`), and a .sumocfg that opens in sumo-gui.
@@ -42,7 +42,7 @@ from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
-BUILDER_VERSION = 5
+BUILDER_VERSION = 6
 # Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
 # error below 0.3 mm on a 7 m radius.
 ARC_STEP_RAD = math.radians(1.0)
@@ -164,6 +164,8 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
            "--connection-files", plain["con"].name, "--output-file", out.name,
            "--offset.disable-normalization", "true",  # keep the lot's own coordinates
            "--no-turnarounds", "true",
+           # The lot's junctions join collinear lanes: no internal lanes needed, and SUMO steps ~20% faster.
+           "--no-internal-links", "true",
            "--geometry.remove", "false",
            "--precision", str(PRECISION),
            "--output.street-names", "false",
