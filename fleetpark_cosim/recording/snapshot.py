@@ -96,7 +96,9 @@ def draw_snapshot(run_dir: Path, t_s: float | None, out_png: Path) -> Path:
         ax.add_patch(plt.Polygon(body, closed=True, fc=color, ec="white", lw=0.6, alpha=0.9, zorder=4))
         ax.arrow(row.x, row.y, 1.6 * np.cos(row.heading), 1.6 * np.sin(row.heading), width=0.12,
                  color="black", length_includes_head=True, zorder=5)
-        ax.text(row.x, row.y, row.vehicle_id, color="black", fontsize=6, ha="center", va="center", zorder=6)
+        # clipped: labels of queued vehicles beyond the drawn area must not stretch the figure
+        ax.text(row.x, row.y, row.vehicle_id, color="black", fontsize=6, ha="center", va="center", zorder=6,
+                clip_on=True)
     handles = [plt.Line2D([], [], marker="s", ls="", color=_rgb(style.VEHICLE_RGB[k]), label=k.value)
                for k in style.VehicleLook]
     handles += [plt.Line2D([], [], marker="s", ls="", color=_rgb(style.SPOT_RGB[s]), mfc="none",
