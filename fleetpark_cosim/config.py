@@ -136,6 +136,9 @@ class ManeuverConfig:
 class DeadlockConfig:
     resolve: tuple[str, ...] = ("alternative", "replan")  # tried in this order
     stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
+    # A vehicle given a new maneuver by a resolution goes first from then on: the others yield to
+    # its remaining maneuver (eqs. 5b, 6b), so that the new maneuver is deadlock-free.
+    priority_to_resolved: bool = True
 
 
 @dataclass(frozen=True)

@@ -75,7 +75,7 @@ class Agent:
     """A vehicle in the lot (the set A(k) of the paper)."""
 
     vehicle_id: str
-    index: int                   # arrival order: lower index = higher priority
+    index: int                   # arrival order (the priority, see `priority`)
     lane: LaneId
     pose_choice: ParkPose
     spot: Spot
@@ -92,6 +92,7 @@ class Agent:
     alternative_used: bool = False
     replanned: bool = False
     maneuver_start_s: float | None = None
+    priority: float = 0.0        # lower goes first: the arrival index, unless a deadlock resolution raised it
     _pose_cache: tuple[float, Pose2D] | None = None
 
     def body_bits(self) -> int:
@@ -161,8 +162,9 @@ class Controller:
             raise ValueError(f"vehicle {vehicle_id} taken over at s={s0:.2f} m, past its maneuver start "
                              f"s={s_start:.2f} m (spot {spot.spot_id}); lower lot.takeover_before_gate_m")
         agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start, self.ref_offset)
+        agent.priority = float(index)
         self.agents.append(agent)
-        self.agents.sort(key=lambda a: a.index)
+        self.agents.sort(key=_by_priority)
         event = Event(t_s, vehicle_id, EventKind.ASSIGNED,
                       f"spot={spot.spot_id} section={spot.section.value} X={spot.X} Y={spot.Y} "
                       f"lane={lane.value} pose={pose.value}")
@@ -312,6 +314,11 @@ class Controller:
             done, why = self._apply_resolution(how, target)
             if done:
                 self._stalled_steps = 0
+                if self.cfg.deadlock.priority_to_resolved:
+                    # Its new maneuver is deadlock-free only if the others now yield to it (eqs. 5b, 6b).
+                    target.priority = min(a.priority for a in self.agents) - 1.0
+                    self.agents.sort(key=_by_priority)
+                    why += ", now first in priority"
                 out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
                 return
             if why:
@@ -381,6 +388,10 @@ def queue_shape(cfg: ScenarioConfig) -> VehicleShape:
     shape = cfg.vehicle.shape
     d = queue_reference_offset(cfg)
     return VehicleShape(shape.front_m - d, shape.rear_m + d, shape.half_width_m)
+
+
+def _by_priority(a: Agent) -> float:
+    return a.priority
 
 
 def _union(bits: list[int]) -> int:

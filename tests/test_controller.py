@@ -250,7 +250,8 @@ def test_deadlock_resolved_by_the_alternative_maneuver(world):
     ctl, _, m, q = _deadlock_scene(world, {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in})
     out = ctl.step(0.0)
     assert out.deadlock and not out.stalled
-    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["alternative maneuver (forward)"]
+    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == [
+        "alternative maneuver (forward), now first in priority"]
     assert m.pose_choice is ParkPose.FORWARD
     out = ctl.step(0.1)
     assert not out.deadlock and m.plan.k == 1
@@ -263,7 +264,8 @@ def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
     assert ctl.step(0.0).deadlock          # alternative tried: it sweeps over q as well
     out = ctl.step(0.1)
     assert out.deadlock
-    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == ["re-planned maneuver (21 samples)"]
+    assert [e.detail for e in out.events if e.kind is EventKind.RESOLVED] == [
+        "re-planned maneuver (21 samples), now first in priority"]
     assert source.replans == 1
     out = ctl.step(0.2)
     assert not out.deadlock and m.plan.k == 1
@@ -306,3 +308,27 @@ def test_reservation_of_a_yielding_maneuver_follows_rules_reserve_maneuvers(worl
     assert q.s == pytest.approx(20.2 if q_yields else 20.6)
     if q_yields:
         assert yields(out, "q")[0].rule == "5b"
+
+
+@pytest.mark.parametrize("boost", [True, False])
+def test_a_resolved_later_vehicle_goes_first_when_deadlock_priority_to_resolved(world, boost):
+    """The earlier vehicle queues behind a later one whose maneuver reverses over it: a deadlock that
+    only the later (maneuvering) vehicle can resolve. With the priority boost its new maneuver is
+    then reserved against the earlier vehicle too (eq. 5b), so the earlier one waits for it."""
+    cfg, lot, grid, paths = world
+    world_b = (cfg.with_overrides(deadlock={"priority_to_resolved": boost}), lot, grid, paths)
+    spot = near_spot(lot, 4.5)
+    ctl, _ = make_controller(world_b, {"m": spot, "q": near_spot(lot, 31.5)},
+                             shapes={ParkPose.FORWARD: long_drive, ParkPose.REVERSE: back_then_in})
+    q, _ = ctl.admit("q", 0, LaneId.INNER, ParkPose.FORWARD, 0.0, 0.0)
+    m = _maneuvering(ctl, "m", 1, spot, pose=ParkPose.REVERSE)
+    q.s = m.s_start - 6.5
+    out = ctl.step(0.0)
+    assert out.deadlock and m.pose_choice is ParkPose.FORWARD
+    assert [a.vehicle_id for a in ctl.agents] == (["m", "q"] if boost else ["q", "m"])
+    # m drives 12 m ahead along the lane: its body soon leaves q's reach, its reserved maneuver does not.
+    rules = []
+    for k in range(1, 40):
+        out = ctl.step(k * 0.1)
+        rules += [e.rule for e in yields(out, "q")]
+    assert ("5b" in rules) is boost
