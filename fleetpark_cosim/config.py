@@ -134,7 +134,9 @@ class ManeuverConfig:
 
 @dataclass(frozen=True)
 class DeadlockConfig:
-    resolve: tuple[str, ...] = ("alternative", "replan")  # tried in this order
+    # tried in this order, per vehicle in priority order: "alternative" and "replan" for maneuvering
+    # vehicles, "proceed" for queuing ones (docs/model.md, "Deadlocks")
+    resolve: tuple[str, ...] = ("alternative", "replan", "proceed")
     stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
     # A vehicle given a new maneuver by a resolution goes first from then on: the others yield to
     # its remaining maneuver (eqs. 5b, 6b), so that the new maneuver is deadlock-free.
@@ -365,8 +367,8 @@ def validate(cfg: ScenarioConfig) -> None:
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):
-        if step not in ("alternative", "replan"):
-            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative' or 'replan'")
+        if step not in ("alternative", "replan", "proceed"):
+            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan' or 'proceed'")
     if cfg.deadlock.stall_steps < 1:
         raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
     _positive("sumo.accel_mps2", cfg.sumo.accel_mps2)

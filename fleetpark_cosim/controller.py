@@ -29,11 +29,12 @@ import numpy as np
 from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .config import ScenarioConfig
 from .frames import Event, EventKind, Mode, Rule
-from .geometry import Pose2D, VehicleShape, body_corners
+from .geometry import Pose2D, VehicleShape, body_corners, polygons_overlap
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
+PROCEED_CHECK_DS_M = 0.1   # sampling of the exact swept-body check of the "proceed" resolution
 
 
 class ManeuverSource(Protocol):
@@ -221,7 +222,7 @@ class Controller:
 
         if not any(go):
             out.deadlock = True
-            self._resolve_deadlock(t_s, out)
+            self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
             return out
         self._end_deadlock()
 
@@ -292,18 +293,18 @@ class Controller:
         return ""
 
     # ------------------------------------------------------------------ deadlocks
-    def _resolve_deadlock(self, t_s: float, out: StepOutcome) -> None:
+    def _resolve_deadlock(self, t_s: float, out: StepOutcome, rules: dict[str, str]) -> None:
         """Every active vehicle yields: apply the next resolution of this deadlock, one per step.
 
-        Candidates are the maneuvering vehicles in priority order (earliest arrival first); each gets
-        the configured resolutions in order (deadlock.resolve), the first candidate first.
+        Candidates are the vehicles in priority order (earliest arrival first); each gets the
+        configured resolutions that apply to its mode (deadlock.resolve), the first candidate first.
         """
         if not self._resolutions:
             if self._stalled_steps == 0:
                 self.deadlocks += 1
                 out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
-                self._resolutions = [(how, a) for a in self.agents if a.mode is Mode.MANEUVERING
-                                     for how in self.cfg.deadlock.resolve]
+                self._resolutions = [(how, a) for a in self.agents for how in self.cfg.deadlock.resolve
+                                     if (how == "proceed") == (a.mode is Mode.QUEUING)]
                 self._tried = 0
         self._stalled_steps += 1
         for a in self.agents:
@@ -311,6 +312,14 @@ class Controller:
         while self._tried < len(self._resolutions):
             how, target = self._resolutions[self._tried]
             self._tried += 1
+            if how == "proceed":
+                done, why = self._proceed(target, rules.get(target.vehicle_id, ""), t_s, out)
+                if done:
+                    self._tried -= 1  # may be needed again next step, while the vehicles pass each other
+                    self._stalled_steps = 0
+                    out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
+                    return
+                continue
             done, why = self._apply_resolution(how, target)
             if done:
                 self._stalled_steps = 0
@@ -353,6 +362,34 @@ class Controller:
         a.plan = ManeuverPlan(result.poses, result.footprints)
         a.replanned = True
         return True, f"re-planned maneuver ({len(result.poses)} samples)"
+
+    def _proceed(self, a: Agent, rule: str, t_s: float, out: StepOutcome) -> tuple[bool, str]:
+        """A queuing vehicle held only by the grid's rounding moves one step (deadlock.resolve "proceed").
+
+        It must yield by eq. (5a) alone (bodies, not a reserved maneuver), and its exact body swept
+        over its whole reachable set D must overlap no other vehicle's exact body: then the bodies
+        only share grid cells, as two vehicles side by side in the U-turn do on the 1 m grid.
+        """
+        if rule != Rule.QUEUE_BODY.value:
+            return False, ""
+        end = min(a.s + self.preview_m, a.s_start)
+        samples = np.append(np.arange(a.s, end, PROCEED_CHECK_DS_M), end)
+        x, y, h = a.lane_path.pose_at(samples)
+        d = a.ref_offset
+        swept = body_corners(x - d * np.cos(h), y - d * np.sin(h), h, self.cfg.vehicle.shape)
+        reach_m = self.preview_m + self.cfg.vehicle.length_m
+        for b in self.agents:
+            if b is a:
+                continue
+            pb = b.pose()
+            if math.hypot(pb.x - x[0], pb.y - y[0]) > reach_m + self.cfg.vehicle.length_m:
+                continue
+            other = body_corners(pb.x, pb.y, pb.heading, self.cfg.vehicle.shape)
+            if any(polygons_overlap(poly, other) for poly in swept):
+                return False, ""
+        self._advance(a, t_s, out)
+        a.yielding, a.yield_rule = False, ""
+        return True, "proceeds: its exact path is clear, the bodies only share grid cells"
 
     def _cell_box(self, b: Agent) -> np.ndarray:
         """The bounding box of a vehicle's grid cells: what a re-plan must avoid to clear the grid rules."""

@@ -332,3 +332,34 @@ def test_a_resolved_later_vehicle_goes_first_when_deadlock_priority_to_resolved(
         out = ctl.step(k * 0.1)
         rules += [e.rule for e in yields(out, "q")]
     assert ("5b" in rules) is boost
+
+
+@pytest.mark.parametrize("resolve,expect_stall", [(("alternative", "replan", "proceed"), False),
+                                                  (("alternative", "replan"), True)])
+def test_side_by_side_in_the_u_turn_share_grid_cells_and_proceed_resolves_it(resolve, expect_stall):
+    """On the 1 m grid two vehicles side by side in the U-turn cover common cells though their bodies
+    are 0.48 m apart: each yields to the other by eq. (5a). "proceed" lets the earlier one move on
+    its exact geometry; without it the run stalls."""
+    cfg = load_config(DEFAULT_CONFIG).with_overrides(deadlock={"resolve": list(resolve)})
+    lot = build_lot(cfg.lot)
+    grid = Grid.for_lot(lot, cfg.grid.cell_m)
+    paths = {lane: PathFootprints(grid, lot.lane(lane), queue_shape(cfg), -20.0, lot.lane(lane).length, 0.1)
+             for lane in LaneId}
+    far_spot = lambda X, Y: next(s for s in lot.spots if s.section is SectionId.FAR and s.X == X and s.Y == Y)
+    ctl, _ = make_controller((cfg, lot, grid, paths), {"i": far_spot(3, 0), "o": far_spot(3, 1)})
+    phi = 0.3  # both at the same angle on the first quarter circle
+    ctl.admit("i", 0, LaneId.INNER, ParkPose.FORWARD, 66.0 + 4.0 * phi, 0.0)
+    ctl.admit("o", 1, LaneId.OUTER, ParkPose.FORWARD, 66.0 + 7.0 * phi, 0.0)
+    first = ctl.step(0.0)
+    assert first.deadlock
+    stalled = False
+    for k in range(1, 200):
+        out = ctl.step(k * 0.1)
+        if out.stalled:
+            stalled = True
+            break
+        if all(a.mode is Mode.MANEUVERING for a in ctl.agents):
+            break
+    assert stalled is expect_stall
+    if not expect_stall:
+        assert ctl.deadlocks_unresolved == 0
