@@ -23,7 +23,7 @@ from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode, StepFrame, VehicleFrame
-from .geometry import rear_axle_to_center
+from .geometry import Pose2D, rear_axle_to_center
 from .layout import SectionId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
@@ -177,12 +177,17 @@ class CoSimulation:
         cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
         return np.column_stack([cx, cy])
 
+    def _center(self, pose: Pose2D) -> tuple[float, float]:
+        """Body centre of a rear-axle pose (scalar math: this runs for every vehicle at every step)."""
+        d = self.shape.center_offset_m
+        return pose.x + d * math.cos(pose.heading), pose.y + d * math.sin(pose.heading)
+
     def _controlled_poses(self) -> list[tuple[Agent, float, float, float, Mode]]:
         out = []
         for a in self.controller.agents:
             p = a.pose()
-            cx, cy = rear_axle_to_center(p.x, p.y, p.heading, self.shape)
-            out.append((a, float(cx), float(cy), p.heading, a.mode))
+            cx, cy = self._center(p)
+            out.append((a, cx, cy, p.heading, a.mode))
         return out
 
     def _record_parked(self, agent: Agent) -> None:
@@ -200,8 +205,8 @@ class CoSimulation:
         log.events.extend(events)
         frames: list[VehicleFrame] = []
         for av in outside:
-            cx, cy = rear_axle_to_center(av.pose.x, av.pose.y, av.pose.heading, self.shape)
-            frames.append(VehicleFrame(av.vehicle_id, float(cx), float(cy), _wrap(av.pose.heading), Mode.OUTSIDE,
+            cx, cy = self._center(av.pose)
+            frames.append(VehicleFrame(av.vehicle_id, cx, cy, _wrap(av.pose.heading), Mode.OUTSIDE,
                                        False))
         for agent, cx, cy, h, mode in poses_before:
             frames.append(VehicleFrame(agent.vehicle_id, cx, cy, _wrap(h), mode, agent.yielding))
@@ -209,8 +214,8 @@ class CoSimulation:
         parked_frames = []
         for agent in outcome.parked:
             p = agent.pose()
-            cx, cy = rear_axle_to_center(p.x, p.y, p.heading, self.shape)
-            parked_frames.append(VehicleFrame(agent.vehicle_id, float(cx), float(cy), _wrap(p.heading), Mode.PARKED,
+            cx, cy = self._center(p)
+            parked_frames.append(VehicleFrame(agent.vehicle_id, cx, cy, _wrap(p.heading), Mode.PARKED,
                                               False))
         grid = self.ctx.grid
         bodies = grid.to_mask(outcome.body_bits)
