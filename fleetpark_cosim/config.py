@@ -134,9 +134,9 @@ class ManeuverConfig:
 
 @dataclass(frozen=True)
 class DeadlockConfig:
-    # tried in this order, per vehicle in priority order: "alternative" and "replan" for maneuvering
-    # vehicles, "proceed" for queuing ones (docs/model.md, "Deadlocks")
-    resolve: tuple[str, ...] = ("alternative", "replan", "proceed")
+    # tried in this order, each over the vehicles in priority order: "proceed" for queuing vehicles,
+    # "alternative" and "replan" for maneuvering ones (docs/model.md, "Deadlocks")
+    resolve: tuple[str, ...] = ("proceed", "alternative", "replan")
     stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
     # A vehicle given a new maneuver by a resolution goes first from then on: the others yield to
     # its remaining maneuver (eqs. 5b, 6b), so that the new maneuver is deadlock-free.

@@ -296,14 +296,15 @@ class Controller:
     def _resolve_deadlock(self, t_s: float, out: StepOutcome, rules: dict[str, str]) -> None:
         """Every active vehicle yields: apply the next resolution of this deadlock, one per step.
 
-        Candidates are the vehicles in priority order (earliest arrival first); each gets the
-        configured resolutions that apply to its mode (deadlock.resolve), the first candidate first.
+        The configured resolutions (deadlock.resolve) are tried in their order, each over the vehicles
+        it applies to in priority order (earliest arrival first).
         """
         if not self._resolutions:
             if self._stalled_steps == 0:
                 self.deadlocks += 1
                 out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
-                self._resolutions = [(how, a) for a in self.agents for how in self.cfg.deadlock.resolve
+                # In the configured order of resolutions, each over the vehicles in priority order.
+                self._resolutions = [(how, a) for how in self.cfg.deadlock.resolve for a in self.agents
                                      if (how == "proceed") == (a.mode is Mode.QUEUING)]
                 self._tried = 0
         self._stalled_steps += 1
