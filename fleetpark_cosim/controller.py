@@ -6,12 +6,13 @@ to another simulator.
 
 One step (paper Algorithm 2, per 0.1 s):
 1. every active vehicle occupies its body B on the grid;
-2. in arrival order, each maneuvering vehicle checks eqs. (6a, 6b); if clear it reserves its
-   remaining maneuver B_M;
+2. in priority order (arrival order), each maneuvering vehicle checks eqs. (6a, 6b); if clear
+   it reserves its remaining maneuver B_M;
 3. each queuing vehicle checks eqs. (5a, 5b); a clear vehicle proceeds (v = v_ref or the
    next maneuver sample), the others yield (v = 0);
-4. if every active vehicle yields, the deadlock is resolved (the highest-priority
-   maneuvering vehicle's alternative maneuver, then an online re-plan) or the run ends stalled;
+4. if every active vehicle yields, the deadlock is resolved (docs/model.md, "Deadlocks": a
+   queuing vehicle held only by the grid's rounding proceeds; else the earliest maneuvering
+   vehicle's alternative maneuver, then an online re-plan) or the run ends stalled;
 5. vehicles at the end of their maneuver are parked and leave the active set.
 
 Footprints are Python ints used as bitsets over the grid's cells, so every rule is a few
@@ -141,7 +142,7 @@ class Controller:
         self.maneuvers = maneuvers
         self.policy = policy
         self.lot_state = lot_state
-        self.agents: list[Agent] = []          # active vehicles, in arrival order
+        self.agents: list[Agent] = []          # active vehicles, in priority order
         self.ref_offset = queue_reference_offset(cfg)
         self.step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
         self.preview_m = cfg.grid.preview_steps * self.step_m
@@ -161,7 +162,7 @@ class Controller:
         s_start = maneuver_start_s(self.lot, lane, spot, self.cfg.maneuvers.start_offset_m, self.ref_offset)
         if s0 > s_start + 1e-6:
             raise ValueError(f"vehicle {vehicle_id} taken over at s={s0:.2f} m, past its maneuver start "
-                             f"s={s_start:.2f} m (spot {spot.spot_id}); lower lot.takeover_before_gate_m")
+                             f"s={s_start:.2f} m (spot {spot.spot_id}); raise lot.takeover_before_gate_m")
         agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start, self.ref_offset)
         agent.priority = float(index)
         self.agents.append(agent)
@@ -182,7 +183,7 @@ class Controller:
         others = _all_but_each(bodies)
         out.body_bits = _union(bodies)
 
-        # Algorithm 2, second loop: maneuvering vehicles in arrival order reserve B_M when clear.
+        # Algorithm 2, second loop: maneuvering vehicles in priority order reserve B_M when clear.
         go = [False] * n
         rule: list[str] = [""] * n
         reserved = 0
@@ -279,7 +280,7 @@ class Controller:
         out.events.append(Event(t_s, a.vehicle_id, EventKind.YIELD, "", other, rule))
 
     def _blocker(self, a: Agent, rule: str, bodies: list[int], i: int) -> str:
-        """The vehicle a yield is owed to (first in arrival order), for the event log."""
+        """The vehicle a yield is owed to (first in priority order), for the event log."""
         mine = a.plan.footprints.remaining[a.plan.k] if a.mode is Mode.MANEUVERING and a.plan else self._reach(a)
         for j, b in enumerate(self.agents):
             if j == i:
