@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
 
 import numpy as np
@@ -31,10 +32,12 @@ from .sumo.bridge import SumoBridge
 from .sumo.network import ensure_network
 
 
-class RunStatus:
-    COMPLETED = "completed"
-    STALLED = "stalled"
-    TIMEOUT = "timeout"
+class RunStatus(str, Enum):
+    """How a run ended (summary.json results.status)."""
+
+    COMPLETED = "completed"      # every vehicle parked
+    STALLED = "stalled"          # an unresolved deadlock
+    TIMEOUT = "timeout"          # timing.max_sim_time_s reached
 
 
 @dataclass
@@ -116,9 +119,10 @@ class CoSimulation:
         events.extend(outcome.events)
         if self.recorder is not None:
             for e in outcome.events:
-                if e.kind is EventKind.RESOLVED:
+                if e.kind is EventKind.RESOLVED:  # a new maneuver, or a queuing vehicle that proceeds
                     agent = next(a for a in self.controller.agents if a.vehicle_id == e.vehicle_id)
-                    self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
+                    if agent.mode is Mode.MANEUVERING:
+                        self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         for agent in self.controller.agents:
             pose = agent.pose()
             bridge.place(agent.vehicle_id, pose, on_lane=agent.mode is Mode.QUEUING)
@@ -255,7 +259,7 @@ class CoSimulation:
             "n_vehicles": len(self.arrivals), "n_parked": len(parked),
             "deadlocks": self.controller.deadlocks, "deadlocks_unresolved": self.controller.deadlocks_unresolved,
             "sim_time_s": round(self.sim_time_s, 9),
-            "wall_time_s": round(wall_time_s, 4), "status": self.status,
+            "wall_time_s": round(wall_time_s, 4), "status": self.status.value,
             "stuck_vehicles": self.controller.stuck_vehicles() if self.status != RunStatus.COMPLETED else [],
             "sumo_collisions": self.sumo_counters.collisions if self.sumo_counters else None,
             "sumo_teleports": self.sumo_counters.teleports if self.sumo_counters else None,
