@@ -24,6 +24,8 @@ RESULT_FIELDS: tuple[tuple[str, pa.DataType], ...] = (
     ("sim_time_s", pa.float64()),
     ("wall_time_s", pa.float64()),
     ("stuck_vehicles", pa.int64()),
+    ("sumo_collisions", pa.int64()),   # SUMO's own safety counters: 0 in a correct run
+    ("sumo_teleports", pa.int64()),
 )
 
 SCHEMA = pa.schema(
