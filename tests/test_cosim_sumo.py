@@ -145,3 +145,16 @@ def test_same_seed_gives_byte_identical_csvs(run_1l, tmp_path):
     a = pd.read_parquet(out / "trajectories.parquet")
     b = pd.read_parquet(again / "trajectories.parquet")
     pd.testing.assert_frame_equal(a, b)
+
+
+def test_every_vehicle_appears_behind_the_takeover_line(run_1l, run_2l):
+    """SUMO never inserts an arrival past the takeover line, even when its lane just emptied."""
+    cfg = load_config(DEFAULT_CONFIG)
+    line_x = cfg.lot.x_start_m - cfg.lot.takeover_before_gate_m
+    half = cfg.vehicle.length_m / 2
+    for _, out in (run_1l, run_2l):
+        traj = pd.read_parquet(out / "trajectories.parquet").sort_values("t_s")
+        first = traj.groupby("vehicle_id").head(1)
+        assert (first["mode"] == "outside").all()
+        front_x = first["x"] + half * np.cos(first["heading"])
+        assert (front_x <= line_x + 1e-6).all(), first[front_x > line_x + 1e-6]

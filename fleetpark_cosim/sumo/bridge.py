@@ -211,13 +211,15 @@ class SumoBridge:
         self._set_speed = api.vehicle.setSpeed
         self._leaving: list[str] = []         # to remove right after the next step
         self._depart_speed = repr(cfg.sumo.depart_speed_mps)
-        # An arrival on an empty approach lane appears with its front at the takeover line: the
-        # system boundary (SUMO's departPos "last" would put it at the lane's end, the gate).
-        self._entry_pos = repr(cfg.lot.approach_length_m - cfg.lot.takeover_before_gate_m)
-        self._lane_vehicles = api.lane.getLastStepVehicleNumber
+        # An arrival on an empty approach lane appears with its front at the takeover line (the
+        # system boundary), the others at the back of their lane's queue (_entry_position).
+        self._entry_pos_m = cfg.lot.approach_length_m - cfg.lot.takeover_before_gate_m
+        self._spacing_m = self._shape.length_m + cfg.sumo.min_gap_m
+        self._lane_ids = api.lane.getLastStepVehicleIDs
         self._pending = sorted(arrivals, key=lambda a: a.t_s)
         self._next = 0
-        self._not_inserted: dict[int, set[str]] = {sumo_lane_index(lane): set() for lane in LaneId}
+        # added, not yet inserted: vehicle -> its planned lane position, per approach lane
+        self._not_inserted: dict[int, dict[str, float]] = {sumo_lane_index(lane): {} for lane in LaneId}
         for a in arrivals:
             self._gate_pose[a.vehicle_id] = gate[a.lane]
         self._lanes = set(gate.values())
@@ -225,8 +227,11 @@ class SumoBridge:
     def _add_due_arrivals(self) -> None:
         """Add the vehicles that arrive during the coming step, at the back of their lane's queue.
 
-        departPos "last" puts a vehicle behind the last one on its approach lane; on an empty lane it
-        starts at the takeover line. One that does not fit yet waits in SUMO's insertion backlog.
+        The position is computed here rather than with SUMO's departPos "last", which puts a vehicle
+        at the lane's end (the gate) whenever the lane happens to be empty at insertion: behind the
+        last vehicle on the approach lane (or the last one still waiting to be inserted) at minGap,
+        and never ahead of the takeover line. One that does not fit yet waits in SUMO's insertion
+        backlog, retried every step at that position.
         """
         due = self._api.simulation.getTime() + self._dt * 1.5
         veh = self._api.vehicle
@@ -234,13 +239,20 @@ class SumoBridge:
             a = self._pending[self._next]
             self._next += 1
             lane = sumo_lane_index(a.lane)
-            waiting = self._not_inserted[lane]
-            occupied = bool(waiting) or self._lane_vehicles(f"{EdgeId.APPROACH.value}_{lane}") > 0
-            waiting.add(a.vehicle_id)
+            pos = self._entry_position(lane)
+            self._not_inserted[lane][a.vehicle_id] = pos
             veh.add(a.vehicle_id, ROUTE_ID, typeID=VehicleTypeId.DRIVEN.value, depart=repr(float(a.t_s)),
-                    departLane=str(lane), departPos="last" if occupied else self._entry_pos,
-                    departSpeed=self._depart_speed)
+                    departLane=str(lane), departPos=repr(pos), departSpeed=self._depart_speed)
             veh.setLaneChangeMode(a.vehicle_id, LANE_CHANGE_MODE_KEEP)
+
+    def _entry_position(self, lane: int) -> float:
+        """Front-bumper lane position for a new arrival on approach lane `lane` (m)."""
+        pos = self._entry_pos_m
+        for vid in self._lane_ids(f"{EdgeId.APPROACH.value}_{lane}"):
+            pos = min(pos, self._api.vehicle.getLanePosition(vid) - self._spacing_m)
+        for planned in self._not_inserted[lane].values():
+            pos = min(pos, planned - self._spacing_m)
+        return max(pos, self._shape.length_m)
 
     @property
     def time_s(self) -> float:
@@ -258,7 +270,7 @@ class SumoBridge:
             self._leaving.clear()
         for vid in self._departed():
             for waiting in self._not_inserted.values():
-                waiting.discard(vid)
+                waiting.pop(vid, None)
             self._driven[vid] = self._api.vehicle.getLanePosition(vid)
         for vid in self._arrived():  # reached the end of the exit road (SUMO alone)
             self._driven.pop(vid, None)
