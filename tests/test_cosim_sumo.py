@@ -154,7 +154,7 @@ def test_every_vehicle_appears_behind_the_takeover_line(run_1l, run_2l):
     half = cfg.vehicle.length_m / 2
     for _, out in (run_1l, run_2l):
         traj = pd.read_parquet(out / "trajectories.parquet").sort_values("t_s")
-        first = traj.groupby("vehicle_id").head(1)
-        assert (first["mode"] == "outside").all()
+        first = traj.groupby("vehicle_id").head(1)  # outside, or queuing if taken over at once
+        assert first["mode"].isin(["outside", "queuing"]).all()
         front_x = first["x"] + half * np.cos(first["heading"])
         assert (front_x <= line_x + 1e-6).all(), first[front_x > line_x + 1e-6]
