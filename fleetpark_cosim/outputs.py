@@ -46,32 +46,23 @@ class VehicleRecord:
 
 
 class TrajectoryBuffer:
-    """Columnar rows of trajectories.parquet, appended per step."""
+    """Rows of trajectories.parquet, appended per step (one tuple per row: cheap in the step loop)."""
 
     def __init__(self) -> None:
-        self.t: list[float] = []
-        self.vid: list[str] = []
-        self.x: list[float] = []
-        self.y: list[float] = []
-        self.h: list[float] = []
-        self.mode: list[str] = []
-        self.yielding: list[bool] = []
+        self.rows: list[tuple[float, str, float, float, float, Mode, bool]] = []
 
     def add(self, t: float, vehicle_id: str, x: float, y: float, heading: float, mode: Mode,
             yielding: bool) -> None:
-        self.t.append(t)
-        self.vid.append(vehicle_id)
-        self.x.append(x)
-        self.y.append(y)
-        self.h.append(heading)
-        self.mode.append(mode.value)
-        self.yielding.append(yielding)
+        self.rows.append((t, vehicle_id, x, y, heading, mode, yielding))
 
     def to_frame(self) -> pd.DataFrame:
-        return pd.DataFrame({"t_s": np.round(np.asarray(self.t, dtype=float), 9), "vehicle_id": self.vid,
-                             "x": np.asarray(self.x, dtype=float), "y": np.asarray(self.y, dtype=float),
-                             "heading": np.asarray(self.h, dtype=float), "mode": self.mode,
-                             "yielding": np.asarray(self.yielding, dtype=bool)}, columns=TRAJECTORY_COLUMNS)
+        if not self.rows:
+            return pd.DataFrame({c: [] for c in TRAJECTORY_COLUMNS})
+        t, vid, x, y, h, mode, yielding = zip(*self.rows)
+        return pd.DataFrame({"t_s": np.round(np.asarray(t, dtype=float), 9), "vehicle_id": list(vid),
+                             "x": np.asarray(x, dtype=float), "y": np.asarray(y, dtype=float),
+                             "heading": np.asarray(h, dtype=float), "mode": [m.value for m in mode],
+                             "yielding": np.asarray(yielding, dtype=bool)}, columns=TRAJECTORY_COLUMNS)
 
 
 class OccupancyBuffer:
