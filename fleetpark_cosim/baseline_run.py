@@ -7,6 +7,7 @@ The same lot, initial occupancy and arrivals as the co-simulated run of the same
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from .arrivals import make_arrivals, run_streams
@@ -36,8 +37,6 @@ def run_baseline(cfg: ScenarioConfig, out_dir: Path | None = None) -> dict:
     }
     summary = {"settings": settings, "results": results}
     if out_dir is not None:
-        import json
-
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         result["vehicles"].to_csv(out_dir / "vehicles.csv", index=False, float_format="%.6f")

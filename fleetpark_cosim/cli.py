@@ -58,25 +58,23 @@ def add_scenario_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--playback", help="per_step (the paper's) or physical")
 
 
+# command-line flag -> (config section, field) it overrides
+FLAG_FIELDS = {
+    "policy": ("policy", "name"), "dp": ("policy", "dp"), "lanes": ("policy", "lanes"),
+    "headway": ("arrivals", "mean_headway_s"), "vehicles": ("arrivals", "vehicles"),
+    "seed": ("run", "seed"), "playback": ("timing", "playback"),
+}
+
+
 def scenario_from_args(args: argparse.Namespace) -> ScenarioConfig:
     """The config file with the command-line overrides applied, validated."""
     cfg = load_config(args.config)
-    policy, arrivals, run, timing = {}, {}, {}, {}
-    if args.policy is not None:
-        policy["name"] = args.policy
-    if args.dp is not None:
-        policy["dp"] = args.dp
-    if args.lanes is not None:
-        policy["lanes"] = args.lanes
-    if args.headway is not None:
-        arrivals["mean_headway_s"] = args.headway
-    if args.vehicles is not None:
-        arrivals["vehicles"] = args.vehicles
-    if args.seed is not None:
-        run["seed"] = args.seed
-    if args.playback is not None:
-        timing["playback"] = args.playback
-    return cfg.with_overrides(policy=policy, arrivals=arrivals, run=run, timing=timing)
+    overrides: dict[str, dict] = {}
+    for flag, (section, key) in FLAG_FIELDS.items():
+        value = getattr(args, flag)
+        if value is not None:
+            overrides.setdefault(section, {})[key] = value
+    return cfg.with_overrides(**overrides)
 
 
 def default_run_dir(cfg: ScenarioConfig) -> Path:

@@ -31,7 +31,7 @@ from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .config import ScenarioConfig
 from .frames import Event, EventKind, Mode, Rule
 from .geometry import Pose2D, VehicleShape, body_corners, polygons_overlap
-from .grid import Grid, ManeuverFootprints, PathFootprints
+from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
 from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
@@ -180,8 +180,8 @@ class Controller:
         if n == 0:
             return out
         bodies = [a.body_bits() for a in agents]
-        others = _all_but_each(bodies)
-        out.body_bits = _union(bodies)
+        others = union_except(bodies)
+        out.body_bits = others[0] | bodies[0]
 
         # Algorithm 2, second loop: maneuvering vehicles in priority order reserve B_M when clear.
         go = [False] * n
@@ -431,30 +431,3 @@ def queue_shape(cfg: ScenarioConfig) -> VehicleShape:
 
 def _by_priority(a: Agent) -> float:
     return a.priority
-
-
-def _union(bits: list[int]) -> int:
-    u = 0
-    for b in bits:
-        u |= b
-    return u
-
-
-def _all_but_each(bits: list[int]) -> list[int]:
-    """out[i] = OR of every bits[j], j != i, in O(n) with prefix and suffix unions."""
-    n = len(bits)
-    prefix = [0] * (n + 1)
-    for i, b in enumerate(bits):
-        prefix[i + 1] = prefix[i] | b
-    out = [0] * n
-    suffix = 0
-    for i in range(n - 1, -1, -1):
-        out[i] = prefix[i] | suffix
-        suffix |= bits[i]
-    return out
-
-
-def body_polygon(pose: Pose2D, cfg: ScenarioConfig) -> np.ndarray:
-    return body_corners(pose.x, pose.y, pose.heading, cfg.vehicle.shape)
-
-

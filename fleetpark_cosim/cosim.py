@@ -72,6 +72,8 @@ class CoSimulation:
             g = ctx.grid
             self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
         self.recorder = recorder
+        # Per-step frames (every vehicle's pose, grid layers) are built only for a run folder or a recording.
+        self.collect_frames = detailed or recorder is not None
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
@@ -114,7 +116,7 @@ class CoSimulation:
         events: list[Event] = []
         self._note_arrivals(t, events)
         outside = self._take_over(t, events)
-        poses_before = self._controlled_poses() if self.log.detailed or self.recorder else None
+        poses_before = self._controlled_poses() if self.collect_frames else None
         outcome = self.controller.step(t)
         events.extend(outcome.events)
         if self.recorder is not None:
@@ -135,8 +137,7 @@ class CoSimulation:
     def _take_over(self, t: float, events: list[Event]) -> list:
         """Allocation mode for vehicles at the takeover line; returns the vehicles SUMO still drives."""
         still_outside = []
-        detailed = self.log.detailed or self.recorder is not None
-        candidates = self.bridge.approaching() if detailed else self.bridge.lead_vehicles()
+        candidates = self.bridge.approaching() if self.collect_frames else self.bridge.lead_vehicles()
         for av in candidates:
             if av.vehicle_id in self.entered:
                 continue
@@ -204,7 +205,7 @@ class CoSimulation:
 
     def _log_step(self, t: float, outside: list, poses_before, outcome: StepOutcome, events: list[Event]) -> None:
         log = self.log
-        if not (log.detailed or self.recorder):
+        if not self.collect_frames:
             return
         log.events.extend(events)
         frames: list[VehicleFrame] = []
