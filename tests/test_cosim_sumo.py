@@ -158,3 +158,34 @@ def test_every_vehicle_appears_behind_the_takeover_line(run_1l, run_2l):
         assert first["mode"].isin(["outside", "queuing"]).all()
         front_x = first["x"] + half * np.cos(first["heading"])
         assert (front_x <= line_x + 1e-6).all(), first[front_x > line_x + 1e-6]
+
+
+# A 2L run where two lead vehicles stand at the takeover line in the same step: their
+# admission order once followed Python's per-process string hashing (set iteration).
+_TIE_RUN = "from fleetpark_cosim.config import load_config\n" \
+           "from fleetpark_cosim.cosim import run_scenario\n" \
+           "from fleetpark_cosim.paths import DEFAULT_CONFIG\n" \
+           "cfg = load_config(DEFAULT_CONFIG).with_overrides(policy={'name': 'rs', 'lanes': 2}, " \
+           "arrivals={'mean_headway_s': 4.0}, run={'seed': 175201521})\n" \
+           "r = run_scenario(cfg, None)['results']\n" \
+           "print(repr(r['mtt_s']), r['mql'])\n"
+
+
+def test_run_without_a_folder_is_the_same_in_every_process():
+    """The sweep's path (no run folder) gives one result whatever the process's hash seed,
+    and the same as a run that writes its folder."""
+    import os
+    import subprocess
+    import sys
+
+    answers = set()
+    for hash_seed in ("1", "2", "3"):
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        done = subprocess.run([sys.executable, "-c", _TIE_RUN], env=env, capture_output=True, text=True,
+                              check=True)
+        answers.add(done.stdout.strip().splitlines()[-1])
+    assert len(answers) == 1, answers
+    cfg = load_config(DEFAULT_CONFIG).with_overrides(policy={"name": "rs", "lanes": 2},
+                                                     arrivals={"mean_headway_s": 4.0}, run={"seed": 175201521})
+    r = run_scenario(cfg, None)["results"]
+    assert answers == {f"{r['mtt_s']!r} {r['mql']}"}

@@ -169,10 +169,6 @@ class StraightLanes:
         return f"{edge.value}_{index}", pos
 
 
-def _to_gate(v: ApproachVehicle) -> float:
-    return v.front_to_gate_m
-
-
 class SumoBridge:
     """One run's SUMO: inserts the arrivals, drives the approach, shows the controller's poses."""
 
@@ -217,6 +213,9 @@ class SumoBridge:
         self._spacing_m = self._shape.length_m + cfg.sumo.min_gap_m
         self._lane_ids = api.lane.getLastStepVehicleIDs
         self._pending = sorted(arrivals, key=lambda a: a.t_s)
+        # Ties in distance to the gate (one vehicle per lane at the takeover line) go in arrival
+        # order, so the controller admits them in the same order whatever the iteration order.
+        self._arrival_rank = {a.vehicle_id: i for i, a in enumerate(self._pending)}
         self._next = 0
         # added, not yet inserted: vehicle -> its planned lane position, per approach lane
         self._not_inserted: dict[int, dict[str, float]] = {sumo_lane_index(lane): {} for lane in LaneId}
@@ -302,7 +301,8 @@ class SumoBridge:
                 pose = sumo_to_pose(x, y, self._get_angle(vid), self._shape)
             seen[vid] = av = ApproachVehicle(vid, pose, to_gate)
             out.append(av)
-        out.sort(key=_to_gate)
+        rank = self._arrival_rank
+        out.sort(key=lambda v: (v.front_to_gate_m, rank[v.vehicle_id]))
         return out
 
     def lead_vehicles(self) -> list[ApproachVehicle]:
@@ -315,8 +315,7 @@ class SumoBridge:
                 leads[lane] = vid
                 if len(leads) == len(self._lanes):
                     break
-        wanted = set(leads.values())
-        return [v for v in self._approaching(wanted)]
+        return self._approaching(list(leads.values()))
 
     def take_over(self, vehicle_id: str) -> None:
         """From now on the controller places this vehicle; SUMO neither moves nor checks it by minGap."""
