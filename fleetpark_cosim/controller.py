@@ -95,13 +95,30 @@ class Agent:
     replanned: bool = False
     maneuver_start_s: float | None = None
     priority: float = 0.0        # lower goes first: the arrival index, unless a deadlock resolution raised it
+    moved_m: float = 0.0         # how far it moved along its lane in the last step (0 while yielding)
     _pose_cache: tuple[float, Pose2D] | None = None
+    # (s, B, D) of the queuing body at s: a vehicle that yields keeps its cells for many steps
+    _cells_cache: tuple[float, int, int] | None = None
 
     def body_bits(self) -> int:
         if self.mode is Mode.MANEUVERING:
             assert self.plan is not None
             return self.plan.footprints.body[self.plan.k]
         return self.path.body(self.path.index(self.s))
+
+    def queue_cells(self, preview_m: float) -> tuple[int, int]:
+        """(B, D) of a queuing vehicle: its body, and its body swept over the next preview_m of its
+        lane, capped at the maneuver start (eq. 5)."""
+        cached = self._cells_cache
+        if cached is not None and cached[0] == self.s:
+            return cached[1], cached[2]
+        p = self.path
+        i = p.index(self.s)
+        end = self.s + preview_m
+        reach = p.reach(i, p.index(end if end < self.s_start else self.s_start))
+        body = p.body(i)
+        self._cells_cache = (self.s, body, reach)
+        return body, reach
 
     def pose(self) -> Pose2D:
         """The rear-axle pose (world frame)."""
@@ -179,7 +196,14 @@ class Controller:
         n = len(agents)
         if n == 0:
             return out
-        bodies = [a.body_bits() for a in agents]
+        preview_m = self.preview_m
+        bodies = [0] * n
+        queue_reach = [0] * n
+        for i, a in enumerate(agents):
+            if a.mode is Mode.QUEUING:
+                bodies[i], queue_reach[i] = a.queue_cells(preview_m)
+            else:
+                bodies[i] = a.body_bits()
         others = union_except(bodies)
         out.body_bits = others[0] | bodies[0]
 
@@ -207,7 +231,7 @@ class Controller:
         # Third loop: queuing vehicles check eqs. (5a, 5b) against the bodies and earlier reserved maneuvers.
         for i, a in enumerate(agents):
             if a.mode is Mode.QUEUING:
-                d = self._reach(a)
+                d = queue_reach[i]
                 reach |= d
                 if d & others[i]:
                     rule[i] = Rule.QUEUE_BODY.value
@@ -219,6 +243,8 @@ class Controller:
         out.reserved_bits = reserved
 
         for i, a in enumerate(agents):
+            if go[i] and not a.yielding:
+                continue  # went on, goes on: nothing to note
             self._note_yield(a, go[i], rule[i], bodies, i, t_s, out)
 
         if not any(go):
@@ -232,20 +258,22 @@ class Controller:
                 self._advance(a, t_s, out)
             else:
                 a.wait_steps += 1
+                a.moved_m = 0.0
         for a in out.parked:
             agents.remove(a)
         return out
 
     def _reach(self, a: Agent) -> int:
         """D(s): the body swept over the next dK steps of the queuing path, capped at the maneuver start."""
-        p = a.path
-        return p.reach(p.index(a.s), p.index(min(a.s + self.preview_m, a.s_start)))
+        return a.queue_cells(self.preview_m)[1]
 
     def _advance(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         """Proceed one step: eq. (1) along the lane, or the next maneuver sample."""
         t_next = t_s + self.cfg.timing.dt_s
         if a.mode is Mode.QUEUING:
+            before = a.s
             a.s = min(a.s + self.step_m, a.s_start)
+            a.moved_m = a.s - before
             if a.s >= a.s_start - 1e-9:
                 self._start_maneuver(a, t_next, out)
             return
@@ -311,6 +339,7 @@ class Controller:
         self._stalled_steps += 1
         for a in self.agents:
             a.wait_steps += 1
+            a.moved_m = 0.0
         while self._tried < len(self._resolutions):
             how, target = self._resolutions[self._tried]
             self._tried += 1

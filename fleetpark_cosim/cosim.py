@@ -125,9 +125,12 @@ class CoSimulation:
                     agent = next(a for a in self.controller.agents if a.vehicle_id == e.vehicle_id)
                     if agent.mode is Mode.MANEUVERING:
                         self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
+        keeps_cruising = bridge.keeps_cruising
         for agent in self.controller.agents:
-            pose = agent.pose()
-            bridge.place(agent.vehicle_id, pose, on_lane=agent.mode is Mode.QUEUING)
+            queuing = agent.mode is Mode.QUEUING
+            if queuing and keeps_cruising(agent.vehicle_id, agent.moved_m):
+                continue
+            bridge.place(agent.vehicle_id, agent.pose(), on_lane=queuing)
         for agent in outcome.parked:
             bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
@@ -137,11 +140,13 @@ class CoSimulation:
     def _take_over(self, t: float, events: list[Event]) -> list:
         """Allocation mode for vehicles at the takeover line; returns the vehicles SUMO still drives."""
         still_outside = []
-        candidates = self.bridge.approaching() if self.collect_frames else self.bridge.lead_vehicles()
+        line_m = self.takeover_m + 1e-9
+        # Frames need every outside vehicle's pose; otherwise only those at the line matter.
+        candidates = self.bridge.approaching() if self.collect_frames else self.bridge.due_for_takeover(line_m)
         for av in candidates:
             if av.vehicle_id in self.entered:
                 continue
-            if av.front_to_gate_m > self.takeover_m + 1e-9:
+            if av.front_to_gate_m > line_m:
                 still_outside.append(av)
                 continue
             arrival = self.by_id[av.vehicle_id]

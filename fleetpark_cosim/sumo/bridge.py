@@ -8,10 +8,13 @@ How placed vehicles stay clear of SUMO's collision check (docs/sumo.md has the d
 - a taken-over vehicle gets speed mode 0 and the vehicle type `fleet_placed`, whose
   collisionMinGapFactor is 0 (a collision is a real overlap of bodies, not a gap below minGap)
   and whose speed and deceleration limits are far above anything moveToXY does;
-- on the lane it is placed with keepRoute=1 (it stays on its route's lanes);
-- off the lane (maneuvering) it is placed with keepRoute=2 and matchThreshold 0: SUMO keeps the
-  exact position and takes the vehicle off the road unless it lies exactly on a lane centre line,
-  so SUMO's per-lane checks do not see a body that is beside the lane.
+- on a straight lane piece it is moved along the lane (moveTo + setSpeed, or nothing while it
+  cruises), after two placements with moveToXY keepRoute=3 that put it onto the lane;
+- elsewhere (maneuvering, and in the U-turn) it is placed with keepRoute=2 and matchThreshold 0:
+  SUMO keeps the exact position and takes the vehicle off the road unless it lies exactly on a
+  lane centre line, so SUMO's per-lane checks do not see a body that is beside the lane. In the
+  U-turn no SUMO-driven vehicle can meet it, and the route-restricted mapping of keepRoute=3
+  would cost about 35 us per vehicle and step.
 Vehicles SUMO drives keep SUMO's own collision check with their type's minGap.
 """
 
@@ -139,6 +142,11 @@ class StraightLanes:
         self._half = c.lane_width_m / 2.0
         self._approach = approach_length_m
         self._exit = exit_length_m
+        aisle_m = self._x1 - self._x0
+        # The largest front position `locate` maps to each straight lane (the exit has no end there).
+        ends = {EdgeId.APPROACH: approach_length_m, EdgeId.LOT_NEAR: aisle_m, EdgeId.LOT_FAR: aisle_m,
+                EdgeId.EXIT: math.inf}
+        self.piece_end = {f"{edge.value}_{index}": end for edge, end in ends.items() for index in (0, 1)}
 
     def locate(self, x_front: float, y_front: float, heading: float) -> tuple[str, float] | None:
         """(SUMO lane id, lane position of the front) if the body lies on a straight lane piece, else None."""
@@ -305,17 +313,25 @@ class SumoBridge:
         out.sort(key=lambda v: (v.front_to_gate_m, rank[v.vehicle_id]))
         return out
 
-    def lead_vehicles(self) -> list[ApproachVehicle]:
-        """The first vehicle SUMO drives in each approach lane (the only ones that can reach the
-        takeover line in the next step: nobody overtakes on the approach), nearest to the gate first."""
-        leads: dict[tuple[float, float, float], str] = {}
-        for vid in self._driven:
+    def due_for_takeover(self, line_m: float) -> list[ApproachVehicle]:
+        """Vehicles SUMO drives whose front is at most line_m before the gate, nearest first.
+
+        Only the first vehicle SUMO drives in each approach lane can be there (nobody overtakes
+        on the approach), so this reads one distance per lane and builds poses only for those due.
+        """
+        due: list[str] = []
+        lanes_seen: list[tuple[float, float, float]] = []
+        driven = self._driven
+        for vid, start in driven.items():
             lane = self._gate_pose[vid]
-            if lane not in leads:
-                leads[lane] = vid
-                if len(leads) == len(self._lanes):
-                    break
-        return self._approaching(list(leads.values()))
+            if lane in lanes_seen:
+                continue
+            lanes_seen.append(lane)
+            if self._gate_s - start - self._get_distance(vid) <= line_m:
+                due.append(vid)
+            if len(lanes_seen) == len(self._lanes):
+                break
+        return self._approaching(due) if due else []
 
     def take_over(self, vehicle_id: str) -> None:
         """From now on the controller places this vehicle; SUMO neither moves nor checks it by minGap."""
@@ -332,8 +348,9 @@ class SumoBridge:
     def place(self, vehicle_id: str, pose: Pose2D, on_lane: bool) -> None:
         """Put a taken-over vehicle at a rear-axle pose at the end of the next step.
 
-        on_lane: it drives along its lane (stays on its route); else it maneuvers and is placed
-        exactly, off the road. Call once per step per controlled vehicle.
+        on_lane: it drives along its lane (on a straight piece SUMO moves it along the lane); else
+        it maneuvers. Off the straight pieces it is placed exactly, off the road. Call once per
+        step per controlled vehicle.
         """
         x, y, angle = pose_to_sumo(pose, self._shape)
         hit = self._straight.locate(x, y, pose.heading) if on_lane else None
@@ -369,10 +386,29 @@ class SumoBridge:
             self._speed_set.discard(vehicle_id)
             self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
         self._moved.add(vehicle_id)
-        if on_lane:
+        if hit is not None:
             self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
         else:
             self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
+
+    def keeps_cruising(self, vehicle_id: str, moved_m: float) -> bool:
+        """The cheap form of `place` for a vehicle that moved `moved_m` along its lane since its last
+        placement: True if SUMO's own step already takes it there (it cruises on a straight piece at
+        exactly that speed, and stays on the piece), so nothing needs to be sent; else False and
+        the caller places it."""
+        cruise = self._cruising.get(vehicle_id)
+        if cruise is None:
+            return False
+        lane, speed, pos = cruise
+        if abs(speed * self._dt - moved_m) > 1e-9:
+            return False
+        pos += moved_m
+        if pos > self._straight.piece_end[lane] - 1e-6:
+            return False  # it may leave the piece: let `place` locate it
+        self._cruising[vehicle_id] = (lane, speed, pos)
+        last = self._on_straight[vehicle_id]
+        self._on_straight[vehicle_id] = (lane, pos, last[2] + 1)
+        return True
 
     def remove(self, vehicle_id: str) -> None:
         """A parked vehicle leaves SUMO's road.
