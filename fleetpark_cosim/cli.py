@@ -116,8 +116,17 @@ def summary_line(summary: dict, out: Path | None) -> str:
     mtt = "n/a" if r["mtt_s"] is None else f"{r['mtt_s']:.2f} s"
     where = f" | {out}" if out is not None else ""
     return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | "
-            f"deadlocks {r['deadlocks']} ({r['deadlocks_unresolved']} unresolved) | status {r['status']} | "
+            f"deadlocks {r['deadlocks']} ({_resolved_by(r)}{r['deadlocks_unresolved']} unresolved) | "
+            f"status {r['status']} | "
             f"wall {r['wall_time_s']:.2f} s{where}")
+
+
+def _resolved_by(results: dict) -> str:
+    """'2 proceed, 1 re-plan, ' for the resolutions that cleared any deadlock (older summaries: '')."""
+    names = (("proceed", "proceed"), ("alternative", "alternative"), ("replan", "re-plan"))
+    parts = [f"{results[f'deadlocks_{how}']} {word}" for how, word in names
+             if results.get(f"deadlocks_{how}")]
+    return "".join(p + ", " for p in parts)
 
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:

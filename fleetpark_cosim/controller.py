@@ -35,6 +35,11 @@ from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
 from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
+# Plain values of the hot loop (an Enum's .value is a descriptor call).
+_QUEUING, _MANEUVERING = Mode.QUEUING, Mode.MANEUVERING
+_QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
+_MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
+RESOLUTIONS = ("proceed", "alternative", "replan")  # the values deadlock.resolve may list
 PROCEED_CHECK_DS_M = 0.1   # sampling of the exact swept-body check of the "proceed" resolution
 
 
@@ -165,6 +170,10 @@ class Controller:
         self.preview_m = cfg.grid.preview_steps * self.step_m
         self.deadlocks = 0
         self.deadlocks_unresolved = 0
+        # Deadlocks by the resolution that got them moving: the last one applied before a step
+        # in which some vehicle could go (deadlock.resolve names).
+        self.deadlocks_resolved_by = {how: 0 for how in RESOLUTIONS}
+        self._last_resolution = ""
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
         self._stalled_steps = 0
@@ -200,7 +209,7 @@ class Controller:
         bodies = [0] * n
         queue_reach = [0] * n
         for i, a in enumerate(agents):
-            if a.mode is Mode.QUEUING:
+            if a.mode is _QUEUING:
                 bodies[i], queue_reach[i] = a.queue_cells(preview_m)
             else:
                 bodies[i] = a.body_bits()
@@ -216,27 +225,28 @@ class Controller:
         reserve_all = self.cfg.rules.reserve_maneuvers == "all"
         for i, a in enumerate(agents):
             reserved_before[i] = reserved
-            if a.mode is Mode.MANEUVERING:
-                assert a.plan is not None
-                dm = a.plan.footprints.remaining[a.plan.k]
+            if a.mode is _MANEUVERING:
+                plan = a.plan
+                assert plan is not None
+                dm = plan.footprints.remaining[plan.k]
                 reach |= dm
                 if dm & others[i]:
-                    rule[i] = Rule.MANEUVER_BODY.value
+                    rule[i] = _MANEUVER_BODY
                 elif dm & reserved:
-                    rule[i] = Rule.MANEUVER_MANEUVER.value
+                    rule[i] = _MANEUVER_MANEUVER
                 else:
                     go[i] = True
                 if go[i] or reserve_all:
                     reserved |= dm
         # Third loop: queuing vehicles check eqs. (5a, 5b) against the bodies and earlier reserved maneuvers.
         for i, a in enumerate(agents):
-            if a.mode is Mode.QUEUING:
+            if a.mode is _QUEUING:
                 d = queue_reach[i]
                 reach |= d
                 if d & others[i]:
-                    rule[i] = Rule.QUEUE_BODY.value
+                    rule[i] = _QUEUE_BODY
                 elif d & reserved_before[i]:
-                    rule[i] = Rule.QUEUE_MANEUVER.value
+                    rule[i] = _QUEUE_MANEUVER
                 else:
                     go[i] = True
         out.reach_bits = reach
@@ -253,12 +263,17 @@ class Controller:
             return out
         self._end_deadlock()
 
+        step_m = self.step_m
         for i, a in enumerate(agents):
-            if go[i]:
-                self._advance(a, t_s, out)
-            else:
+            if not go[i]:
                 a.wait_steps += 1
                 a.moved_m = 0.0
+            elif a.mode is _QUEUING and a.s + step_m < a.s_start - 1e-9:
+                before = a.s  # eq. (1), short of the maneuver start: _advance without its checks
+                a.s = before + step_m
+                a.moved_m = a.s - before
+            else:
+                self._advance(a, t_s, out)
         for a in out.parked:
             agents.remove(a)
         return out
@@ -348,12 +363,14 @@ class Controller:
                 if done:
                     self._tried -= 1  # may be needed again next step, while the vehicles pass each other
                     self._stalled_steps = 0
+                    self._last_resolution = how
                     out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
                     return
                 continue
             done, why = self._apply_resolution(how, target)
             if done:
                 self._stalled_steps = 0
+                self._last_resolution = how
                 if self.cfg.deadlock.priority_to_resolved:
                     # Its new maneuver is deadlock-free only if the others now yield to it (eqs. 5b, 6b).
                     target.priority = min(a.priority for a in self.agents) - 1.0
@@ -369,6 +386,9 @@ class Controller:
             out.events.append(Event(t_s, "", EventKind.UNRESOLVED, f"stuck={self._stuck_ids()}"))
 
     def _end_deadlock(self) -> None:
+        if self._last_resolution:
+            self.deadlocks_resolved_by[self._last_resolution] += 1
+            self._last_resolution = ""
         self._resolutions = []
         self._tried = 0
         self._stalled_steps = 0

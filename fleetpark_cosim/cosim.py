@@ -264,6 +264,7 @@ class CoSimulation:
             "mtt_s": round(mtt, 6) if parked else None, "mql": self.log.max_queue,
             "n_vehicles": len(self.arrivals), "n_parked": len(parked),
             "deadlocks": self.controller.deadlocks, "deadlocks_unresolved": self.controller.deadlocks_unresolved,
+            **{f"deadlocks_{how}": n for how, n in self.controller.deadlocks_resolved_by.items()},
             "sim_time_s": round(self.sim_time_s, 9),
             "wall_time_s": round(wall_time_s, 4), "status": self.status.value,
             "stuck_vehicles": self.controller.stuck_vehicles() if self.status != RunStatus.COMPLETED else [],

@@ -256,6 +256,7 @@ def test_deadlock_resolved_by_the_alternative_maneuver(world):
     out = ctl.step(0.1)
     assert not out.deadlock and m.plan.k == 1
     assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 0
+    assert ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 1, "replan": 0}
 
 
 def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
@@ -269,6 +270,8 @@ def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
     assert source.replans == 1
     out = ctl.step(0.2)
     assert not out.deadlock and m.plan.k == 1
+    # One standstill, which the alternative did not clear and the re-plan did.
+    assert ctl.deadlocks == 1 and ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 0, "replan": 1}
 
 
 def test_unresolvable_deadlock_ends_the_run_stalled(world):
@@ -284,6 +287,7 @@ def test_unresolvable_deadlock_ends_the_run_stalled(world):
     assert stalled_at is not None and stalled_at <= cfg.deadlock.stall_steps
     assert source.replans == 1
     assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 1
+    assert sum(ctl.deadlocks_resolved_by.values()) == 0
     assert sorted(ctl.stuck_vehicles()) == ["m", "q"]
     assert any(e.kind is EventKind.UNRESOLVED for e in out.events)
 
@@ -363,3 +367,4 @@ def test_side_by_side_in_the_u_turn_share_grid_cells_and_proceed_resolves_it(res
     assert stalled is expect_stall
     if not expect_stall:
         assert ctl.deadlocks_unresolved == 0
+        assert ctl.deadlocks_resolved_by["proceed"] == ctl.deadlocks >= 1

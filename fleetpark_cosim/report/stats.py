@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from ..controller import RESOLUTIONS
+
 SETTING_COLUMNS = ["policy", "dp", "lanes", "mean_headway_s", "playback"]
 GROUP_COLUMNS = ["lanes", "mean_headway_s", "playback"]   # what RS and IS/FS are compared within
 METRICS = ("mtt_s", "mql")
@@ -51,6 +53,8 @@ def setting_stats(df: pd.DataFrame) -> pd.DataFrame:
             deadlocks=int(g["deadlocks"].fillna(0).sum()),
             runs_with_deadlock=int((g["deadlocks"].fillna(0) > 0).sum()),
             deadlocks_unresolved=int(g["deadlocks_unresolved"].fillna(0).sum()),
+            **{f"deadlocks_{how}": int(g[f"deadlocks_{how}"].fillna(0).sum()) if f"deadlocks_{how}" in g else 0
+               for how in RESOLUTIONS},
         )
         for m in METRICS:
             v = ok[m].dropna().astype(float)

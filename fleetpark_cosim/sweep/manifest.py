@@ -17,7 +17,7 @@ from .errors import SweepError
 from .sweepfile import SweepConfig
 
 MANIFEST = "sweep.json"
-FORMAT = 1
+FORMAT = 2  # 2: results rows count deadlocks by resolution
 
 
 def identity(config: SweepConfig, base: ScenarioConfig, execute_name: str) -> dict[str, Any]:
