@@ -71,6 +71,10 @@ class ManeuverPlan:
     poses: np.ndarray            # (M, 3) world rear-axle poses, one per step
     footprints: ManeuverFootprints
     k: int = 0                   # current sample
+    pose_list: list[Pose2D] = field(init=False, repr=False)  # the rows as poses, read every step
+
+    def __post_init__(self) -> None:
+        self.pose_list = [Pose2D(x, y, h) for x, y, h in np.asarray(self.poses, dtype=float).tolist()]
 
     @property
     def finished(self) -> bool:
@@ -129,8 +133,7 @@ class Agent:
         """The rear-axle pose (world frame)."""
         if self.mode is Mode.MANEUVERING or self.mode is Mode.PARKED:
             assert self.plan is not None
-            x, y, h = self.plan.poses[self.plan.k]
-            return Pose2D(float(x), float(y), float(h))
+            return self.plan.pose_list[self.plan.k]
         if self._pose_cache is not None and self._pose_cache[0] == self.s:
             return self._pose_cache[1]
         x, y, h = self.lane_path.pose_at_scalar(self.s)

@@ -78,6 +78,9 @@ class CoSimulation:
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
         self.entered: set[str] = set()
+        self._frames: dict[str, tuple[Pose2D, VehicleFrame]] = {}  # last frame per vehicle (_frame)
+        self._layer_bits: tuple[int, int, int] | None = None       # last grid layers (_grid_layers)
+        self._layer_masks: tuple[np.ndarray, np.ndarray, np.ndarray] = ()  # type: ignore[assignment]
         self.n_arrived = 0
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
@@ -192,13 +195,30 @@ class CoSimulation:
         d = self.shape.center_offset_m
         return pose.x + d * math.cos(pose.heading), pose.y + d * math.sin(pose.heading)
 
-    def _controlled_poses(self) -> list[tuple[Agent, float, float, float, Mode]]:
-        out = []
-        for a in self.controller.agents:
-            p = a.pose()
-            cx, cy = self._center(p)
-            out.append((a, cx, cy, p.heading, a.mode))
-        return out
+    def _controlled_poses(self) -> list[tuple[Agent, Pose2D, Mode]]:
+        return [(a, a.pose(), a.mode) for a in self.controller.agents]
+
+    def _frame(self, vehicle_id: str, pose: Pose2D, mode: Mode, yielding: bool) -> VehicleFrame:
+        """A vehicle's frame; the previous one while its pose object, mode and flag are the same
+        (a standing vehicle keeps its pose object), which also tells the recorder nothing changed."""
+        hit = self._frames.get(vehicle_id)
+        if hit is not None and hit[0] is pose and hit[1].mode is mode and hit[1].yielding is yielding:
+            return hit[1]
+        cx, cy = self._center(pose)
+        frame = VehicleFrame(vehicle_id, cx, cy, _wrap(pose.heading), mode, yielding)
+        self._frames[vehicle_id] = (pose, frame)
+        return frame
+
+    def _grid_layers(self, outcome: StepOutcome) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """This step's B, D and B_M masks: the previous step's (read-only) arrays while the bitsets
+        are unchanged, so consumers can skip them by identity."""
+        bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
+        if bits != self._layer_bits:
+            masks = tuple(self.ctx.grid.to_mask(b) for b in bits)
+            for m in masks:
+                m.flags.writeable = False
+            self._layer_bits, self._layer_masks = bits, masks
+        return self._layer_masks
 
     def _record_parked(self, agent: Agent) -> None:
         rec = self.log.records[agent.vehicle_id]
@@ -213,24 +233,12 @@ class CoSimulation:
         if not self.collect_frames:
             return
         log.events.extend(events)
-        frames: list[VehicleFrame] = []
-        for av in outside:
-            cx, cy = self._center(av.pose)
-            frames.append(VehicleFrame(av.vehicle_id, cx, cy, _wrap(av.pose.heading), Mode.OUTSIDE,
-                                       False))
-        for agent, cx, cy, h, mode in poses_before:
-            frames.append(VehicleFrame(agent.vehicle_id, cx, cy, _wrap(h), mode, agent.yielding))
+        frame = self._frame
+        frames = [frame(av.vehicle_id, av.pose, Mode.OUTSIDE, False) for av in outside]
+        frames += [frame(agent.vehicle_id, pose, mode, agent.yielding) for agent, pose, mode in poses_before]
         t_next = round(t + self.cfg.timing.dt_s, 9)
-        parked_frames = []
-        for agent in outcome.parked:
-            p = agent.pose()
-            cx, cy = self._center(p)
-            parked_frames.append(VehicleFrame(agent.vehicle_id, cx, cy, _wrap(p.heading), Mode.PARKED,
-                                              False))
-        grid = self.ctx.grid
-        bodies = grid.to_mask(outcome.body_bits)
-        reach = grid.to_mask(outcome.reach_bits)
-        reserved = grid.to_mask(outcome.reserved_bits)
+        parked_frames = [frame(agent.vehicle_id, agent.pose(), Mode.PARKED, False) for agent in outcome.parked]
+        bodies, reach, reserved = self._grid_layers(outcome)
         if log.detailed:
             for f in frames:
                 log.trajectories.add(t, f.vehicle_id, f.x, f.y, f.heading, f.mode, f.yielding)

@@ -72,11 +72,15 @@ class OccupancyBuffer:
         self.meta = dict(origin_x=origin_x, origin_y=origin_y, cell_m=cell_m, nx=nx, ny=ny)
         self.t: list[float] = []
         self.layers: dict[str, list[np.ndarray]] = {"bodies": [], "reach": [], "reserved": []}
+        self._last: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # layer -> (mask, packed)
 
     def add(self, t: float, **masks: np.ndarray) -> None:
         self.t.append(t)
         for name, mask in masks.items():
-            self.layers[name].append(np.packbits(mask.reshape(-1)))
+            last = self._last.get(name)
+            if last is None or last[0] is not mask:  # the loop passes the same array while unchanged
+                last = self._last[name] = (mask, np.packbits(mask.reshape(-1)))
+            self.layers[name].append(last[1])
 
     def write(self, path: Path) -> None:
         n_bytes = math.ceil(self.meta["nx"] * self.meta["ny"] / 8)

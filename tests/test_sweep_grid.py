@@ -113,3 +113,20 @@ def test_scheduler_without_dask_is_a_one_line_error(tmp_path: Path, capsys: pyte
                      "--scheduler", "tcp://127.0.0.1:8786"])
     err = capsys.readouterr().err
     assert code == 2 and "dask.distributed is not installed" in err and err.count("\n") == 1
+
+
+def test_runs_start_longest_first_and_none_is_lost():
+    from fleetpark_cosim.sweep.driver import longest_first
+
+    grid = SweepGrid(policies=(Policy.RS, Policy.IS, Policy.SUMO), headways_s=(2.0, 4.0), lanes=(1, 2),
+                     dp=(3,), runs=2, rs_runs=2, playback=(Playback.PER_STEP, Playback.PHYSICAL))
+    specs = grid.run_specs(load_config(CONFIG_DIR / "paper.toml"))
+    ordered = longest_first(specs)
+    assert sorted(s.key for s in ordered) == sorted(s.key for s in specs)
+    assert [s.run_index for s in ordered] == sorted(s.run_index for s in specs)  # run index first
+    last = [s for s in ordered if s.run_index == 1]
+    slow = [s.setting.policy is Policy.SUMO or s.setting.playback is Playback.PHYSICAL for s in last]
+    assert slow == sorted(slow, reverse=True)           # slow playbacks before any per-step run
+    per_step = [s.setting for s, is_slow in zip(last, slow) if not is_slow]
+    assert (per_step[0].lanes, per_step[0].mean_headway_s) == (2, 2.0)
+    assert (per_step[-1].lanes, per_step[-1].mean_headway_s) == (1, 4.0)

@@ -21,7 +21,7 @@ import pandas as pd
 import rerun as rr
 
 from ..config import ScenarioConfig
-from ..frames import Event, EventKind, Mode, StepFrame
+from ..frames import Event, EventKind, Mode, StepFrame, VehicleFrame
 from ..geometry import body_corners
 from ..layout import Lot
 from . import scene, style
@@ -76,10 +76,12 @@ class RunRecorder:
         self._closed = False
         self._steps_buffered = 0
         self._last: dict[str, tuple[float, float, float, Mode, bool]] = {}
+        self._last_frame: dict[str, VehicleFrame] = {}
         self._vehicles: dict[str, _VehicleBuffer] = {}
         self._grid_t: list[float] = []
         self._grid_img: list[np.ndarray] = []
         self._last_grid: np.ndarray | None = None
+        self._last_layers: tuple[np.ndarray, ...] | None = None
         self._grid_format_sent = False
         self._stats_t: list[float] = []
         self._stats: list[tuple[int, int, int, float]] = []
@@ -130,7 +132,11 @@ class RunRecorder:
         """One simulation step: only what changed since the previous step is buffered."""
         t = frame.t_s
         last = self._last
+        last_frame = self._last_frame
         for v in frame.vehicles:
+            if last_frame.get(v.vehicle_id) is v:
+                continue  # the loop passes the same frame while nothing changed
+            last_frame[v.vehicle_id] = v
             state = (v.x, v.y, v.heading, v.mode, v.yielding)
             prev = last.get(v.vehicle_id)
             if prev == state:
@@ -183,6 +189,10 @@ class RunRecorder:
     # ------------------------------------------------------------------ buffering
 
     def _buffer_grid(self, t: float, frame: StepFrame) -> None:
+        layers = (frame.bodies, frame.reach, frame.reserved)
+        if self._last_layers is not None and all(a is b for a, b in zip(layers, self._last_layers)):
+            return  # the same arrays as the last step: unchanged
+        self._last_layers = layers
         ny, nx = self._grid[4], self._grid[3]
         if frame.bodies.shape != (ny, nx):
             raise RecordingError(f"grid layer at t={t}: shape {frame.bodies.shape}, expected {(ny, nx)}")

@@ -14,7 +14,7 @@ from .errors import SweepError
 from .manifest import check_or_save
 from .pool import LocalPool
 from .runner import ExecuteFn, execute
-from .spec import RunStatus
+from .spec import Playback, Policy, RunSpec, RunStatus
 from .store import ResultsStore
 from .sweepfile import SweepConfig
 
@@ -28,6 +28,20 @@ class SweepOutcome:
     ran: int          # finished in this call
     failed: int       # of those: failed or timed out
     stalled: int      # of those: ended before every vehicle parked
+
+
+def longest_first(specs: list[RunSpec]) -> list[RunSpec]:
+    """The runs in the order they start: by run index (a partial sweep covers every setting), and
+    within one run index those likely to take longest first, so that the sweep ends on short runs
+    that keep every worker busy (a long run started last leaves the other workers idle): physical
+    playback and SUMO's parking before per-step playback, then 2L before 1L, then shorter mean
+    headways first (more vehicles queue, and more 2L runs stall); the grid order within that.
+    Results do not depend on the order."""
+    def expected_cost(spec: RunSpec) -> tuple[int, int, int, float]:
+        s = spec.setting
+        slow_playback = s.policy is Policy.SUMO or s.playback is Playback.PHYSICAL
+        return (spec.run_index, 0 if slow_playback else 1, -s.lanes, s.mean_headway_s)
+    return sorted(specs, key=expected_cost)
 
 
 def default_workers() -> int:
@@ -58,7 +72,7 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
     counts = {"ran": 0, "failed": 0, "stalled": 0}
     with ResultsStore(out_dir, config.options.compact_every) as store:
         done = store.finished_keys()
-        pending = [s for s in specs if s.key not in done]
+        pending = longest_first([s for s in specs if s.key not in done])
         skipped = len(specs) - len(pending)
         bar = tqdm(total=len(specs), initial=skipped, unit="run", desc="sweep", disable=not progress,
                    dynamic_ncols=True, smoothing=0.05)
