@@ -2,8 +2,9 @@
 
     /tmp/venv/bin/python benchmarks/bench_recording.py [--vehicles 30] [--steps 2000]
 
-Prints the recorder's wall time per step (log_step, plus log_plan and close amortised) and
-the size of the .rrd. Frame generation is not timed.
+Prints the recorder's wall time per step (the frames handed over in batches of 1000 steps as the
+co-simulation does, plus log_plan and close amortised) and the size of the .rrd. Frame
+generation is not timed; turning frames into batches is.
 """
 
 from __future__ import annotations
@@ -13,11 +14,14 @@ import tempfile
 import time
 from pathlib import Path
 
+from fleetpark_cosim.capture import StepBatch
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.recording import RecordingTarget, RunRecorder
 from fleetpark_cosim.recording.synthetic import synthetic_run
+
+BATCH_STEPS = 1000
 
 
 def main() -> None:
@@ -38,12 +42,10 @@ def main() -> None:
                           "bench")
         rec.log_static(run.spots)
         t1 = time.perf_counter()
-        plans = list(run.plans)
-        for frame in run.frames:
-            while plans and plans[0].t_s <= frame.t_s:
-                p = plans.pop(0)
-                rec.log_plan(p.t_s, p.vehicle_id, p.path_xy)
-            rec.log_step(frame)
+        for p in run.plans:
+            rec.log_plan(p.t_s, p.vehicle_id, p.path_xy)
+        for k in range(0, len(run.frames), BATCH_STEPS):
+            rec.log_batch(StepBatch.from_frames(run.frames[k:k + BATCH_STEPS]))
         t2 = time.perf_counter()
         rec.close()
         t3 = time.perf_counter()
@@ -51,7 +53,7 @@ def main() -> None:
     n = len(run.frames)
     print(f"vehicles {args.vehicles}, steps {n}, mean vehicles per frame {active:.1f}")
     print(f"setup + static lot   {1e3 * (t1 - t0):8.1f} ms")
-    print(f"steps (log_step)     {1e3 * (t2 - t1) / n:8.4f} ms/step")
+    print(f"steps (log_batch)    {1e3 * (t2 - t1) / n:8.4f} ms/step")
     print(f"close (final flush)  {1e3 * (t3 - t2):8.1f} ms")
     print(f"total                {1e3 * (t3 - t1) / n:8.4f} ms/step (steps + close)")
     print(f".rrd size            {size / 1e6:8.2f} MB")

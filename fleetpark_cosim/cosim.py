@@ -23,13 +23,17 @@ from .arrivals import Arrival, make_arrivals, run_streams
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .controller import Agent, Controller, StepOutcome
-from .frames import Event, EventKind, Mode, StepFrame, VehicleFrame
+from .capture import StepCapture
+from .frames import Event, EventKind, Mode
 from .geometry import Pose2D, rear_axle_to_center
 from .layout import SectionId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.bridge import SumoBridge
 from .sumo.network import ensure_network
+
+
+CAPTURE_BATCH_STEPS = 1000  # steps captured before they go to the run folder's buffers and the recorder
 
 
 class RunStatus(str, Enum):
@@ -72,15 +76,13 @@ class CoSimulation:
             g = ctx.grid
             self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
         self.recorder = recorder
-        # Per-step frames (every vehicle's pose, grid layers) are built only for a run folder or a recording.
+        # Every vehicle's pose and the grid layers of each step are kept only for a run folder or a recording.
         self.collect_frames = detailed or recorder is not None
+        self.capture = StepCapture(ctx.grid, cfg.vehicle.shape) if self.collect_frames else None
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
         self.entered: set[str] = set()
-        self._frames: dict[str, tuple[Pose2D, VehicleFrame]] = {}  # last frame per vehicle (_frame)
-        self._layer_bits: tuple[int, int, int] | None = None       # last grid layers (_grid_layers)
-        self._layer_masks: tuple[np.ndarray, np.ndarray, np.ndarray] = ()  # type: ignore[assignment]
         self.n_arrived = 0
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
@@ -107,6 +109,8 @@ class CoSimulation:
             self.sim_time_s = self.bridge.time_s
             self.sumo_counters = self.bridge.counters()
             self.bridge.close()
+            if self.capture is not None:
+                self._hand_over_capture()
         for agent in self.controller.agents:  # vehicles still in the lot when the run ended
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
 
@@ -190,35 +194,8 @@ class CoSimulation:
         cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
         return np.column_stack([cx, cy])
 
-    def _center(self, pose: Pose2D) -> tuple[float, float]:
-        """Body centre of a rear-axle pose (scalar math: this runs for every vehicle at every step)."""
-        d = self.shape.center_offset_m
-        return pose.x + d * math.cos(pose.heading), pose.y + d * math.sin(pose.heading)
-
     def _controlled_poses(self) -> list[tuple[Agent, Pose2D, Mode]]:
         return [(a, a.pose(), a.mode) for a in self.controller.agents]
-
-    def _frame(self, vehicle_id: str, pose: Pose2D, mode: Mode, yielding: bool) -> VehicleFrame:
-        """A vehicle's frame; the previous one while its pose object, mode and flag are the same
-        (a standing vehicle keeps its pose object), which also tells the recorder nothing changed."""
-        hit = self._frames.get(vehicle_id)
-        if hit is not None and hit[0] is pose and hit[1].mode is mode and hit[1].yielding is yielding:
-            return hit[1]
-        cx, cy = self._center(pose)
-        frame = VehicleFrame(vehicle_id, cx, cy, _wrap(pose.heading), mode, yielding)
-        self._frames[vehicle_id] = (pose, frame)
-        return frame
-
-    def _grid_layers(self, outcome: StepOutcome) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """This step's B, D and B_M masks: the previous step's (read-only) arrays while the bitsets
-        are unchanged, so consumers can skip them by identity."""
-        bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
-        if bits != self._layer_bits:
-            masks = tuple(self.ctx.grid.to_mask(b) for b in bits)
-            for m in masks:
-                m.flags.writeable = False
-            self._layer_bits, self._layer_masks = bits, masks
-        return self._layer_masks
 
     def _record_parked(self, agent: Agent) -> None:
         rec = self.log.records[agent.vehicle_id]
@@ -229,32 +206,38 @@ class CoSimulation:
         self.n_parked += 1
 
     def _log_step(self, t: float, outside: list, poses_before, outcome: StepOutcome, events: list[Event]) -> None:
-        log = self.log
-        if not self.collect_frames:
+        """Every vehicle's pose (before this step's move, as SUMO showed it), the grid layers and the
+        counts, into the capture; a vehicle that parked shows its last pose at t + dt."""
+        if self.capture is None:
             return
-        log.events.extend(events)
-        frame = self._frame
-        frames = [frame(av.vehicle_id, av.pose, Mode.OUTSIDE, False) for av in outside]
-        frames += [frame(agent.vehicle_id, pose, mode, agent.yielding) for agent, pose, mode in poses_before]
-        t_next = round(t + self.cfg.timing.dt_s, 9)
-        parked_frames = [frame(agent.vehicle_id, agent.pose(), Mode.PARKED, False) for agent in outcome.parked]
-        bodies, reach, reserved = self._grid_layers(outcome)
-        if log.detailed:
-            for f in frames:
-                log.trajectories.add(t, f.vehicle_id, f.x, f.y, f.heading, f.mode, f.yielding)
-            for f in parked_frames:
-                log.trajectories.add(t_next, f.vehicle_id, f.x, f.y, f.heading, f.mode, f.yielding)
-            assert log.occupancy is not None
-            log.occupancy.add(t, bodies=bodies, reach=reach, reserved=reserved)
+        self.log.events.extend(events)
+        cap = self.capture
+        rows = cap.rows
+        for av in outside:
+            rows.append((t, av.vehicle_id, av.pose, Mode.OUTSIDE, False))
+        for agent, pose, mode in poses_before:
+            rows.append((t, agent.vehicle_id, pose, mode, agent.yielding))
+        bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
+        queue, in_lot = self.n_arrived - len(self.entered), len(self.controller.agents)
+        cap.step(t, bits, queue, in_lot, self.n_parked, events)
+        if outcome.parked:
+            t_next = round(t + self.cfg.timing.dt_s, 9)
+            for agent in outcome.parked:
+                rows.append((t_next, agent.vehicle_id, agent.pose(), Mode.PARKED, False))
+            cap.step(t_next, bits, queue, in_lot, self.n_parked, loop_step=False)
+        if len(cap) >= CAPTURE_BATCH_STEPS:
+            self._hand_over_capture()
+
+    def _hand_over_capture(self) -> None:
+        """The captured steps as one batch to the run folder's buffers and the recorder."""
+        assert self.capture is not None
+        batch = self.capture.take()
+        if self.log.detailed:
+            self.log.trajectories.add(batch.vehicles)
+            assert self.log.occupancy is not None
+            self.log.occupancy.add(batch)
         if self.recorder is not None:
-            arrived = self.n_arrived
-            self.recorder.log_step(StepFrame(t, frames, bodies, reach, reserved, events,
-                                             outside_queue=arrived - len(self.entered),
-                                             in_lot=len(self.controller.agents), parked=self.n_parked))
-            if parked_frames:
-                self.recorder.log_step(StepFrame(t_next, parked_frames, bodies, reach, reserved, [],
-                                                 outside_queue=arrived - len(self.entered),
-                                                 in_lot=len(self.controller.agents), parked=self.n_parked))
+            self.recorder.log_batch(batch)
 
     # ------------------------------------------------------------------ results
     def summary(self, wall_time_s: float) -> dict:
@@ -281,11 +264,6 @@ class CoSimulation:
             "sumo_emergency_braking": self.sumo_counters.emergency_braking if self.sumo_counters else None,
         }
         return {"settings": settings, "results": results}
-
-
-def _wrap(heading: float) -> float:
-    """Headings in the outputs are wrapped to [-pi, pi) (maneuvers keep theirs continuous)."""
-    return (heading + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:

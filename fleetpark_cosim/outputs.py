@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .frames import Event, Mode
+from .capture import LAYERS, StepBatch, VehicleRows
+from .frames import Event
 from .layout import Lot
 
 VEHICLE_COLUMNS = ["vehicle_id", "arrival_s", "enter_lot_s", "maneuver_start_s", "parked_s", "lane",
@@ -46,47 +47,43 @@ class VehicleRecord:
 
 
 class TrajectoryBuffer:
-    """Rows of trajectories.parquet, appended per step (one tuple per row: cheap in the step loop)."""
+    """Rows of trajectories.parquet, taken from the loop's step batches."""
 
     def __init__(self) -> None:
-        self.rows: list[tuple[float, str, float, float, float, Mode, bool]] = []
+        self.parts: list[VehicleRows] = []
 
-    def add(self, t: float, vehicle_id: str, x: float, y: float, heading: float, mode: Mode,
-            yielding: bool) -> None:
-        self.rows.append((t, vehicle_id, x, y, heading, mode, yielding))
+    def add(self, rows: VehicleRows) -> None:
+        self.parts.append(rows)
 
     def to_frame(self) -> pd.DataFrame:
-        if not self.rows:
-            return pd.DataFrame({c: [] for c in TRAJECTORY_COLUMNS})
-        t, vid, x, y, h, mode, yielding = zip(*self.rows)
-        return pd.DataFrame({"t_s": np.round(np.asarray(t, dtype=float), 9), "vehicle_id": list(vid),
-                             "x": np.asarray(x, dtype=float), "y": np.asarray(y, dtype=float),
-                             "heading": np.asarray(h, dtype=float), "mode": [m.value for m in mode],
-                             "yielding": np.asarray(yielding, dtype=bool)}, columns=TRAJECTORY_COLUMNS)
+        rows = VehicleRows.concat(self.parts)
+        return pd.DataFrame({"t_s": np.round(rows.t_s, 9), "vehicle_id": rows.vehicle_id.astype(str),
+                             "x": rows.x, "y": rows.y, "heading": rows.heading,
+                             "mode": [m.value for m in rows.mode], "yielding": rows.yielding},
+                            columns=TRAJECTORY_COLUMNS)
 
 
 class OccupancyBuffer:
-    """Grid layers per step, bit-packed (occupancy.npz)."""
+    """Grid layers per loop step, bit-packed (occupancy.npz), taken from the loop's step batches."""
 
     def __init__(self, origin_x: float, origin_y: float, cell_m: float, nx: int, ny: int) -> None:
         self.meta = dict(origin_x=origin_x, origin_y=origin_y, cell_m=cell_m, nx=nx, ny=ny)
-        self.t: list[float] = []
-        self.layers: dict[str, list[np.ndarray]] = {"bodies": [], "reach": [], "reserved": []}
-        self._last: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # layer -> (mask, packed)
+        self.t: list[np.ndarray] = []
+        self.packed: list[np.ndarray] = []   # (K, 3, nbytes) per batch
 
-    def add(self, t: float, **masks: np.ndarray) -> None:
-        self.t.append(t)
-        for name, mask in masks.items():
-            last = self._last.get(name)
-            if last is None or last[0] is not mask:  # the loop passes the same array while unchanged
-                last = self._last[name] = (mask, np.packbits(mask.reshape(-1)))
-            self.layers[name].append(last[1])
+    def add(self, batch: StepBatch) -> None:
+        loop = batch.loop_step
+        self.t.append(batch.t_s[loop])
+        layers = batch.layers[loop]
+        self.packed.append(np.packbits(layers.reshape(len(layers), 3, -1), axis=-1))
 
     def write(self, path: Path) -> None:
         n_bytes = math.ceil(self.meta["nx"] * self.meta["ny"] / 8)
-        arrays = {name: (np.stack(v) if v else np.zeros((0, n_bytes), np.uint8)) for name, v in self.layers.items()}
-        np.savez_compressed(path, t_s=np.asarray(self.t, dtype=float),
-                            **{k: np.asarray(v) for k, v in self.meta.items()}, **arrays)
+        packed = np.concatenate(self.packed) if self.packed else np.zeros((0, 3, n_bytes), np.uint8)
+        t = np.concatenate(self.t) if self.t else np.zeros(0)
+        np.savez_compressed(path, t_s=np.asarray(t, dtype=float),
+                            **{k: np.asarray(v) for k, v in self.meta.items()},
+                            **{name: packed[:, i] for i, name in enumerate(LAYERS)})
 
 
 def spots_frame(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[int, str]) -> pd.DataFrame:

@@ -51,6 +51,20 @@ def test_live_recording_matches_the_trajectories_at_every_step(recorded_run):
     assert any(p.startswith("/view/") for p in readback.blueprint_entities(live))
 
 
+def test_every_body_is_drawn_as_the_closed_rectangle_of_the_vehicle(recorded_run):
+    out, live, _ = recorded_run
+    cfg = load_config(DEFAULT_CONFIG)
+    outlines = readback.vehicle_outlines(live)
+    assert set(outlines) == set(pd.read_parquet(out / "trajectories.parquet")["vehicle_id"])
+    for vid, strips in outlines.items():
+        for pts in strips:
+            assert pts.shape == (5, 2), vid
+            np.testing.assert_allclose(pts[0], pts[-1], atol=1e-6)
+            sides = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+            np.testing.assert_allclose(sorted(sides), sorted([cfg.vehicle.width_m] * 2 + [cfg.vehicle.length_m] * 2),
+                                       atol=1e-4, err_msg=vid)
+
+
 def test_record_afterwards_gives_the_same_poses_as_live(recorded_run):
     out, live, rebuilt = recorded_run
     traj = pd.read_parquet(out / "trajectories.parquet")

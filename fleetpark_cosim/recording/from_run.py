@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..capture import StepBatch
 from ..config import ConfigError, ScenarioConfig, from_dict
 from ..frames import Event, EventKind, Mode, StepFrame, VehicleFrame
 from ..layout import Lot, build_lot
@@ -27,6 +28,7 @@ from .target import RecordingError, RecordingTarget
 RECORDING_FILE = "recording.rrd"
 RUN_FILES = ("summary.json", "vehicles.csv", "spots.csv", "trajectories.parquet", "events.csv", "occupancy.npz")
 TIME_TOL_S = 1e-6  # times within this are the same step
+BATCH_STEPS = 1000  # frames handed to the recorder at once
 _PLAN_EVENTS = (EventKind.ASSIGNED, EventKind.RESOLVED)
 
 
@@ -207,13 +209,16 @@ def record_run_dir(run_dir: Path, out: Path | None = None) -> Path:
                       RecordingTarget(path=out_path), run.run_name)
     try:
         rec.log_static(run.spots)
-        calls = plan_calls(run)
-        i = 0
+        for call in plan_calls(run):  # logged at their own times, like the loop's log_plan calls
+            rec.log_plan(call.t_s, call.vehicle_id, call.path_xy)
+        chunk: list[StepFrame] = []
         for frame in frames(run):
-            while i < len(calls) and calls[i].t_s <= frame.t_s + TIME_TOL_S:
-                rec.log_plan(calls[i].t_s, calls[i].vehicle_id, calls[i].path_xy)
-                i += 1
-            rec.log_step(frame)
+            chunk.append(frame)
+            if len(chunk) == BATCH_STEPS:
+                rec.log_batch(StepBatch.from_frames(chunk))
+                chunk = []
+        if chunk:
+            rec.log_batch(StepBatch.from_frames(chunk))
     finally:
         rec.close()
     return out_path

@@ -43,6 +43,22 @@ def vehicle_poses(path: Path) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True).sort_values(["vehicle_id", "t_s"], ignore_index=True)
 
 
+def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
+    """Every logged vehicle body outline per vehicle id: the points (k, 2) of each strip, in log order."""
+    out: dict[str, list[np.ndarray]] = {}
+    for chunk in _reader(path).stream():
+        if not chunk.entity_path.startswith(_VEHICLE_PREFIX) or chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        if "LineStrips2D:strips" not in batch.schema.names:
+            continue
+        vid = chunk.entity_path[len(_VEHICLE_PREFIX):]
+        for row in batch.column("LineStrips2D:strips").to_pylist():
+            if row:
+                out.setdefault(vid, []).extend(np.asarray(strip, dtype=float) for strip in row)
+    return out
+
+
 def entity_paths(path: Path, *, static: bool) -> set[str]:
     """Entity paths holding static (or temporal) data in the recording."""
     return {c.entity_path for c in _reader(path).stream() if c.is_static == static}

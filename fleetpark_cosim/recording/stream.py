@@ -1,10 +1,11 @@
-"""Per-step logging of a run to Rerun, cheap enough to run inside the co-simulation loop.
+"""Logging of a run to Rerun, cheap enough to run inside the co-simulation loop.
 
-A step only appends what changed to Python lists; every `flush_steps` steps (and at close)
-the buffers go out with one `send_columns` call per entity and component, which costs far
-less than one `log` call per vehicle per step. A vehicle whose pose, mode and yielding flag
-did not change is not logged again: the viewer shows the latest value, so the picture is the
-same.
+The loop hands over step batches (`capture.StepBatch`: numpy columns of many steps); only what
+changed is kept, and every `flush_steps` steps or FLUSH_INTERVAL_S of wall time (and at close)
+the buffers go out with one `send_columns` call per entity and component, which costs far less
+than one `log` call per vehicle per step. A vehicle whose pose, mode and yielding flag did not change since its
+previous row is not logged again, nor is an unchanged grid: the viewer shows the latest
+value, so the picture is the same.
 
 Per vehicle entity (lot/vehicles/<id>): LineStrips2D (the rotated body, coloured by mode,
 labelled with the id) and Arrows2D (origin = body centre, vector along the heading).
@@ -14,14 +15,16 @@ from __future__ import annotations
 
 import math
 import re
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 import rerun as rr
 
+from ..capture import StepBatch, VehicleRows
 from ..config import ScenarioConfig
-from ..frames import Event, EventKind, Mode, StepFrame, VehicleFrame
+from ..frames import Event, EventKind, Mode, StepFrame
 from ..geometry import body_corners
 from ..layout import Lot
 from . import scene, style
@@ -29,23 +32,19 @@ from .blueprint import build_blueprint
 from .events import event_text
 from .target import RecordingError, RecordingTarget, open_stream
 
-DEFAULT_FLUSH_STEPS = 1000  # steps buffered between sends (100 s of simulated time at dt = 0.1 s;
-                            # a fraction of a second of wall time, so a live viewer still follows)
+DEFAULT_FLUSH_STEPS = 5000  # steps buffered at most between sends (500 s of simulated time at dt = 0.1 s)
+FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follows a slow run
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
-
-
-def _as_u8(layer: np.ndarray) -> np.ndarray:
-    return layer.view(np.uint8) if layer.dtype == np.bool_ else layer.astype(np.uint8)
 
 
 @dataclass
 class _VehicleBuffer:
     """Changed poses and looks of one vehicle since the last flush."""
 
-    pose_t: list[float] = field(default_factory=list)
-    pose: list[tuple[float, float, float]] = field(default_factory=list)
+    pose_t: list[np.ndarray] = field(default_factory=list)
+    pose: list[np.ndarray] = field(default_factory=list)     # (n, 3) body centre x, y, heading
     look_t: list[float] = field(default_factory=list)
     look: list[style.VehicleLook] = field(default_factory=list)
 
@@ -54,7 +53,8 @@ class RunRecorder:
     """Streams one run to Rerun: static lot, vehicles, plans, occupancy grid, events, time series.
 
     Call `log_static` once before the first step, `log_plan` whenever a vehicle's plan is made or
-    changes, `log_step` every step, and `close` at the end (also after an error).
+    changes, `log_batch` with the steps in order (or `log_step` per step), and `close` at the end
+    (also after an error).
     """
 
     def __init__(self, cfg: ScenarioConfig, lot: Lot, grid_origin_x: float, grid_origin_y: float,
@@ -75,16 +75,18 @@ class RunRecorder:
             self._rec.log(path, rr.SeriesLines(names=name), static=True)
         self._closed = False
         self._steps_buffered = 0
+        self._last_flush = time.monotonic()
         self._last: dict[str, tuple[float, float, float, Mode, bool]] = {}
-        self._last_frame: dict[str, VehicleFrame] = {}
         self._vehicles: dict[str, _VehicleBuffer] = {}
-        self._grid_t: list[float] = []
-        self._grid_img: list[np.ndarray] = []
+        self._styled: set[str] = set()              # vehicles whose static label and style were sent
+        self._grid_t: list[np.ndarray] = []
+        self._grid_img: list[np.ndarray] = []       # (k, ny * nx) layer codes
         self._last_grid: np.ndarray | None = None
-        self._last_layers: tuple[np.ndarray, ...] | None = None
         self._grid_format_sent = False
-        self._stats_t: list[float] = []
-        self._stats: list[tuple[int, int, int, float]] = []
+        self._stats_t: list[np.ndarray] = []
+        self._stats: list[np.ndarray] = []          # (k, 4): outside queue, in the lot, parked, MTT
+        self._mtt_t: list[float] = []               # times of the parked events, and the running MTT after each
+        self._mtt: list[float] = []
         self._event_t: list[float] = []
         self._event_text: list[str] = []
         self._event_level: list[str] = []
@@ -129,38 +131,22 @@ class RunRecorder:
                       rr.LineStrips2D([xy], radii=0.07, colors=[color], draw_order=style.ORDER_PLAN))
 
     def log_step(self, frame: StepFrame) -> None:
-        """One simulation step: only what changed since the previous step is buffered."""
-        t = frame.t_s
-        last = self._last
-        last_frame = self._last_frame
-        for v in frame.vehicles:
-            if last_frame.get(v.vehicle_id) is v:
-                continue  # the loop passes the same frame while nothing changed
-            last_frame[v.vehicle_id] = v
-            state = (v.x, v.y, v.heading, v.mode, v.yielding)
-            prev = last.get(v.vehicle_id)
-            if prev == state:
-                continue
-            last[v.vehicle_id] = state
-            buf = self._vehicles.get(v.vehicle_id)
-            if buf is None:
-                buf = self._vehicles[v.vehicle_id] = _VehicleBuffer()
-            buf.pose_t.append(t)
-            buf.pose.append((v.x, v.y, v.heading))
-            if prev is None or prev[3] is not v.mode or prev[4] != v.yielding:
-                buf.look_t.append(t)
-                buf.look.append(style.VehicleLook.of(v.mode, v.yielding))
-                if v.mode is Mode.PARKED:
-                    self._rec.set_time(style.TIMELINE, duration=t)
-                    self._rec.log(style.plan_path(v.vehicle_id), rr.Clear(recursive=False))
-        self._buffer_grid(t, frame)
-        for ev in frame.events:
+        """One simulation step (a run folder read back, synthetic runs): see `log_batch`."""
+        self.log_batch(StepBatch.from_frames([frame]))
+
+    def log_batch(self, batch: StepBatch) -> None:
+        """Consecutive steps, after those of the previous call; only what changed is buffered."""
+        ny, nx = self._grid[4], self._grid[3]
+        if len(batch) and batch.layers.shape[1:] != (3, ny, nx):
+            raise RecordingError(f"grid layers at t={batch.t_s[0]}: shape {batch.layers.shape[2:]}, "
+                                 f"expected {(ny, nx)}")
+        self._buffer_vehicles(batch.vehicles)
+        self._buffer_grid(batch)
+        for ev in batch.events:
             self._buffer_event(ev)
-        mtt = self._done_sum_s / self._done_n if self._done_n else math.nan
-        self._stats_t.append(t)
-        self._stats.append((frame.outside_queue, frame.in_lot, frame.parked, mtt))
-        self._steps_buffered += 1
-        if self._steps_buffered >= self._flush_steps:
+        self._buffer_stats(batch)
+        self._steps_buffered += len(batch)
+        if self._steps_buffered >= self._flush_steps or time.monotonic() - self._last_flush >= FLUSH_INTERVAL_S:
             self.flush()
 
     def flush(self) -> None:
@@ -170,6 +156,7 @@ class RunRecorder:
         self._flush_stats()
         self._flush_events()
         self._steps_buffered = 0
+        self._last_flush = time.monotonic()
 
     def close(self) -> None:
         """Send what is left and close every sink (the .rrd file is complete afterwards)."""
@@ -188,21 +175,64 @@ class RunRecorder:
 
     # ------------------------------------------------------------------ buffering
 
-    def _buffer_grid(self, t: float, frame: StepFrame) -> None:
-        layers = (frame.bodies, frame.reach, frame.reserved)
-        if self._last_layers is not None and all(a is b for a, b in zip(layers, self._last_layers)):
-            return  # the same arrays as the last step: unchanged
-        self._last_layers = layers
-        ny, nx = self._grid[4], self._grid[3]
-        if frame.bodies.shape != (ny, nx):
-            raise RecordingError(f"grid layer at t={t}: shape {frame.bodies.shape}, expected {(ny, nx)}")
-        # Bool arrays viewed as uint8 (no copy), one bit per layer.
-        code = _as_u8(frame.bodies) | (_as_u8(frame.reach) << 1) | (_as_u8(frame.reserved) << 2)
-        if self._last_grid is not None and np.array_equal(code, self._last_grid):
+    def _buffer_vehicles(self, rows: VehicleRows) -> None:
+        """Per vehicle, the rows whose pose, mode or yielding flag differ from its previous row."""
+        if not len(rows):
             return
-        self._last_grid = code
-        self._grid_t.append(t)
-        self._grid_img.append(code)
+        codes, ids = pd.factorize(rows.vehicle_id)
+        order = np.argsort(codes, kind="stable")            # each vehicle's rows, in time order
+        bounds = np.searchsorted(codes[order], np.arange(len(ids) + 1))
+        for k, vid in enumerate(ids):
+            idx = order[bounds[k]:bounds[k + 1]]
+            t, x, y, h = rows.t_s[idx], rows.x[idx], rows.y[idx], rows.heading[idx]
+            mode, yielding = rows.mode[idx], rows.yielding[idx]
+            prev = self._last.get(vid)
+            look_changed = np.empty(len(idx), dtype=bool)
+            look_changed[1:] = (mode[1:] != mode[:-1]) | (yielding[1:] != yielding[:-1])
+            look_changed[0] = prev is None or prev[3] is not mode[0] or prev[4] != yielding[0]
+            changed = look_changed.copy()
+            changed[1:] |= (x[1:] != x[:-1]) | (y[1:] != y[:-1]) | (h[1:] != h[:-1])
+            changed[0] |= prev is not None and prev[:3] != (x[0], y[0], h[0])
+            self._last[vid] = (x[-1], y[-1], h[-1], mode[-1], bool(yielding[-1]))
+            if not changed.any():
+                continue
+            buf = self._vehicles.get(vid)
+            if buf is None:
+                buf = self._vehicles[vid] = _VehicleBuffer()
+            buf.pose_t.append(t[changed])
+            buf.pose.append(np.column_stack([x, y, h])[changed])
+            for j in np.flatnonzero(look_changed):
+                buf.look_t.append(float(t[j]))
+                buf.look.append(style.VehicleLook.of(mode[j], bool(yielding[j])))
+                if mode[j] is Mode.PARKED:
+                    self._rec.set_time(style.TIMELINE, duration=float(t[j]))
+                    self._rec.log(style.plan_path(vid), rr.Clear(recursive=False))
+
+    def _buffer_grid(self, batch: StepBatch) -> None:
+        """The steps whose layers differ from the step before, as one code per cell (bit per layer)."""
+        if not len(batch):
+            return
+        layers = batch.layers.astype(np.uint8)
+        code = (layers[:, 0] | (layers[:, 1] << 1) | (layers[:, 2] << 2)).reshape(len(batch), -1)
+        changed = np.empty(len(code), dtype=bool)
+        changed[1:] = (code[1:] != code[:-1]).any(axis=1)
+        changed[0] = self._last_grid is None or not np.array_equal(code[0], self._last_grid)
+        self._last_grid = code[-1].copy()
+        if changed.any():
+            self._grid_t.append(batch.t_s[changed])
+            self._grid_img.append(code[changed])
+
+    def _buffer_stats(self, batch: StepBatch) -> None:
+        """Counts per step, and the running MTT over the vehicles parked by then."""
+        if not len(batch):
+            return
+        mtt = np.full(len(batch), math.nan)
+        if self._mtt_t:
+            done = np.searchsorted(np.asarray(self._mtt_t), batch.t_s + 1e-9, side="right") - 1
+            ok = done >= 0
+            mtt[ok] = np.asarray(self._mtt)[done[ok]]
+        self._stats_t.append(batch.t_s)
+        self._stats.append(np.column_stack([batch.outside_queue, batch.in_lot, batch.parked, mtt]))
 
     def _buffer_event(self, ev: Event) -> None:
         if ev.kind is EventKind.ARRIVED:
@@ -210,6 +240,8 @@ class RunRecorder:
         elif ev.kind is EventKind.PARKED and ev.vehicle_id in self._arrival:
             self._done_sum_s += ev.t_s - self._arrival[ev.vehicle_id]
             self._done_n += 1
+            self._mtt_t.append(ev.t_s)
+            self._mtt.append(self._done_sum_s / self._done_n)
         elif ev.kind is EventKind.ASSIGNED:
             self._mark_assigned(ev)
         text, level = event_text(ev)
@@ -234,25 +266,27 @@ class RunRecorder:
             if not buf.pose_t:
                 continue
             path = style.vehicle_path(vid)
-            pose = np.asarray(buf.pose, dtype=float)
+            pose = np.concatenate(buf.pose)
             n = len(pose)
-            times = [rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.pose_t))]
-            corners = scene.closed(body_corners(pose[:, 0], pose[:, 1], pose[:, 2], self._shape))
+            times = [rr.TimeColumn(style.TIMELINE, duration=np.concatenate(buf.pose_t))]
+            corners = scene.closed(body_corners(pose[:, 0], pose[:, 1], pose[:, 2], self._shape))  # (n, 5, 2)
+            # One closed strip of 5 points per row (an (n, 5, 2) array is n strips).
             self._rec.send_columns(path, indexes=times,
-                                   columns=rr.LineStrips2D.columns(strips=corners.reshape(n, 1, 5, 2))
+                                   columns=rr.LineStrips2D.columns(strips=corners)
                                    .partition(np.ones(n, dtype=np.int32)))
             vectors = style.HEADING_ARROW_M * np.stack([np.cos(pose[:, 2]), np.sin(pose[:, 2])], axis=1)
             self._rec.send_columns(path, indexes=times,
                                    columns=rr.Arrows2D.columns(origins=pose[:, :2], vectors=vectors))
+            if vid not in self._styled:  # what never changes: once, static
+                self._styled.add(vid)
+                self._rec.log(path, rr.LineStrips2D.from_fields(labels=[vid], radii=0.1,
+                                                                draw_order=style.ORDER_VEHICLE), static=True)
+                self._rec.log(path, rr.Arrows2D.from_fields(draw_order=style.ORDER_VEHICLE), static=True)
             if buf.look_t:
                 colors = np.array([style.VEHICLE_RGB[k] for k in buf.look], dtype=np.uint8)
                 look_times = [rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.look_t))]
-                m = len(colors)
                 self._rec.send_columns(path, indexes=look_times, columns=[
-                    *rr.LineStrips2D.columns(colors=colors, labels=[vid] * m, radii=np.full(m, 0.1),
-                                             draw_order=np.full(m, style.ORDER_VEHICLE)),
-                    *rr.Arrows2D.columns(colors=colors, draw_order=np.full(m, style.ORDER_VEHICLE)),
-                ])
+                    *rr.LineStrips2D.columns(colors=colors), *rr.Arrows2D.columns(colors=colors)])
             buf.pose_t, buf.pose, buf.look_t, buf.look = [], [], [], []
 
     def _flush_grid(self) -> None:
@@ -264,16 +298,17 @@ class RunRecorder:
                 format=rr.components.ImageFormat(width=nx, height=ny, channel_datatype="U8"),
                 opacity=style.GRID_OPACITY, draw_order=style.ORDER_GRID), static=True)
             self._grid_format_sent = True
-        buffer = np.stack(self._grid_img).reshape(len(self._grid_img), -1)
-        self._rec.send_columns(style.GRID, indexes=[rr.TimeColumn(style.TIMELINE, duration=self._grid_t)],
+        buffer = np.concatenate(self._grid_img)
+        times = np.concatenate(self._grid_t)
+        self._rec.send_columns(style.GRID, indexes=[rr.TimeColumn(style.TIMELINE, duration=times)],
                                columns=rr.SegmentationImage.columns(buffer=buffer))
         self._grid_t, self._grid_img = [], []
 
     def _flush_stats(self) -> None:
         if not self._stats_t:
             return
-        t = np.asarray(self._stats_t)
-        values = np.asarray(self._stats, dtype=float)
+        t = np.concatenate(self._stats_t)
+        values = np.concatenate(self._stats).astype(float)
         for i, path in enumerate(_STAT_PATHS):
             col = values[:, i]
             keep = ~np.isnan(col)  # no running MTT before the first vehicle parks

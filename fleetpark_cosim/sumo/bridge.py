@@ -227,8 +227,12 @@ class SumoBridge:
         self._next = 0
         # added, not yet inserted: vehicle -> its planned lane position, per approach lane
         self._not_inserted: dict[int, dict[str, float]] = {sumo_lane_index(lane): {} for lane in LaneId}
+        # ... and the same with the heading's cosine and sine
+        self._gate_frame: dict[str, tuple[float, float, float, float, float]] = {}
         for a in arrivals:
+            gx, gy, gh = gate[a.lane]
             self._gate_pose[a.vehicle_id] = gate[a.lane]
+            self._gate_frame[a.vehicle_id] = (gx, gy, gh, math.cos(gh), math.sin(gh))
         self._lanes = set(gate.values())
 
     def _add_due_arrivals(self) -> None:
@@ -301,9 +305,9 @@ class SumoBridge:
                 out.append(last)
                 continue
             if to_gate >= 0.0:
-                gx, gy, gh = self._gate_pose[vid]
+                gx, gy, gh, cos_h, sin_h = self._gate_frame[vid]
                 back = to_gate + front_m
-                pose = Pose2D(gx - back * math.cos(gh), gy - back * math.sin(gh), gh)
+                pose = Pose2D(gx - back * cos_h, gy - back * sin_h, gh)
             else:  # past the gate and still driven by SUMO (nobody took it over)
                 x, y = self._get_position(vid)
                 pose = sumo_to_pose(x, y, self._get_angle(vid), self._shape)
