@@ -1,8 +1,8 @@
-"""What one simulation step leaves for the outputs and the recorder: plain values, no behaviour.
+"""What a step leaves for the outputs and the recorder: plain values, no behaviour.
 
-The co-simulation loop fills a `StepFrame` every step; `outputs.RunWriter` stores it in the
-run folder and `recording` streams it to Rerun. `recording` can also rebuild frames from a
-run folder, so a run looks the same whether it was recorded live or afterwards.
+The co-simulation loop captures steps column-wise (`capture.StepCapture`, `capture.StepBatch`);
+a `StepFrame` is one step as objects, which `recording` rebuilds from a run folder and which
+other simulators or tests can hand to the recorder (`RunRecorder.log_step`).
 """
 
 from __future__ import annotations
