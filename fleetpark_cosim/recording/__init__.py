@@ -3,7 +3,7 @@
     rec = RunRecorder(cfg, lot, grid_origin_x, grid_origin_y, cell_m, nx, ny, target, run_name)
     rec.log_static(spots)                  # once, before the first step
     rec.log_plan(t_s, vehicle_id, path_xy)  # when a vehicle's plan is made or changes
-    rec.log_step(frame)                    # every step
+    rec.log_batch(batch)                   # consecutive steps (capture.StepBatch), or log_step(frame)
     rec.close()
 
 `record_run_dir(run_dir)` drives the same recorder from a run folder's files, so a run looks
