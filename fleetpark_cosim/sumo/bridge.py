@@ -188,6 +188,7 @@ class SumoBridge:
         self._gui = gui
         self._api = api = open_sumo(sumo_command(cfg, net, seed, gui), gui)
         self._closed = False
+        self._time_s = api.simulation.getTime()
         veh = api.vehicle
         # Bound methods: a step calls these many times.
         self._move_to_xy = veh.moveToXY
@@ -244,7 +245,7 @@ class SumoBridge:
         and never ahead of the takeover line. One that does not fit yet waits in SUMO's insertion
         backlog, retried every step at that position.
         """
-        due = self._api.simulation.getTime() + self._dt * 1.5
+        due = self._time_s + self._dt * 1.5
         veh = self._api.vehicle
         while self._next < len(self._pending) and self._pending[self._next].t_s < due:
             a = self._pending[self._next]
@@ -267,13 +268,14 @@ class SumoBridge:
 
     @property
     def time_s(self) -> float:
-        """SUMO's simulation time (s)."""
-        return self._api.simulation.getTime()
+        """SUMO's simulation time after the last step (s)."""
+        return self._time_s
 
     def step(self) -> None:
         """One simulationStep of cfg.timing.dt_s."""
         self._add_due_arrivals()
         self._step()
+        self._time_s = self._api.simulation.getTime()  # read once per step: the loop asks often
         self._moved.clear()
         if self._leaving:
             for vid in self._leaving:
