@@ -20,10 +20,10 @@ import numpy as np
 
 from .allocation import LotState, initial_occupancy, make_policy
 from .arrivals import Arrival, make_arrivals, run_streams
+from .capture import StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .controller import Agent, Controller, StepOutcome
-from .capture import StepCapture
 from .frames import Event, EventKind, Mode
 from .geometry import Pose2D, rear_axle_to_center
 from .layout import SectionId

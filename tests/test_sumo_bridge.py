@@ -158,6 +158,50 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
         bridge.close()
 
 
+# The outer lane's first step on the far aisle after the U-turn: SUMO reports the on-lane pose of a
+# body whose back is still in the curve 1.4 mm and 0.02 degrees off (measured with SUMO 1.28).
+_CRUISE_TOL = {LaneId.INNER: (POS_TOL_M, 1e-6), LaneId.OUTER: (2e-3, 1e-3)}
+
+
+@pytest.mark.parametrize("lane", list(LaneId))
+def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(setup, capfd, lane) -> None:
+    """The loop's cheap path: a vehicle that keeps its speed on a straight piece (standing still
+    included) is not sent anything, yet SUMO shows it at the controller's pose every step, through
+    stops, restarts and the U-turn."""
+    cfg, lot, net = setup
+    bridge = SumoBridge(cfg, lot, net, [Arrival("c", 0.1, lane)], seed=2)
+    path = lot.lane(lane)
+    pos_tol, heading_tol = _CRUISE_TOL[lane]
+    ds = cfg.timing.v_ref_mps * cfg.timing.dt_s
+    try:
+        for _ in range(3):
+            bridge.step()
+        bridge.take_over("c")
+        s, k, skipped, mismatches = -cfg.vehicle.shape.front_m, 0, 0, []
+        while s < path.length - 10.0:
+            moved = 0.0 if k % 40 >= 30 else ds  # drive 30 steps, stand 10
+            s += moved
+            x, y, h = path.pose_at(s)
+            pose = Pose2D(float(x[0]), float(y[0]), float(h[0]))
+            if bridge.keeps_cruising("c", moved):
+                skipped += 1
+            else:
+                bridge.place("c", pose, on_lane=True)
+            bridge.step()
+            shown = bridge.pose_of("c")
+            if math.hypot(shown.x - pose.x, shown.y - pose.y) > pos_tol \
+                    or abs(math.remainder(shown.heading - pose.heading, 2 * math.pi)) > heading_tol:
+                mismatches.append((k, s, shown, pose))
+            k += 1
+        assert mismatches == []
+        assert skipped > k / 2  # the fast path did most of the work
+        assert "Warning" not in capfd.readouterr().err
+        c = bridge.counters()
+        assert (c.collisions, c.teleports, c.emergency_stops, c.emergency_braking) == (0, 0, 0, 0)
+    finally:
+        bridge.close()
+
+
 def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:
     """The collision check stays on: bodies placed 1 m into each other are a collision."""
     cfg, lot, net = setup
