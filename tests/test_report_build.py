@@ -117,3 +117,9 @@ def test_the_bootstrap_is_seeded(tmp_path: Path, report) -> None:
     other = report_from_table(fixture_table(), tmp_path / "b", BootstrapSettings(resamples=400, seed=4))
     pd.testing.assert_frame_equal(again.improvements, report.improvements)
     assert not np.allclose(other.improvements["ci_low_pct"], report.improvements["ci_low_pct"])
+
+
+def test_the_report_does_not_depend_on_the_order_runs_finished_in(tmp_path: Path, report) -> None:
+    shuffled = fixture_table().sample(frac=1.0, random_state=11).reset_index(drop=True)
+    again = report_from_table(shuffled, tmp_path / "s", BootstrapSettings(resamples=400, seed=3))
+    pd.testing.assert_frame_equal(again.improvements, report.improvements)

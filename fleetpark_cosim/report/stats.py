@@ -92,11 +92,12 @@ def improvement_over_rs(df: pd.DataFrame, policy: str, dp: str, lanes: int, head
     d = normalise(df)
     ok = d[(d["status"] == "ok") & (d["lanes"] == lanes) & (d["mean_headway_s"] == headway)
            & (d["playback"] == playback)]
-    x = ok[(ok["policy"] == policy) & (ok["dp"] == dp)].set_index("run_index")[metric].dropna()
-    rs = ok[ok["policy"] == "rs"].set_index("run_index")[metric].dropna()
+    # In run-index order: the resamples must not depend on the order the runs finished in.
+    x = ok[(ok["policy"] == policy) & (ok["dp"] == dp)].set_index("run_index")[metric].dropna().sort_index()
+    rs = ok[ok["policy"] == "rs"].set_index("run_index")[metric].dropna().sort_index()
     key = f"{policy}-{dp}-{lanes}-{headway:g}-{playback}-{metric}"
     rng = np.random.default_rng(np.random.SeedSequence(boot.seed, spawn_key=(zlib.crc32(key.encode()),)))
-    common = x.index.intersection(rs.index)
+    common = x.index.intersection(rs.index).sort_values()
     out = {"n_x": len(x), "n_rs": len(rs), "n_pairs": len(common), "paired": len(common) >= 2}
     if len(x) == 0 or len(rs) == 0:
         return {**out, "improvement_pct": np.nan, "ci_low_pct": np.nan, "ci_high_pct": np.nan}
