@@ -6,7 +6,7 @@ Build: all 8 cases from scratch with cfg.maneuvers.build_processes processes (no
 Re-plan: `--cases` deadlock-like situations drawn with `--seed`: a vehicle stopped at a random sample
 of its stored maneuver into a random free-able spot, another vehicle standing on the other lane
 6-12 m ahead of the spot, re-planned to the same or the alternative final pose under
-cfg.maneuvers.replan_time_limit_s. Prints one summary line.
+cfg.maneuvers.replan_max_iter. Prints one summary line.
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def main() -> None:
             print("build checks failed:", [c.name for c in built.failed_cases()])
     lot = build_lot(cfg.lot)
     lib = ManeuverLibrary.load(cfg)
-    limit = cfg.maneuvers.replan_time_limit_s
+    limit = cfg.maneuvers.replan_max_iter
     times, oks = [], []
     for start, spot, goal, obstacles in replan_cases(cfg, lot, lib, args.cases, args.seed):
         t0 = time.perf_counter()
@@ -71,7 +71,7 @@ def main() -> None:
     t = np.array(times)
     print(f"bench_maneuvers: build {build_s:.1f} s ({cfg.maneuvers.build_processes} processes, samples {samples}); "
           f"replan median {np.median(t):.2f} s, p90 {np.percentile(t, 90):.2f} s, max {t.max():.2f} s, "
-          f"first {t[0]:.2f} s, ok {sum(oks)}/{len(oks)} (limit {limit} s, seed {args.seed})")
+          f"first {t[0]:.2f} s, ok {sum(oks)}/{len(oks)} (max_iter {limit}, seed {args.seed})")
 
 
 if __name__ == "__main__":

@@ -119,9 +119,9 @@ class ManeuverConfig:
     start_offset_m: float = 6.0          # maneuver start: rear axle this far before the spot centre
     forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
     safety_distance_m: float = 0.05      # d_min of the optimization
-    replan_time_limit_s: float = 10.0    # online re-plan (deadlock resolution) wall-time limit: a safety
-                                         # net well above the ~0.5 s a re-plan takes, so that a run's outcome
-                                         # does not depend on the machine's load
+    replan_max_iter: int = 300           # IPOPT iterations of an online re-plan (deadlock resolution): a
+                                         # fixed budget, not a wall-clock one, so that a run's outcome does
+                                         # not depend on the machine or its load (successful re-plans: 26-91)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
@@ -363,7 +363,8 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"policy.lanes: must be 1 or 2, got {pol.lanes}")
     man = cfg.maneuvers
     _positive("maneuvers.start_offset_m", man.start_offset_m)
-    _positive("maneuvers.replan_time_limit_s", man.replan_time_limit_s)
+    if man.replan_max_iter < 1:
+        raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):

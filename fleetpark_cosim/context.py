@@ -43,7 +43,7 @@ class LibraryManeuvers:
 
     def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> Replanned:
         result = replan(self.cfg, self.lot, start, spot, pose, obstacles,
-                        self.cfg.maneuvers.replan_time_limit_s)
+                        self.cfg.maneuvers.replan_max_iter)
         if not result.ok or result.poses is None or result.t_s is None:
             return Replanned(None, None, result.reason)
         poses, fps = self._with_footprints(result.poses, result.t_s)

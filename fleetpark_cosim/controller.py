@@ -177,6 +177,7 @@ class Controller:
         # in which some vehicle could go (deadlock.resolve names).
         self.deadlocks_resolved_by = {how: 0 for how in RESOLUTIONS}
         self._last_resolution = ""
+        self._replans: dict[tuple, Replanned] = {}    # re-plans of this run by their inputs
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
         self._stalled_steps = 0
@@ -408,8 +409,16 @@ class Controller:
             poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
             a.plan = ManeuverPlan(poses, fps)
             return True, f"alternative maneuver ({a.pose_choice.value})"
-        obstacles = [self._cell_box(b) for b in self.agents if b is not a]
-        result = self.maneuvers.replan(a.pose(), a.spot, a.pose_choice, obstacles)
+        # In a canonical order (the priority order changes during a deadlock), so that a re-plan is a
+        # function of the scene alone: the same deadlock tried again, nobody having moved, gets the
+        # same answer without solving again.
+        obstacles = sorted((self._cell_box(b) for b in self.agents if b is not a), key=lambda o: o.tobytes())
+        start = a.pose()
+        key = (start.x, start.y, start.heading, a.spot.spot_id, a.pose_choice,
+               tuple(o.tobytes() for o in obstacles))
+        result = self._replans.get(key)
+        if result is None:
+            result = self._replans[key] = self.maneuvers.replan(start, a.spot, a.pose_choice, obstacles)
         if not result.ok:
             return False, f"re-plan failed: {result.reason}"
         assert result.poses is not None and result.footprints is not None

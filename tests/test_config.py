@@ -41,6 +41,8 @@ def test_paper_config_holds_the_spec_values():
     ("lot", "inner_turn_radius_m", 9.0, "lot.inner_turn_radius_m"),
     ("timing", "playback", "fast", "timing.playback: 'fast' is not one of per_step, physical"),
     ("vehicle", "width_m", True, "vehicle.width_m: expected a number"),
+    ("maneuvers", "replan_max_iter", 0, "maneuvers.replan_max_iter: must be at least 1, got 0"),
+    ("maneuvers", "replan_time_limit_s", 10.0, "unknown key 'maneuvers.replan_time_limit_s'"),
 ])
 def test_bad_values_name_their_key(section, key, value, needle):
     data = paper_dict()

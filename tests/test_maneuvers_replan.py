@@ -29,7 +29,7 @@ def test_replan_from_mid_maneuver_around_a_vehicle(world):
     P = place_maneuver(m, lot, spot)
     start = Pose2D(*P[20])
     other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
-    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], time_limit_s=10.0)
+    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
     assert res.ok, res.reason
     assert res.poses[0] == pytest.approx([start.x, start.y, start.heading], abs=1e-4)
     assert res.t_s[0] == 0.0 and np.all(np.diff(res.t_s) > 0)
@@ -49,7 +49,7 @@ def test_blocked_spot_is_reported_not_raised(world):
     r = spot.rect
     blocker = np.array([[r.x_min + 0.5, r.y_min + 1], [r.x_max - 0.5, r.y_min + 1],
                         [r.x_max - 0.5, r.y_max - 1], [r.x_min + 0.5, r.y_max - 1]])
-    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [blocker], time_limit_s=1.0)
+    res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [blocker], max_iter=cfg.maneuvers.replan_max_iter)
     assert not res.ok and res.poses is None and res.reason
 
 
@@ -59,7 +59,7 @@ def test_start_touching_an_obstacle_is_reported(world):
     m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
     start = Pose2D(*place_maneuver(m, lot, spot)[0])
     on_top = body_corners(start.x + 1.0, start.y, start.heading, cfg.vehicle.shape)
-    res = replan(cfg, lot, start, spot, ParkPose.REVERSE, [on_top], time_limit_s=1.0)
+    res = replan(cfg, lot, start, spot, ParkPose.REVERSE, [on_top], max_iter=cfg.maneuvers.replan_max_iter)
     assert not res.ok and "start pose" in res.reason
 
 
@@ -68,3 +68,41 @@ def test_malformed_obstacle_is_a_clear_error(world):
     spot = lot.spots[3]
     with pytest.raises(ManeuverError, match="replan obstacle 0"):
         replan(cfg, lot, Pose2D(0, 0, 0), spot, ParkPose.FORWARD, [np.zeros((2, 2))], 1.0)
+
+
+def test_obstacles_outside_the_free_space_are_left_out_and_change_nothing(world):
+    """Bodies in the other aisle or beyond the corridor cannot meet the maneuvering body: they
+    are dropped, and the re-plan is the same with or without them."""
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.FAR, 6, 1)
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    start = Pose2D(*place_maneuver(m, lot, spot)[20])
+    near = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)                 # in the corridor: kept
+    beyond = _other_car(cfg, lot, spot, LaneId.OUTER, 25.0)              # past the corridor's end
+    other_aisle = near - np.array([0.0, 16.0])                           # in the near aisle
+    from fleetpark_cosim.maneuvers.cases import FrameGeometry, row_sign_of_spot_y
+    from fleetpark_cosim.maneuvers.placement import points_to_maneuver_frame
+    from fleetpark_cosim.maneuvers.replan import reachable_obstacles
+
+    geo = FrameGeometry.from_config(cfg)
+    local = [points_to_maneuver_frame(lot, spot, p) for p in (near, beyond, other_aisle)]
+    kept = reachable_obstacles(geo, row_sign_of_spot_y(spot.Y), local)
+    assert len(kept) == 1 and np.array_equal(kept[0], local[0])
+    limit = cfg.maneuvers.replan_max_iter
+    alone = replan(cfg, lot, start, spot, ParkPose.FORWARD, [near], max_iter=limit)
+    crowded = replan(cfg, lot, start, spot, ParkPose.FORWARD, [near, beyond, other_aisle], max_iter=limit)
+    assert alone.ok and crowded.ok
+    np.testing.assert_array_equal(alone.poses, crowded.poses)
+
+
+def test_the_iteration_budget_decides_not_the_clock(world):
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.FAR, 6, 1)
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    start = Pose2D(*place_maneuver(m, lot, spot)[20])
+    other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
+    starved = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=3)
+    assert not starved.ok and "Maximum_Iterations_Exceeded" in starved.reason
+    a = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
+    b = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
+    np.testing.assert_array_equal(a.poses, b.poses)

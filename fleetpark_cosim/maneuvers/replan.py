@@ -2,8 +2,9 @@
 
 The problem is the library's (same model, bounds, free space and checks) in the maneuver frame of
 the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
-stand (v = 0) at its start pose, as it does in a deadlock. The warm-start search gets part of the
-time limit, IPOPT the rest (stopped by a deadline callback), and the checks a small reserve.
+stand (v = 0) at its start pose, as it does in a deadlock. The work is bounded by counts, not by
+wall time (the search's expansions, IPOPT's iterations, the refinement re-solves), so a re-plan
+gives the same answer on any machine under any load.
 """
 
 from __future__ import annotations
@@ -23,17 +24,15 @@ from .scene import optimization_scene
 from .solve import SearchFailed, solve_from
 from .warmstart import SearchSettings
 
-SEARCH_SHARE = 0.6   # part of the time limit the warm-start search may use
 # a coarser, greedier search than the library's: a re-plan must answer within about a second
 REPLAN_SEARCH = SearchSettings(step_m=1.0, check_spacing_m=0.34, heuristic_weight=3.0)
-CHECK_RESERVE_S = 0.1  # part of the time limit kept for the checks after IPOPT
 # the library's builds needed up to 0.047 m more than d_min at the samples to keep the fine clearance
 # >= 0; a re-plan has no time for refinement re-solves, so it starts tightened
 INITIAL_TIGHTENING_M = 0.04
 INITIAL_BOUNDARY_M = 0.01   # the same for the back line (the samples before the goal)
 # the library's sampling times are 0.28-0.33 s; a re-plan's motion between samples is kept as fine, so
 # that the same tightening covers it (a coarser grid cuts corners by tens of centimetres)
-REPLAN_OPTIONS = SolverOptions(h_max_s=0.35)
+REPLAN_H_MAX_S = 0.35
 
 
 @dataclass(frozen=True)
@@ -61,22 +60,41 @@ def _convex_ccw(poly: np.ndarray, i: int) -> np.ndarray:
     return p
 
 
+def reachable_obstacles(geo: FrameGeometry, row_sign: int, polys: list[np.ndarray]) -> list[np.ndarray]:
+    """The obstacles (maneuver frame) the body can come near: those reaching into the free space's box.
+
+    The body's corners are held inside the corridor, the other row's edge and the back line
+    (`optimization_scene`), so a polygon wholly outside that box, by more than d_min, is never
+    within d_min of the body and its constraints are redundant; leaving it out keeps the problem
+    small when many vehicles stand in the lot.
+    """
+    d = geo.safety_distance + 1e-3
+    lo_y, hi_y = (-geo.lane_width, geo.lane_width + geo.spot_depth)
+    if row_sign < 0:
+        lo_y, hi_y = -hi_y, -lo_y
+    L = geo.corridor_half_length
+    return [p for p in polys
+            if p[:, 0].min() <= L + d and p[:, 0].max() >= -L - d
+            and p[:, 1].min() <= hi_y + d and p[:, 1].max() >= lo_y - d]
+
+
 def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkPose,
-           obstacles: list[np.ndarray], time_limit_s: float) -> ReplanResult:
+           obstacles: list[np.ndarray], max_iter: int) -> ReplanResult:
     """A new maneuver from world pose `start` into `spot` ending in `pose`, avoiding `obstacles`.
 
     obstacles: convex world polygons (k, 2). Returns ok=False with a reason when no checked maneuver
-    is found within time_limit_s (s); raises ManeuverError only for malformed input.
+    is found within max_iter IPOPT iterations (and the search's expansion limit); raises
+    ManeuverError only for malformed input.
     """
     t0 = time.perf_counter()
-    if not time_limit_s > 0:
-        raise ManeuverError(f"replan time_limit_s: must be positive, got {time_limit_s}")
+    if max_iter < 1:
+        raise ManeuverError(f"replan max_iter: must be at least 1, got {max_iter}")
     polys_world = [_convex_ccw(p, i) for i, p in enumerate(obstacles)]
     geo = FrameGeometry.from_config(cfg)
     row_sign = row_sign_of_spot_y(spot.Y)
     local_start = pose_to_maneuver_frame(lot, spot, start)
     local_start = Pose2D(local_start.x, local_start.y, float(wrap_angle(local_start.heading)))
-    polys = [points_to_maneuver_frame(lot, spot, p) for p in polys_world]
+    polys = reachable_obstacles(geo, row_sign, [points_to_maneuver_frame(lot, spot, p) for p in polys_world])
     scene = optimization_scene(geo, row_sign).with_polygons(polys)
     goal = geo.end_pose(row_sign, pose)
 
@@ -85,16 +103,12 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
 
     try:
         sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys, search=REPLAN_SEARCH,
-                         options=REPLAN_OPTIONS,
-                         search_deadline=t0 + SEARCH_SHARE * time_limit_s,
-                         solve_deadline=t0 + time_limit_s - CHECK_RESERVE_S,
+                         options=SolverOptions(h_max_s=REPLAN_H_MAX_S, max_iter=max_iter),
                          initial_tightening_m=INITIAL_TIGHTENING_M, initial_boundary_m=INITIAL_BOUNDARY_M,
                          # one sample count for every re-plan, so the compiled problem is reused
                          samples=(cfg.maneuvers.max_samples, cfg.maneuvers.max_samples))
     except SearchFailed as exc:
         return fail(f"warm-start search: {exc}")
-    if time.perf_counter() - t0 > time_limit_s:
-        return fail(f"time limit {time_limit_s} s exceeded")
     if not sol.ocp.success:
         return fail(f"optimizer: {sol.ocp.status}")
     if not sol.checks.passed:
