@@ -36,7 +36,7 @@ class SolverOptions:
     constr_viol_tol: float = 1e-9
     acceptable_tol: float = 1e-6
     max_iter: int = 3000
-    max_wall_time_s: float = 1e6        # the re-plan sets its time limit here
+    max_wall_time_s: float = 1e6        # IPOPT's own wall-clock limit: effectively none (work is bounded by max_iter)
     h_min_s: float = 0.02               # bounds of the sampling time
     h_max_s: float = 1.0
 
@@ -117,54 +117,12 @@ class _Structure:
     options: SolverOptions
 
 
-class _Deadline(ca.Callback):
-    """IPOPT iteration callback that stops the solve once time.perf_counter() passes `deadline`.
-
-    Lets a compiled solver be reused under a different time limit on every call (IPOPT's own
-    max_wall_time is fixed when the solver is built). Set `deadline` right before each solve.
-    """
-
-    def __init__(self, nx: int, ng: int, n_params: int) -> None:
-        ca.Callback.__init__(self)
-        self.nx, self.ng, self.n_params = nx, ng, n_params
-        self.deadline = float("inf")
-        self.construct("deadline", {})
-
-    def get_n_in(self) -> int:
-        return ca.nlpsol_n_out()
-
-    def get_n_out(self) -> int:
-        return 1
-
-    def get_name_in(self, i: int) -> str:
-        return ca.nlpsol_out(i)
-
-    def get_name_out(self, i: int) -> str:
-        return "stop"
-
-    def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        name = ca.nlpsol_out(i)
-        if name == "f":
-            return ca.Sparsity.scalar()
-        if name in ("x", "lam_x"):
-            return ca.Sparsity.dense(self.nx)
-        if name in ("g", "lam_g"):
-            return ca.Sparsity.dense(self.ng)
-        if name == "lam_p":
-            return ca.Sparsity.dense(self.n_params)
-        return ca.Sparsity(0, 0)
-
-    def eval(self, arg: list) -> list:
-        return [1 if time.perf_counter() > self.deadline else 0]
-
-
 @dataclass(frozen=True)
 class _Compiled:
     solver: ca.Function
     lbg: np.ndarray
     ubg: np.ndarray
     n_params: int
-    deadline: _Deadline
 
 
 @functools.lru_cache(maxsize=32)
@@ -230,19 +188,15 @@ def _compile(st: _Structure) -> _Compiled:
     P = ca.vertcat(*params)
     Wv, G = ca.vertcat(*w), ca.vertcat(*cons)
     nlp = {"x": Wv, "f": J, "g": G, "p": P}
-    stop = _Deadline(int(Wv.numel()), int(G.numel()), int(P.numel()))
-    solver = ca.nlpsol("maneuver", "ipopt", nlp, {**st.options.ipopt(), "iteration_callback": stop})
-    return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()), stop)
+    solver = ca.nlpsol("maneuver", "ipopt", nlp, st.options.ipopt())
+    return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()))
 
 
 def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, limits: Limits,
                    init_states: np.ndarray, init_controls: np.ndarray, init_h: float,
                    time_weight: float, effort_weight: float,
-                   options: SolverOptions = SolverOptions(), deadline: float | None = None) -> OcpResult:
-    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h).
-
-    deadline: a time.perf_counter() value at which IPOPT is stopped (status User_Requested_Stop).
-    """
+                   options: SolverOptions = SolverOptions()) -> OcpResult:
+    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h)."""
     N = len(init_controls)
     polys = [np.asarray(p, dtype=float) for p in scene.polygons]
     st = _Structure(N, tuple(len(p) for p in polys), len(scene.half_planes), shape, limits,
@@ -273,7 +227,6 @@ def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShap
         lb += [np.zeros(lam0.size + mu0.size)]
         ub += [np.full(lam0.size + mu0.size, inf)]
     t1 = time.perf_counter()
-    comp.deadline.deadline = float("inf") if deadline is None else deadline
     sol = comp.solver(x0=np.concatenate(x0), lbx=np.concatenate(lb), ubx=np.concatenate(ub),
                       lbg=comp.lbg, ubg=comp.ubg, p=np.concatenate(par))
     elapsed = time.perf_counter() - t1

@@ -41,13 +41,10 @@ def search_bounds(geo: FrameGeometry) -> tuple[float, float, float, float]:
 def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pose2D, row_sign: int,
                scene: Scene, extra_polygons: list[np.ndarray] | None = None,
                search: SearchSettings = SearchSettings(), options: SolverOptions = SolverOptions(),
-               search_deadline: float | None = None, solve_deadline: float | None = None,
                samples: tuple[int, int] | None = None, initial_tightening_m: float = 0.0,
                initial_boundary_m: float = 0.0) -> Solution:
     """Search, optimize and check; raises SearchFailed when no warm start exists.
 
-    Deadlines are time.perf_counter() values: the search stops at the first, IPOPT at the second, and
-    no refinement re-solve starts that would end after it.
     samples: (min, max) stored samples instead of the config's; initial_tightening_m: margin (m) added
     to d_min at the samples from the first solve on; initial_boundary_m: distance (m) the samples
     before the goal keep from the back line.
@@ -64,7 +61,7 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
         raise ManeuverError(f"maneuvers.warm_start_sample_s: must be positive, got {man.warm_start_sample_s}")
     t0 = time.perf_counter()
     path = hybrid_astar(start, goal, scene, geo.shape, lim.wheelbase, lim.max_steer, search_bounds(geo),
-                        search, search_deadline)
+                        search)
     n_min, n_max = samples if samples is not None else (man.min_samples, man.max_samples)
     warm = time_path(path, lim.max_speed, -lim.min_speed, lim.max_accel, n_min, n_max, man.warm_start_sample_s)
     t_ws = time.perf_counter() - t0
@@ -76,15 +73,12 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
     boundary = initial_boundary_m
     for _ in range(MAX_REFINEMENTS + 1):
         ocp = solve_maneuver(start_u, goal_u, scene.tightened(tightening, boundary), geo.shape, lim, *init,
-                             man.time_weight, man.effort_weight, options, solve_deadline)
+                             man.time_weight, man.effort_weight, options)
         checks = run_checks(ocp.states, ocp.controls, ocp.h, start_u, goal_u, row_sign, geo, lim,
                             ocp.success, extra_polygons)
         shortfall = -checks.min_clearance_m
         over_line = -checks.boundary_margin_m
-        # a refinement costs about one more solve
-        out_of_time = solve_deadline is not None and \
-            time.perf_counter() + ocp.solve_time_s >= solve_deadline
-        if not ocp.success or checks.passed or out_of_time or (shortfall <= 0 and over_line <= 0):
+        if not ocp.success or checks.passed or (shortfall <= 0 and over_line <= 0):
             break
         # the body cut a corner between samples: keep that much more distance at the samples
         if shortfall > 0:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import heapq
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -219,10 +218,10 @@ def _arcs(x: float, y: float, th: float, steers: np.ndarray, gears: np.ndarray, 
 
 def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, wheelbase: float,
                  max_steer: float, bounds: tuple[float, float, float, float],
-                 settings: SearchSettings = SearchSettings(), deadline: float | None = None) -> WarmPath:
+                 settings: SearchSettings = SearchSettings()) -> WarmPath:
     """A collision-free path from start to exactly goal; raises SearchFailed.
 
-    bounds: (x_min, x_max, y_min, y_max) of the heuristic grid (m); deadline: time.perf_counter() value.
+    bounds: (x_min, x_max, y_min, y_max) of the heuristic grid (m).
     """
     st = settings
     n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
@@ -270,8 +269,6 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         expansions += 1
         if expansions > st.max_expansions:
             raise SearchFailed(f"no path within {st.max_expansions} expansions")
-        if deadline is not None and expansions % 64 == 0 and time.perf_counter() > deadline:
-            raise SearchFailed("time limit reached during the warm-start search")
         # a straight connection to the goal: heading nearly the goal's, on the goal's axis line
         dx, dy = goal.x - x, goal.y - y
         lateral = abs(-dx * gs + dy * gc)
