@@ -92,3 +92,15 @@ def test_cli_bad_toml_and_unknown_key(tmp_path):
     unknown.write_text(text)
     proc = _cli("run", "--config", str(unknown))
     assert proc.returncode == 2 and "unknown key 'grid.size'" in proc.stderr
+
+
+@pytest.mark.parametrize("preset,expect", [(None, "1"), ("3", "3")])
+def test_numerical_libraries_get_one_thread_unless_the_user_chose(preset, expect):
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    out = subprocess.run([sys.executable, "-c", "import os, fleetpark_cosim; print(os.environ['OPENBLAS_NUM_THREADS'])"],
+                         capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.strip() == expect
