@@ -220,15 +220,16 @@ class Controller:
         others = union_except(bodies)
         out.body_bits = others[0] | bodies[0]
 
-        # Algorithm 2, second loop: maneuvering vehicles in priority order reserve B_M when clear.
+        # Algorithm 2's second and third loops in one pass over the priority order: a maneuvering
+        # vehicle that is clear of every other body (6a) and of earlier reservations (6b) reserves its
+        # B_M; a queuing vehicle checks its D against the bodies (5a) and against what the earlier
+        # vehicles reserved (5b), which at its index is exactly `reserved` (later ones never count).
         go = [False] * n
         rule: list[str] = [""] * n
         reserved = 0
-        reserved_before = [0] * n
         reach = 0
         reserve_all = self.cfg.rules.reserve_maneuvers == "all"
         for i, a in enumerate(agents):
-            reserved_before[i] = reserved
             if a.mode is _MANEUVERING:
                 plan = a.plan
                 assert plan is not None
@@ -242,14 +243,12 @@ class Controller:
                     go[i] = True
                 if go[i] or reserve_all:
                     reserved |= dm
-        # Third loop: queuing vehicles check eqs. (5a, 5b) against the bodies and earlier reserved maneuvers.
-        for i, a in enumerate(agents):
-            if a.mode is _QUEUING:
+            elif a.mode is _QUEUING:
                 d = queue_reach[i]
                 reach |= d
                 if d & others[i]:
                     rule[i] = _QUEUE_BODY
-                elif d & reserved_before[i]:
+                elif d & reserved:
                     rule[i] = _QUEUE_MANEUVER
                 else:
                     go[i] = True

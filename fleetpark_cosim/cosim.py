@@ -141,7 +141,8 @@ class CoSimulation:
         for agent in outcome.parked:
             bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
-        self._log_step(t, outside, poses_before, outcome, events)
+        if self.capture is not None:
+            self._log_step(t, outside, poses_before, outcome, events)
         return outcome.stalled
 
     def _take_over(self, t: float, events: list[Event]) -> list:
@@ -208,10 +209,9 @@ class CoSimulation:
     def _log_step(self, t: float, outside: list, poses_before, outcome: StepOutcome, events: list[Event]) -> None:
         """Every vehicle's pose (before this step's move, as SUMO showed it), the grid layers and the
         counts, into the capture; a vehicle that parked shows its last pose at t + dt."""
-        if self.capture is None:
-            return
-        self.log.events.extend(events)
         cap = self.capture
+        assert cap is not None
+        self.log.events.extend(events)
         rows = cap.rows
         for av in outside:
             rows.append((t, av.vehicle_id, av.pose, Mode.OUTSIDE, False))
