@@ -9,7 +9,6 @@ per-vehicle object or a grid image per step.
 
 from __future__ import annotations
 
-import math
 import operator
 from dataclasses import dataclass
 from typing import Sequence
@@ -17,7 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from .frames import Event, Mode, StepFrame
-from .geometry import Pose2D, VehicleShape
+from .geometry import Pose2D, VehicleShape, wrap_angle
 from .grid import Grid
 
 LayerBits = tuple[int, int, int]   # bitsets of B, D (and D_M), B_M on the grid
@@ -25,16 +24,12 @@ LAYERS = ("bodies", "reach", "reserved")
 _XYH = operator.attrgetter("x", "y", "heading")
 
 
-def wrap_heading(heading: np.ndarray) -> np.ndarray:
-    """Headings in the outputs are wrapped to [-pi, pi) (maneuvers keep theirs continuous)."""
-    return (heading + math.pi) % (2.0 * math.pi) - math.pi
-
-
 @dataclass(frozen=True)
 class VehicleRows:
     """Vehicle poses of one or more steps: one row per vehicle and step, in the order logged.
 
-    Poses are body centres in the world frame, headings wrapped to [-pi, pi).
+    Poses are body centres in the world frame, headings wrapped to [-pi, pi) (maneuvers keep
+    theirs continuous; the outputs do not).
     """
 
     t_s: np.ndarray          # (N,) float
@@ -145,7 +140,7 @@ class StepCapture:
         h = pose[:, 2]
         d = self._center_offset
         return VehicleRows(np.asarray(t, dtype=float), _objects(vid), pose[:, 0] + d * np.cos(h),
-                           pose[:, 1] + d * np.sin(h), wrap_heading(h), _objects(mode),
+                           pose[:, 1] + d * np.sin(h), wrap_angle(h), _objects(mode),
                            np.asarray(yielding, dtype=bool))
 
     def _layers(self) -> np.ndarray:

@@ -77,8 +77,7 @@ class CoSimulation:
             self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
         self.recorder = recorder
         # Every vehicle's pose and the grid layers of each step are kept only for a run folder or a recording.
-        self.collect_frames = detailed or recorder is not None
-        self.capture = StepCapture(ctx.grid, cfg.vehicle.shape) if self.collect_frames else None
+        self.capture = StepCapture(ctx.grid, cfg.vehicle.shape) if detailed or recorder is not None else None
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
@@ -123,7 +122,7 @@ class CoSimulation:
         events: list[Event] = []
         self._note_arrivals(t, events)
         outside = self._take_over(t, events)
-        poses_before = self._controlled_poses() if self.collect_frames else None
+        poses_before = self._controlled_poses() if self.capture is not None else None
         outcome = self.controller.step(t)
         events.extend(outcome.events)
         if self.recorder is not None:
@@ -150,7 +149,7 @@ class CoSimulation:
         still_outside = []
         line_m = self.takeover_m + 1e-9
         # Frames need every outside vehicle's pose; otherwise only those at the line matter.
-        candidates = self.bridge.approaching() if self.collect_frames else self.bridge.due_for_takeover(line_m)
+        candidates = self.bridge.approaching() if self.capture is not None else self.bridge.due_for_takeover(line_m)
         for av in candidates:
             if av.vehicle_id in self.entered:
                 continue

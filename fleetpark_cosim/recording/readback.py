@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 from rerun.chunk import RrdReader
 
 from . import style
@@ -23,20 +25,24 @@ def _reader(path: Path) -> RrdReader:
         raise RecordingError(f"{path}: not a readable .rrd file ({exc})") from None
 
 
-def vehicle_poses(path: Path) -> pd.DataFrame:
-    """Every logged vehicle pose: t_s, vehicle_id, x, y, heading (body centre, world frame, radians)."""
-    parts = []
+def _vehicle_batches(path: Path, column: str) -> Iterator[tuple[str, pa.RecordBatch]]:
+    """(vehicle id, record batch) of every temporal vehicle chunk that holds `column`."""
     for chunk in _reader(path).stream():
         if not chunk.entity_path.startswith(_VEHICLE_PREFIX) or chunk.is_static:
             continue
         batch = chunk.to_record_batch()
-        if "Arrows2D:origins" not in batch.schema.names:
-            continue
+        if column in batch.schema.names:
+            yield chunk.entity_path[len(_VEHICLE_PREFIX):], batch
+
+
+def vehicle_poses(path: Path) -> pd.DataFrame:
+    """Every logged vehicle pose: t_s, vehicle_id, x, y, heading (body centre, world frame, radians)."""
+    parts = []
+    for vid, batch in _vehicle_batches(path, "Arrows2D:origins"):
         t = batch.column(style.TIMELINE).to_numpy().astype("timedelta64[ns]").astype(np.int64) / 1e9
         origins = np.array([row[0] for row in batch.column("Arrows2D:origins").to_pylist()], dtype=float)
         vectors = np.array([row[0] for row in batch.column("Arrows2D:vectors").to_pylist()], dtype=float)
-        parts.append(pd.DataFrame({"t_s": t, "vehicle_id": chunk.entity_path[len(_VEHICLE_PREFIX):],
-                                   "x": origins[:, 0], "y": origins[:, 1],
+        parts.append(pd.DataFrame({"t_s": t, "vehicle_id": vid, "x": origins[:, 0], "y": origins[:, 1],
                                    "heading": np.arctan2(vectors[:, 1], vectors[:, 0])}))
     if not parts:
         return pd.DataFrame(columns=["t_s", "vehicle_id", "x", "y", "heading"])
@@ -46,13 +52,7 @@ def vehicle_poses(path: Path) -> pd.DataFrame:
 def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
     """Every logged vehicle body outline per vehicle id: the points (k, 2) of each strip, in log order."""
     out: dict[str, list[np.ndarray]] = {}
-    for chunk in _reader(path).stream():
-        if not chunk.entity_path.startswith(_VEHICLE_PREFIX) or chunk.is_static:
-            continue
-        batch = chunk.to_record_batch()
-        if "LineStrips2D:strips" not in batch.schema.names:
-            continue
-        vid = chunk.entity_path[len(_VEHICLE_PREFIX):]
+    for vid, batch in _vehicle_batches(path, "LineStrips2D:strips"):
         for row in batch.column("LineStrips2D:strips").to_pylist():
             if row:
                 out.setdefault(vid, []).extend(np.asarray(strip, dtype=float) for strip in row)

@@ -201,9 +201,15 @@ class SumoBridge:
         self._driven: dict[str, float] = {}  # vehicle -> lane position of its front at insertion
         self._seen: dict[str, ApproachVehicle] = {}  # last answer per vehicle: reused while it stands
         # The approach is straight, along the lane's heading at the gate: a vehicle's pose on it
-        # follows from its distance to the gate alone (one getter instead of three).
-        self._gate_pose: dict[str, tuple[float, float, float]] = {}
-        gate = {lane: tuple(float(v[0]) for v in lot.lane(lane).pose_at(0.0)) for lane in LaneId}
+        # follows from its distance to the gate alone (one getter instead of three). Per vehicle,
+        # its lane's gate pose (x, y, heading, cos, sin of the heading); one tuple per lane, so it
+        # also tells the lanes apart.
+        gate: dict[LaneId, tuple[float, float, float, float, float]] = {}
+        for lane in LaneId:
+            gx, gy, gh = (float(v[0]) for v in lot.lane(lane).pose_at(0.0))
+            gate[lane] = (gx, gy, gh, math.cos(gh), math.sin(gh))
+        self._gate_frame = {a.vehicle_id: gate[a.lane] for a in arrivals}
+        self._n_lanes = len(gate)
         self._placed: set[str] = set()
         self._moved: set[str] = set()         # placed since the last step (a moveToXY is pending)
         self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
@@ -228,13 +234,6 @@ class SumoBridge:
         self._next = 0
         # added, not yet inserted: vehicle -> its planned lane position, per approach lane
         self._not_inserted: dict[int, dict[str, float]] = {sumo_lane_index(lane): {} for lane in LaneId}
-        # ... and the same with the heading's cosine and sine
-        self._gate_frame: dict[str, tuple[float, float, float, float, float]] = {}
-        for a in arrivals:
-            gx, gy, gh = gate[a.lane]
-            self._gate_pose[a.vehicle_id] = gate[a.lane]
-            self._gate_frame[a.vehicle_id] = (gx, gy, gh, math.cos(gh), math.sin(gh))
-        self._lanes = set(gate.values())
 
     def _add_due_arrivals(self) -> None:
         """Add the vehicles that arrive during the coming step, at the back of their lane's queue.
@@ -326,16 +325,16 @@ class SumoBridge:
         on the approach), so this reads one distance per lane and builds poses only for those due.
         """
         due: list[str] = []
-        lanes_seen: list[tuple[float, float, float]] = []
+        lanes_seen: list[tuple[float, float, float, float, float]] = []
         driven = self._driven
         for vid, start in driven.items():
-            lane = self._gate_pose[vid]
+            lane = self._gate_frame[vid]
             if lane in lanes_seen:
                 continue
             lanes_seen.append(lane)
             if self._gate_s - start - self._get_distance(vid) <= line_m:
                 due.append(vid)
-            if len(lanes_seen) == len(self._lanes):
+            if len(lanes_seen) == self._n_lanes:
                 break
         return self._approaching(due) if due else []
 
