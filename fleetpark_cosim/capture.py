@@ -2,7 +2,8 @@
 
 A step appends plain Python values (one tuple per vehicle, three grid bitsets, three counts);
 `StepCapture.take` turns the steps buffered so far into a `StepBatch` of numpy columns in one
-go. Both consumers take batches: `outputs` writes trajectories.parquet and occupancy.npz from
+go. A vehicle on its lane (outside, or queuing) is captured by its arc length on the lane path
+alone, and its pose is computed for all such rows at once in `take`. Both consumers take batches: `outputs` writes trajectories.parquet and occupancy.npz from
 them, and `recording.RunRecorder.log_batch` streams them to Rerun, so the loop never builds a
 per-vehicle object or a grid image per step.
 """
@@ -11,13 +12,14 @@ from __future__ import annotations
 
 import operator
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
 from .frames import Event, Mode, StepFrame
 from .geometry import Pose2D, VehicleShape, wrap_angle
 from .grid import Grid
+from .layout import LaneId, LanePath
 
 LayerBits = tuple[int, int, int]   # bitsets of B, D (and D_M), B_M on the grid
 LAYERS = ("bodies", "reach", "reserved")
@@ -97,12 +99,24 @@ class StepBatch:
                          [e for f in frames for e in f.events], vehicles)
 
 
-class StepCapture:
-    """Buffers steps as plain values; `take` returns them as a StepBatch and starts afresh."""
+VehicleRow = tuple[float, str, Mode, "Pose2D | None", int, float]
+EXPLICIT = -1   # the lane index of a row that carries its pose
 
-    def __init__(self, grid: Grid, shape: VehicleShape) -> None:
+
+class StepCapture:
+    """Buffers steps as plain values; `take` returns them as a StepBatch and starts afresh.
+
+    lanes: the lane paths; reference_m: rear axle -> the point of the body whose arc length a
+    lane row gives, along the heading (the controller's queuing reference point).
+    """
+
+    def __init__(self, grid: Grid, shape: VehicleShape, lanes: Mapping[LaneId, LanePath],
+                 reference_m: float) -> None:
         self._grid = grid
         self._center_offset = shape.center_offset_m
+        self._lanes = list(lanes.values())
+        self.lane_index = {lane: i for i, lane in enumerate(lanes)}  # what a lane row names its lane by
+        self._reference_m = reference_m
         self._clear()
 
     def _clear(self) -> None:
@@ -111,8 +125,12 @@ class StepCapture:
         self._bits: list[LayerBits] = []
         self._counts: list[tuple[int, int, int]] = []
         self._events: list[Event] = []
-        # (t, vehicle id, rear-axle pose, mode, yielding): appended directly by the loop
-        self.rows: list[tuple[float, str, Pose2D, Mode, bool]] = []
+        # Appended directly by the loop: (t, vehicle id, mode, rear-axle pose, EXPLICIT, 0.0), or for
+        # a vehicle on its lane (t, vehicle id, mode, None, lane_index[lane], arc length of its
+        # reference point);
+        # and, row for row, whether the vehicle yields in that step (known only after the rules ran).
+        self.rows: list[VehicleRow] = []
+        self.yielding: list[bool] = []
 
     def __len__(self) -> int:
         return len(self._t)
@@ -135,13 +153,27 @@ class StepCapture:
     def _vehicle_rows(self) -> VehicleRows:
         if not self.rows:
             return VehicleRows.empty()
-        t, vid, poses, mode, yielding = zip(*self.rows)
-        pose = np.array(list(map(_XYH, poses)), dtype=float)
-        h = pose[:, 2]
-        d = self._center_offset
-        return VehicleRows(np.asarray(t, dtype=float), _objects(vid), pose[:, 0] + d * np.cos(h),
-                           pose[:, 1] + d * np.sin(h), wrap_angle(h), _objects(mode),
-                           np.asarray(yielding, dtype=bool))
+        if len(self.yielding) != len(self.rows):
+            raise ValueError(f"capture: {len(self.rows)} vehicle rows but {len(self.yielding)} yielding flags")
+        t, vid, mode, poses, lanes, s = zip(*self.rows)
+        n = len(t)
+        x, y, h = np.empty(n), np.empty(n), np.empty(n)
+        # Rear-axle -> body-centre shift along the heading, for rows with a pose and for lane rows.
+        shift = np.full(n, self._center_offset)
+        lane_of = np.asarray(lanes, dtype=int)
+        explicit = np.flatnonzero(lane_of == EXPLICIT)
+        if len(explicit):
+            xyh = np.array([_XYH(poses[i]) for i in explicit], dtype=float)
+            x[explicit], y[explicit], h[explicit] = xyh.T
+        arc = np.asarray(s, dtype=float)
+        for i, path in enumerate(self._lanes):
+            on = np.flatnonzero(lane_of == i)
+            if len(on):
+                x[on], y[on], h[on] = path.pose_at(arc[on])
+                shift[on] = self._center_offset - self._reference_m
+        return VehicleRows(np.asarray(t, dtype=float), _objects(vid), x + shift * np.cos(h),
+                           y + shift * np.sin(h), wrap_angle(h), _objects(mode),
+                           np.asarray(self.yielding, dtype=bool))
 
     def _layers(self) -> np.ndarray:
         """(K, 3, ny, nx) bool masks of the buffered bitsets, each distinct triple unpacked once."""

@@ -20,19 +20,20 @@ import numpy as np
 
 from .allocation import LotState, initial_occupancy, make_policy
 from .arrivals import Arrival, make_arrivals, run_streams
-from .capture import StepCapture
+from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
-from .geometry import Pose2D, rear_axle_to_center
-from .layout import SectionId
+from .geometry import rear_axle_to_center
+from .layout import LaneId, SectionId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.bridge import SumoBridge
 from .sumo.network import ensure_network
 
 
+_OUTSIDE, _QUEUING = Mode.OUTSIDE, Mode.QUEUING  # plain values for the per-step loops
 CAPTURE_BATCH_STEPS = 1000  # steps captured before they go to the run folder's buffers and the recorder
 
 
@@ -77,7 +78,12 @@ class CoSimulation:
             self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
         self.recorder = recorder
         # Every vehicle's pose and the grid layers of each step are kept only for a run folder or a recording.
-        self.capture = StepCapture(ctx.grid, cfg.vehicle.shape) if detailed or recorder is not None else None
+        self.capture = (StepCapture(ctx.grid, cfg.vehicle.shape, {lane: ctx.lot.lane(lane) for lane in LaneId},
+                                    self.controller.ref_offset)
+                        if detailed or recorder is not None else None)
+        if self.capture is not None:
+            index = self.capture.lane_index
+            self.capture_lane = {a.vehicle_id: index[a.lane] for a in self.arrivals}
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
@@ -121,8 +127,11 @@ class CoSimulation:
         t = round(bridge.time_s, 9)
         events: list[Event] = []
         self._note_arrivals(t, events)
-        outside = self._take_over(t, events)
-        poses_before = self._controlled_poses() if self.capture is not None else None
+        self._take_over(t, events)
+        in_lot = None
+        if self.capture is not None:
+            in_lot = list(self.controller.agents)  # before the step: parked vehicles leave the list
+            self._capture_poses(t)
         outcome = self.controller.step(t)
         events.extend(outcome.events)
         if self.recorder is not None:
@@ -141,21 +150,13 @@ class CoSimulation:
             bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
         if self.capture is not None:
-            self._log_step(t, outside, poses_before, outcome, events)
+            self._log_step(t, in_lot, outcome, events)
         return outcome.stalled
 
-    def _take_over(self, t: float, events: list[Event]) -> list:
-        """Allocation mode for vehicles at the takeover line; returns the vehicles SUMO still drives."""
-        still_outside = []
+    def _take_over(self, t: float, events: list[Event]) -> None:
+        """Allocation mode for vehicles at the takeover line."""
         line_m = self.takeover_m + 1e-9
-        # Frames need every outside vehicle's pose; otherwise only those at the line matter.
-        candidates = self.bridge.approaching() if self.capture is not None else self.bridge.due_for_takeover(line_m)
-        for av in candidates:
-            if av.vehicle_id in self.entered:
-                continue
-            if av.front_to_gate_m > line_m:
-                still_outside.append(av)
-                continue
+        for av in self.bridge.due_for_takeover(line_m):
             arrival = self.by_id[av.vehicle_id]
             self.bridge.take_over(av.vehicle_id)
             lane_path = self.ctx.lot.lane(arrival.lane)
@@ -171,7 +172,6 @@ class CoSimulation:
             if self.recorder is not None:
                 self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
-        return still_outside
 
     def _note_arrivals(self, t: float, events: list[Event]) -> None:
         """Arrival at the system (t0): joining the outside queue, or the gate if there is none."""
@@ -194,8 +194,26 @@ class CoSimulation:
         cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
         return np.column_stack([cx, cy])
 
-    def _controlled_poses(self) -> list[tuple[Agent, Pose2D, Mode]]:
-        return [(a, a.pose(), a.mode) for a in self.controller.agents]
+    def _capture_poses(self, t: float) -> None:
+        """Every vehicle's pose before this step's move, as SUMO shows it: those SUMO drives (by
+        their distance to the gate on the straight approach), then the lot's in priority order."""
+        cap = self.capture
+        rows = cap.rows
+        lane_of = self.capture_lane
+        # the approach lane's arc length of the reference point: the gate is at s = 0
+        back_m = self.shape.front_m - self.controller.ref_offset
+        outside = self.bridge.outside_distances()
+        for vid, to_gate in outside:
+            if to_gate >= 0.0:
+                rows.append((t, vid, _OUTSIDE, None, lane_of[vid], -to_gate - back_m))
+            else:  # past the gate and still driven by SUMO
+                rows.append((t, vid, _OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
+        cap.yielding.extend([False] * len(outside))
+        for a in self.controller.agents:
+            if a.mode is _QUEUING:
+                rows.append((t, a.vehicle_id, _QUEUING, None, lane_of[a.vehicle_id], a.s))
+            else:
+                rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
 
     def _record_parked(self, agent: Agent) -> None:
         rec = self.log.records[agent.vehicle_id]
@@ -205,24 +223,22 @@ class CoSimulation:
         rec.wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
         self.n_parked += 1
 
-    def _log_step(self, t: float, outside: list, poses_before, outcome: StepOutcome, events: list[Event]) -> None:
-        """Every vehicle's pose (before this step's move, as SUMO showed it), the grid layers and the
-        counts, into the capture; a vehicle that parked shows its last pose at t + dt."""
+    def _log_step(self, t: float, in_lot: list[Agent], outcome: StepOutcome, events: list[Event]) -> None:
+        """Whether each vehicle of the step yielded, the grid layers and the counts into the capture
+        (the poses are in already); a vehicle that parked shows its last pose at t + dt."""
         cap = self.capture
         assert cap is not None
         self.log.events.extend(events)
         rows = cap.rows
-        for av in outside:
-            rows.append((t, av.vehicle_id, av.pose, Mode.OUTSIDE, False))
-        for agent, pose, mode in poses_before:
-            rows.append((t, agent.vehicle_id, pose, mode, agent.yielding))
+        cap.yielding.extend([a.yielding for a in in_lot])
         bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
         queue, in_lot = self.n_arrived - len(self.entered), len(self.controller.agents)
         cap.step(t, bits, queue, in_lot, self.n_parked, events)
         if outcome.parked:
             t_next = round(t + self.cfg.timing.dt_s, 9)
             for agent in outcome.parked:
-                rows.append((t_next, agent.vehicle_id, agent.pose(), Mode.PARKED, False))
+                rows.append((t_next, agent.vehicle_id, Mode.PARKED, agent.pose(), EXPLICIT, 0.0))
+                cap.yielding.append(False)
             cap.step(t_next, bits, queue, in_lot, self.n_parked, loop_step=False)
         if len(cap) >= CAPTURE_BATCH_STEPS:
             self._hand_over_capture()

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import rerun as rr
 
 from ..capture import StepBatch, VehicleRows
@@ -27,7 +28,7 @@ from ..config import ScenarioConfig
 from ..frames import Event, EventKind, Mode, StepFrame
 from ..geometry import body_corners
 from ..layout import Lot
-from . import scene, style
+from . import arrow, scene, style
 from .blueprint import build_blueprint
 from .events import event_text
 from .target import RecordingError, RecordingTarget, open_stream
@@ -37,6 +38,17 @@ FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follow
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
+# What never changes per vehicle and per plan, sent once (static) with prebuilt batches
+_VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE).as_component_batches()
+_VEHICLE_ARROW_STYLE = rr.Arrows2D.from_fields(draw_order=style.ORDER_VEHICLE).as_component_batches()
+_PLAN_STYLE = rr.LineStrips2D.from_fields(radii=0.07, colors=[style.VEHICLE_RGB[style.VehicleLook.QUEUING]],
+                                          draw_order=style.ORDER_PLAN).as_component_batches()
+_STRIPS, _STRIP_COLORS = rr.LineStrips2D.descriptor_strips(), rr.LineStrips2D.descriptor_colors()
+_LABELS = rr.LineStrips2D.descriptor_labels()
+_ORIGINS, _VECTORS, _ARROW_COLORS = (rr.Arrows2D.descriptor_origins(), rr.Arrows2D.descriptor_vectors(),
+                                     rr.Arrows2D.descriptor_colors())
+_TEXT, _LEVEL = rr.TextLog.descriptor_text(), rr.TextLog.descriptor_level()
+_NO_POINTS = np.zeros((0, 2))
 
 
 @dataclass
@@ -45,8 +57,9 @@ class _VehicleBuffer:
 
     pose_t: list[np.ndarray] = field(default_factory=list)
     pose: list[np.ndarray] = field(default_factory=list)     # (n, 3) body centre x, y, heading
-    look_t: list[float] = field(default_factory=list)
-    look: list[style.VehicleLook] = field(default_factory=list)
+    rgb: list[np.ndarray] = field(default_factory=list)      # (n, 3) the colour of its look, row for row
+    plan_t: list[float] = field(default_factory=list)
+    plan: list[np.ndarray] = field(default_factory=list)  # (M, 2); empty once it parked (nothing drawn)
 
 
 class RunRecorder:
@@ -77,8 +90,10 @@ class RunRecorder:
         self._steps_buffered = 0
         self._last_flush = time.monotonic()
         self._last: dict[str, tuple[float, float, float, Mode, bool]] = {}
+        self._last_rgb: dict[str, np.ndarray] = {}
         self._vehicles: dict[str, _VehicleBuffer] = {}
         self._styled: set[str] = set()              # vehicles whose static label and style were sent
+        self._plan_styled: set[str] = set()
         self._grid_t: list[np.ndarray] = []
         self._grid_img: list[np.ndarray] = []       # (k, ny * nx) layer codes
         self._last_grid: np.ndarray | None = None
@@ -96,6 +111,8 @@ class RunRecorder:
         self._spot_row: dict[int, int] = {}
         self._spot_states: list[style.SpotState] = []
         self._spot_of_vehicle: dict[str, int] = {}
+        self._spot_t: list[float] = []               # times of assignments, and all spot colours after each
+        self._spot_colors: list[np.ndarray] = []
 
     # ------------------------------------------------------------------ public API
 
@@ -125,10 +142,9 @@ class RunRecorder:
         xy = np.asarray(path_xy, dtype=float)
         if xy.ndim != 2 or xy.shape[1] != 2:
             raise RecordingError(f"plan of {vehicle_id}: expected an (M, 2) array, got shape {xy.shape}")
-        self._rec.set_time(style.TIMELINE, duration=t_s)
-        color = style.VEHICLE_RGB[style.VehicleLook.QUEUING]
-        self._rec.log(style.plan_path(vehicle_id),
-                      rr.LineStrips2D([xy], radii=0.07, colors=[color], draw_order=style.ORDER_PLAN))
+        buf = self._buffer_of(vehicle_id)
+        buf.plan_t.append(float(t_s))
+        buf.plan.append(xy)
 
     def log_step(self, frame: StepFrame) -> None:
         """One simulation step (a run folder read back, synthetic runs): see `log_batch`."""
@@ -152,6 +168,7 @@ class RunRecorder:
     def flush(self) -> None:
         """Send everything buffered."""
         self._flush_vehicles()
+        self._flush_spots()
         self._flush_grid()
         self._flush_stats()
         self._flush_events()
@@ -196,17 +213,29 @@ class RunRecorder:
             self._last[vid] = (x[-1], y[-1], h[-1], mode[-1], bool(yielding[-1]))
             if not changed.any():
                 continue
-            buf = self._vehicles.get(vid)
-            if buf is None:
-                buf = self._vehicles[vid] = _VehicleBuffer()
+            # The colour of each row: that of the latest look change at or before it (the rows before
+            # this batch's first change keep the look of the vehicle's previous row).
+            turns = np.flatnonzero(look_changed)
+            rgb_at_turn = np.array([style.VEHICLE_RGB[style.VehicleLook.of(mode[j], bool(yielding[j]))]
+                                    for j in turns], dtype=np.uint8).reshape(-1, 3)
+            since = np.searchsorted(turns, np.arange(len(idx)), side="right") - 1
+            rgb = rgb_at_turn[np.maximum(since, 0)] if len(turns) else np.empty((len(idx), 3), dtype=np.uint8)
+            rgb[since < 0] = self._last_rgb.get(vid, 0)
+            self._last_rgb[vid] = rgb[-1]
+            buf = self._buffer_of(vid)
             buf.pose_t.append(t[changed])
             buf.pose.append(np.column_stack([x, y, h])[changed])
-            for j in np.flatnonzero(look_changed):
-                buf.look_t.append(float(t[j]))
-                buf.look.append(style.VehicleLook.of(mode[j], bool(yielding[j])))
-                if mode[j] is Mode.PARKED:
-                    self._rec.set_time(style.TIMELINE, duration=float(t[j]))
-                    self._rec.log(style.plan_path(vid), rr.Clear(recursive=False))
+            buf.rgb.append(rgb[changed])
+            for j in turns:
+                if mode[j] is Mode.PARKED:  # its plan is done
+                    buf.plan_t.append(float(t[j]))
+                    buf.plan.append(_NO_POINTS)
+
+    def _buffer_of(self, vehicle_id: str) -> _VehicleBuffer:
+        buf = self._vehicles.get(vehicle_id)
+        if buf is None:
+            buf = self._vehicles[vehicle_id] = _VehicleBuffer()
+        return buf
 
     def _buffer_grid(self, batch: StepBatch) -> None:
         """The steps whose layers differ from the step before, as one code per cell (bit per layer)."""
@@ -256,38 +285,58 @@ class RunRecorder:
         if row is None:
             return
         self._spot_states[row] = style.SpotState.ASSIGNED
-        self._rec.set_time(style.TIMELINE, duration=ev.t_s)
-        self._rec.log(style.SPOTS, rr.LineStrips2D.from_fields(colors=scene.spot_colors(self._spot_states)))
+        self._spot_t.append(ev.t_s)
+        self._spot_colors.append(np.asarray(scene.spot_colors(self._spot_states), dtype=np.uint8))
 
     # ------------------------------------------------------------------ sending
 
     def _flush_vehicles(self) -> None:
         for vid, buf in self._vehicles.items():
-            if not buf.pose_t:
-                continue
-            path = style.vehicle_path(vid)
-            pose = np.concatenate(buf.pose)
-            n = len(pose)
-            times = [rr.TimeColumn(style.TIMELINE, duration=np.concatenate(buf.pose_t))]
-            corners = scene.closed(body_corners(pose[:, 0], pose[:, 1], pose[:, 2], self._shape))  # (n, 5, 2)
-            # One closed strip of 5 points per row (an (n, 5, 2) array is n strips).
-            self._rec.send_columns(path, indexes=times,
-                                   columns=rr.LineStrips2D.columns(strips=corners)
-                                   .partition(np.ones(n, dtype=np.int32)))
-            vectors = style.HEADING_ARROW_M * np.stack([np.cos(pose[:, 2]), np.sin(pose[:, 2])], axis=1)
-            self._rec.send_columns(path, indexes=times,
-                                   columns=rr.Arrows2D.columns(origins=pose[:, :2], vectors=vectors))
-            if vid not in self._styled:  # what never changes: once, static
-                self._styled.add(vid)
-                self._rec.log(path, rr.LineStrips2D.from_fields(labels=[vid], radii=0.1,
-                                                                draw_order=style.ORDER_VEHICLE), static=True)
-                self._rec.log(path, rr.Arrows2D.from_fields(draw_order=style.ORDER_VEHICLE), static=True)
-            if buf.look_t:
-                colors = np.array([style.VEHICLE_RGB[k] for k in buf.look], dtype=np.uint8)
-                look_times = [rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.look_t))]
-                self._rec.send_columns(path, indexes=look_times, columns=[
-                    *rr.LineStrips2D.columns(colors=colors), *rr.Arrows2D.columns(colors=colors)])
-            buf.pose_t, buf.pose, buf.look_t, buf.look = [], [], [], []
+            if buf.pose_t:
+                self._send_vehicle(vid, buf)
+            if buf.plan_t:
+                self._send_plan(vid, buf)
+            buf.pose_t, buf.pose, buf.rgb, buf.plan_t, buf.plan = [], [], [], [], []
+
+    def _send_vehicle(self, vid: str, buf: _VehicleBuffer) -> None:
+        """Body outlines, heading arrows and their colours of the buffered rows."""
+        path = style.vehicle_path(vid)
+        pose = np.concatenate(buf.pose)
+        times = [rr.TimeColumn(style.TIMELINE, duration=np.concatenate(buf.pose_t))]
+        # One closed strip of 5 points per row.
+        corners = scene.closed(body_corners(pose[:, 0], pose[:, 1], pose[:, 2], self._shape))  # (n, 5, 2)
+        vectors = style.HEADING_ARROW_M * np.stack([np.cos(pose[:, 2]), np.sin(pose[:, 2])], axis=1)
+        rgb = arrow.colors(np.concatenate(buf.rgb))
+        self._rec.send_columns(path, indexes=times, columns=[
+            arrow.column(_STRIPS, arrow.strips2d(corners)), arrow.column(_ORIGINS, arrow.points2d(pose[:, :2])),
+            arrow.column(_VECTORS, arrow.points2d(vectors)), arrow.column(_STRIP_COLORS, rgb),
+            arrow.column(_ARROW_COLORS, rgb)])
+        if vid not in self._styled:  # what never changes: once, static
+            self._styled.add(vid)
+            label = arrow.batch(_LABELS, pa.array([vid], type=pa.utf8()))
+            self._rec.log(path, [*_VEHICLE_STRIP_STYLE, label, *_VEHICLE_ARROW_STYLE], static=True)
+
+    def _send_plan(self, vid: str, buf: _VehicleBuffer) -> None:
+        """A vehicle's plans from the times they were made; no strip from the time it parked."""
+        path = style.plan_path(vid)
+        if vid not in self._plan_styled:
+            self._plan_styled.add(vid)
+            self._rec.log(path, _PLAN_STYLE, static=True)
+        lengths = np.array([len(xy) for xy in buf.plan])
+        points = np.concatenate(buf.plan)
+        strips = arrow.strips2d(points, lengths[lengths > 0])
+        self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.plan_t))],
+                               columns=[rr.ComponentColumn(_STRIPS, arrow.ArrowBatch(strips),
+                                                           lengths=(lengths > 0).astype(np.int32))])
+
+    def _flush_spots(self) -> None:
+        if not self._spot_t:
+            return
+        rgb = arrow.colors(np.concatenate(self._spot_colors))
+        self._rec.send_columns(style.SPOTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(self._spot_t))],
+                               columns=[rr.ComponentColumn(_STRIP_COLORS, arrow.ArrowBatch(rgb),
+                                                           lengths=[len(c) for c in self._spot_colors])])
+        self._spot_t, self._spot_colors = [], []
 
     def _flush_grid(self) -> None:
         if not self._grid_t:
@@ -321,5 +370,6 @@ class RunRecorder:
         if not self._event_t:
             return
         self._rec.send_columns(style.EVENTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=self._event_t)],
-                               columns=rr.TextLog.columns(text=self._event_text, level=self._event_level))
+                               columns=[arrow.column(_TEXT, pa.array(self._event_text, type=pa.utf8())),
+                                        arrow.column(_LEVEL, pa.array(self._event_level, type=pa.utf8()))])
         self._event_t, self._event_text, self._event_level = [], [], []

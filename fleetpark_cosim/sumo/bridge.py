@@ -318,6 +318,12 @@ class SumoBridge:
         out.sort(key=lambda v: (v.front_to_gate_m, rank[v.vehicle_id]))
         return out
 
+    def outside_distances(self) -> list[tuple[str, float]]:
+        """(vehicle, distance of its front before the gate) of every vehicle SUMO drives, in the
+        order SUMO inserted them: cheaper than `approaching` when every one is needed each step."""
+        gate_s, distance = self._gate_s, self._get_distance
+        return [(vid, gate_s - start - distance(vid)) for vid, start in self._driven.items()]
+
     def due_for_takeover(self, line_m: float) -> list[ApproachVehicle]:
         """Vehicles SUMO drives whose front is at most line_m before the gate, nearest first.
 
