@@ -46,17 +46,23 @@ def run_benchmark(base: ScenarioConfig, repeats: int, with_recording: bool = Fal
         alone.append(time.perf_counter() - t0)
         yield f"sumo alone repeat {r}: wall {alone[-1]:.3f} s, sim {result.sim_time_s:.1f} s"
     if with_recording:
+        # What `fleetpark run` does (the run folder) and `fleetpark run --record` adds to it; the
+        # bare run above is what a sweep does.
         from .recording import RecordingTarget
 
-        recorded = []
+        folder, recorded = [], []
         with tempfile.TemporaryDirectory() as tmp:
             for r in range(repeats):
                 t0 = time.perf_counter()
-                run_scenario(cfg, record=RecordingTarget(path=Path(tmp) / f"bench{r}.rrd"))
+                run_scenario(cfg, Path(tmp) / f"run{r}")
+                folder.append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                run_scenario(cfg, Path(tmp) / f"rec{r}", record=RecordingTarget(path=Path(tmp) / f"rec{r}.rrd"))
                 recorded.append(time.perf_counter() - t0)
-                yield f"cosim + recording repeat {r}: wall {recorded[-1]:.3f} s"
-        overhead = statistics.median(recorded) / statistics.median(cosim) - 1.0
-        yield f"recording_overhead={overhead * 100:.1f}% (median {statistics.median(recorded):.3f} s)"
+                yield f"run folder repeat {r}: wall {folder[-1]:.3f} s; run folder + recording: {recorded[-1]:.3f} s"
+        f, rec = statistics.median(folder), statistics.median(recorded)
+        yield (f"recording_overhead={(rec / f - 1.0) * 100:.1f}% (run folder {f:.3f} s -> with recording "
+               f"{rec:.3f} s; against the bare run: {(rec / statistics.median(cosim) - 1.0) * 100:.1f}%)")
     c, s = statistics.median(cosim), statistics.median(alone)
     yield (f"cosim_wall_s={c:.4f} sumo_alone_wall_s={s:.4f} ratio={c / s:.2f} "
            f"realtime_factor={statistics.median(sim_times) / c:.0f}")

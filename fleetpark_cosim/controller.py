@@ -118,15 +118,13 @@ class Agent:
     def queue_cells(self, preview_m: float) -> tuple[int, int]:
         """(B, D) of a queuing vehicle: its body, and its body swept over the next preview_m of its
         lane, capped at the maneuver start (eq. 5)."""
+        s = self.s
         cached = self._cells_cache
-        if cached is not None and cached[0] == self.s:
+        if cached is not None and cached[0] == s:
             return cached[1], cached[2]
-        p = self.path
-        i = p.index(self.s)
-        end = self.s + preview_m
-        reach = p.reach(i, p.index(end if end < self.s_start else self.s_start))
-        body = p.body(i)
-        self._cells_cache = (self.s, body, reach)
+        end = s + preview_m
+        body, reach = self.path.body_and_reach(s, end if end < self.s_start else self.s_start)
+        self._cells_cache = (s, body, reach)
         return body, reach
 
     def pose(self) -> Pose2D:
@@ -216,7 +214,8 @@ class Controller:
             if a.mode is _QUEUING:
                 bodies[i], queue_reach[i] = a.queue_cells(preview_m)
             else:
-                bodies[i] = a.body_bits()
+                plan = a.plan
+                bodies[i] = plan.footprints.body[plan.k]
         others = union_except(bodies)
         out.body_bits = others[0] | bodies[0]
 
@@ -224,6 +223,7 @@ class Controller:
         # vehicle that is clear of every other body (6a) and of earlier reservations (6b) reserves its
         # B_M; a queuing vehicle checks its D against the bodies (5a) and against what the earlier
         # vehicles reserved (5b), which at its index is exactly `reserved` (later ones never count).
+        # Yield events are noted as each vehicle's answer is known.
         go = [False] * n
         rule: list[str] = [""] * n
         reserved = 0
@@ -236,29 +236,34 @@ class Controller:
                 dm = plan.footprints.remaining[plan.k]
                 reach |= dm
                 if dm & others[i]:
-                    rule[i] = _MANEUVER_BODY
+                    why = _MANEUVER_BODY
                 elif dm & reserved:
-                    rule[i] = _MANEUVER_MANEUVER
+                    why = _MANEUVER_MANEUVER
                 else:
-                    go[i] = True
-                if go[i] or reserve_all:
+                    why = ""
+                if not why or reserve_all:
                     reserved |= dm
             elif a.mode is _QUEUING:
                 d = queue_reach[i]
                 reach |= d
                 if d & others[i]:
-                    rule[i] = _QUEUE_BODY
+                    why = _QUEUE_BODY
                 elif d & reserved:
-                    rule[i] = _QUEUE_MANEUVER
+                    why = _QUEUE_MANEUVER
                 else:
-                    go[i] = True
+                    why = ""
+            else:
+                continue
+            if not why:
+                go[i] = True
+                if a.yielding:  # goes again
+                    self._note_yield(a, True, "", bodies, i, t_s, out)
+            else:
+                rule[i] = why
+                if not a.yielding or a.yield_rule != why:  # starts yielding, or for another reason
+                    self._note_yield(a, False, why, bodies, i, t_s, out)
         out.reach_bits = reach
         out.reserved_bits = reserved
-
-        for i, a in enumerate(agents):
-            if go[i] and not a.yielding:
-                continue  # went on, goes on: nothing to note
-            self._note_yield(a, go[i], rule[i], bodies, i, t_s, out)
 
         if not any(go):
             out.deadlock = True

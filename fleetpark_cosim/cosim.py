@@ -92,6 +92,7 @@ class CoSimulation:
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoBridge | None = None
+        self._placements: dict[str, tuple] = {}  # vehicle -> (its maneuver plan, the plan's SUMO placements)
         self.sim_time_s = 0.0
         self.sumo_counters = None
 
@@ -141,12 +142,20 @@ class CoSimulation:
                     if agent.mode is Mode.MANEUVERING:
                         self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         keeps_cruising = bridge.keeps_cruising
+        placements = self._placements
         for agent in self.controller.agents:
-            queuing = agent.mode is Mode.QUEUING
-            if queuing and keeps_cruising(agent.vehicle_id, agent.moved_m):
+            vid = agent.vehicle_id
+            if agent.mode is _QUEUING:
+                if not keeps_cruising(vid, agent.moved_m):
+                    bridge.place(vid, agent.pose(), on_lane=True)
                 continue
-            bridge.place(agent.vehicle_id, agent.pose(), on_lane=queuing)
+            plan = agent.plan
+            cached = placements.get(vid)
+            if cached is None or cached[0] is not plan:  # a new maneuver: its SUMO placements at once
+                cached = placements[vid] = (plan, bridge.exact_placements(plan.poses))
+            bridge.place_exact(vid, cached[1][plan.k])
         for agent in outcome.parked:
+            placements.pop(agent.vehicle_id, None)
             bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
         if self.capture is not None:

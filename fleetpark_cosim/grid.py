@@ -74,13 +74,18 @@ def union_prefix(bits: Sequence[int]) -> list[int]:
 
 def union_except(bits: Sequence[int]) -> list[int]:
     """out[k] = the union of every bits[j] but bits[k] (e.g. the bodies of all other vehicles,
-    eqs. 5a, 6a), in O(n) ORs from a prefix and a suffix union."""
+    eqs. 5a, 6a), in O(n) ORs: a suffix union, then a running prefix union."""
     n = len(bits)
-    if n == 0:
-        return []
-    pre = union_prefix(bits)
-    suf = union_suffix(bits)
-    return [(pre[k - 1] if k else 0) | (suf[k + 1] if k + 1 < n else 0) for k in range(n)]
+    out = [0] * n
+    acc = 0
+    for k in range(n - 1, 0, -1):  # out[k - 1] = bits[k] | ... | bits[-1], for now
+        acc |= bits[k]
+        out[k - 1] = acc
+    acc = 0
+    for k in range(1, n):
+        acc |= bits[k - 1]
+        out[k] |= acc
+    return out
 
 
 def cells_of_bits(bits: int) -> np.ndarray:
@@ -319,6 +324,7 @@ class PathFootprints:
         self._inv_ds = 1.0 / self.ds
         self._bodies = _swept_bodies(grid, path, shape, self.s - self.ds / 2, self.s + self.ds / 2)
         self._levels = _sparse_table(self._bodies)
+        self._direct_span = 1 << len(self._levels)  # spans below this are two lookups
 
     def __len__(self) -> int:
         return self.n
@@ -355,6 +361,21 @@ class PathFootprints:
         for a in range(i, j - step + 1, step):
             acc |= row[a]
         return acc
+
+    def body_and_reach(self, s: float, end: float) -> tuple[int, int]:
+        """(body(index(s)), reach(index(s), index(end))) for end >= s in one call: the per-step
+        lookup of a queuing vehicle, without the method calls of the three."""
+        inv, s0, n = self._inv_ds, self.s_min, self.n
+        k = (s - s0) * inv + 0.5
+        i = 0 if k < 1.0 else (n - 1 if k >= n else int(k))  # int() of NaN raises
+        k = (end - s0) * inv + 0.5
+        j = 0 if k < 1.0 else (n - 1 if k >= n else int(k))
+        span = j - i + 1
+        if 0 < span < self._direct_span:
+            level = span.bit_length() - 1
+            row = self._levels[level]
+            return self._bodies[i], row[i] | row[j - (1 << level) + 1]
+        return self._bodies[i], self.reach(i, j)
 
     def queue_reach(self, s: float, horizon_m: float, s_end: float) -> int:
         """D of eq. (5): the cells the body covers moving from s to min(s + horizon_m, s_end) (m)."""

@@ -361,6 +361,17 @@ def test_queue_reach_is_d_of_eq5(cfg, lot, grid, shape):
     assert tables[LaneId.OUTER].s[-1] >= lot.lane(LaneId.OUTER).length
 
 
+def test_body_and_reach_is_body_and_reach_of_the_indices(cfg, lot, grid, shape):
+    tables = lane_footprints(grid, lot, shape, cfg.grid.footprint_s_min_m, cfg.grid.footprint_ds_m)
+    rng = np.random.default_rng(3)
+    for t in tables.values():
+        # spans from a single entry to beyond the sparse table's levels, and both table ends
+        for s, length in [(t.s_min - 5.0, 2.0), (t.s[-1], 0.0), *zip(rng.uniform(t.s_min, t.s[-1], 200),
+                                                                        rng.choice([0.0, 0.04, 6.0, 30.0], 200))]:
+            i, j = t.index(s), t.index(s + length)
+            assert t.body_and_reach(s, s + length) == (t.body(i), t.reach(i, j)), (s, length)
+
+
 def test_path_table_rejects_bad_ranges(lot, grid, shape):
     path = lot.lane(LaneId.INNER)
     with pytest.raises(GridError, match="ds = 0"):

@@ -25,11 +25,13 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import Protocol, Sequence
 
+import numpy as np
+
 from ..config import ConfigError, ScenarioConfig
 from ..geometry import Pose2D
 from ..layout import LaneId, Lot, SectionId
 from .binaries import sumo_binary
-from .convert import pose_to_sumo, sumo_lane_index, sumo_to_pose
+from .convert import pose_to_sumo, poses_to_sumo, sumo_lane_index, sumo_to_pose
 from .network import ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId
 
 # moveToXY keepRoute bits: 1 = stay on the route's edges, 2 = exact position, off-road allowed.
@@ -209,7 +211,10 @@ class SumoBridge:
             gx, gy, gh = (float(v[0]) for v in lot.lane(lane).pose_at(0.0))
             gate[lane] = (gx, gy, gh, math.cos(gh), math.sin(gh))
         self._gate_frame = {a.vehicle_id: gate[a.lane] for a in arrivals}
-        self._n_lanes = len(gate)
+        # The vehicles SUMO drives per approach lane, in insertion order: nobody overtakes on the
+        # approach, so the first of each lane is the one nearest the gate.
+        self._lane_of = {a.vehicle_id: a.lane for a in arrivals}
+        self._driven_in: dict[LaneId, dict[str, float]] = {lane: {} for lane in LaneId}
         self._placed: set[str] = set()
         self._moved: set[str] = set()         # placed since the last step (a moveToXY is pending)
         self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
@@ -283,10 +288,9 @@ class SumoBridge:
         for vid in self._departed():
             for waiting in self._not_inserted.values():
                 waiting.pop(vid, None)
-            self._driven[vid] = self._api.vehicle.getLanePosition(vid)
+            self._driven[vid] = self._driven_in[self._lane_of[vid]][vid] = self._api.vehicle.getLanePosition(vid)
         for vid in self._arrived():  # reached the end of the exit road (SUMO alone)
-            self._driven.pop(vid, None)
-            self._seen.pop(vid, None)
+            self._forget_driven(vid)
             self._placed.discard(vid)
 
     def approaching(self) -> list[ApproachVehicle]:
@@ -331,25 +335,24 @@ class SumoBridge:
         on the approach), so this reads one distance per lane and builds poses only for those due.
         """
         due: list[str] = []
-        lanes_seen: list[tuple[float, float, float, float, float]] = []
-        driven = self._driven
-        for vid, start in driven.items():
-            lane = self._gate_frame[vid]
-            if lane in lanes_seen:
-                continue
-            lanes_seen.append(lane)
-            if self._gate_s - start - self._get_distance(vid) <= line_m:
-                due.append(vid)
-            if len(lanes_seen) == self._n_lanes:
+        for lane in self._driven_in.values():
+            for vid, start in lane.items():  # the first only
+                if self._gate_s - start - self._get_distance(vid) <= line_m:
+                    due.append(vid)
                 break
         return self._approaching(due) if due else []
+
+    def _forget_driven(self, vehicle_id: str) -> None:
+        """SUMO no longer drives this vehicle (taken over, removed, or arrived)."""
+        if self._driven.pop(vehicle_id, None) is not None:
+            del self._driven_in[self._lane_of[vehicle_id]][vehicle_id]
+        self._seen.pop(vehicle_id, None)
 
     def take_over(self, vehicle_id: str) -> None:
         """From now on the controller places this vehicle; SUMO neither moves nor checks it by minGap."""
         if vehicle_id not in self._driven:
             raise KeyError(f"vehicle {vehicle_id!r} is not driven by SUMO")
-        del self._driven[vehicle_id]
-        self._seen.pop(vehicle_id, None)
+        self._forget_driven(vehicle_id)
         veh = self._api.vehicle
         veh.setSpeedMode(vehicle_id, SPEED_MODE_PLACED)
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
@@ -392,15 +395,30 @@ class SumoBridge:
             # bumper is off the lane's centre line; moveTo right after that misplaces it once).
         else:
             self._on_straight.pop(vehicle_id, None)
-        self._cruising.pop(vehicle_id, None)
-        if vehicle_id in self._speed_set:
-            self._speed_set.discard(vehicle_id)
-            self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
+        self._stop_cruising(vehicle_id)
         self._moved.add(vehicle_id)
         if hit is not None:
             self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
         else:
             self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
+
+    def _stop_cruising(self, vehicle_id: str) -> None:
+        self._cruising.pop(vehicle_id, None)
+        if vehicle_id in self._speed_set:
+            self._speed_set.discard(vehicle_id)
+            self._set_speed(vehicle_id, -1.0)  # back to the speed moveToXY implies
+
+    def exact_placements(self, poses: np.ndarray) -> list[tuple[float, float, float]]:
+        """SUMO placements of rear-axle poses (M, 3) for `place_exact`: a maneuver's, converted once."""
+        return poses_to_sumo(poses, self._shape)
+
+    def place_exact(self, vehicle_id: str, placement: tuple[float, float, float]) -> None:
+        """`place` of a maneuvering vehicle (off the lane) at a placement of `exact_placements`."""
+        self._on_straight.pop(vehicle_id, None)
+        self._stop_cruising(vehicle_id)
+        self._moved.add(vehicle_id)
+        x, y, angle = placement
+        self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
 
     def keeps_cruising(self, vehicle_id: str, moved_m: float) -> bool:
         """The cheap form of `place` for a vehicle that moved `moved_m` along its lane since its last
@@ -411,6 +429,8 @@ class SumoBridge:
         if cruise is None:
             return False
         lane, speed, pos = cruise
+        if moved_m == 0.0 and speed == 0.0:
+            return True  # it stands where it stood
         if abs(speed * self._dt - moved_m) > 1e-9:
             return False
         pos += moved_m
@@ -432,8 +452,7 @@ class SumoBridge:
         else:
             self._api.vehicle.remove(vehicle_id, REMOVE_PARKING)
         self._placed.discard(vehicle_id)
-        self._driven.pop(vehicle_id, None)
-        self._seen.pop(vehicle_id, None)
+        self._forget_driven(vehicle_id)
         self._on_straight.pop(vehicle_id, None)
         self._cruising.pop(vehicle_id, None)
         self._speed_set.discard(vehicle_id)

@@ -47,6 +47,14 @@ def pose_to_sumo(pose: Pose2D, shape: VehicleShape) -> tuple[float, float, float
     return pose.x + shape.front_m * c, pose.y + shape.front_m * s, angle
 
 
+def poses_to_sumo(poses: np.ndarray, shape: VehicleShape) -> list[tuple[float, float, float]]:
+    """`pose_to_sumo` of every row of rear-axle poses (M, 3), as plain floats."""
+    p = np.asarray(poses, dtype=float).reshape(-1, 3)
+    h = p[:, 2]
+    x, y = p[:, 0] + shape.front_m * np.cos(h), p[:, 1] + shape.front_m * np.sin(h)
+    return list(zip(x.tolist(), y.tolist(), np.mod(90.0 - np.degrees(h), 360.0).tolist()))
+
+
 def sumo_to_pose(x: float, y: float, angle_deg: float, shape: VehicleShape) -> Pose2D:
     """Rear-axle pose of SUMO's front-bumper position and compass angle."""
     # math, not numpy: this runs for every SUMO-driven vehicle every step
