@@ -131,6 +131,7 @@ class StepCapture:
         # and, row for row, whether the vehicle yields in that step (known only after the rules ran).
         self.rows: list[VehicleRow] = []
         self.yielding: list[bool] = []
+        self._rows_done = 0  # rows of the steps ended with `step`
 
     def __len__(self) -> int:
         return len(self._t)
@@ -142,6 +143,13 @@ class StepCapture:
         self._bits.append(bits)
         self._counts.append((outside_queue, in_lot, parked))
         self._events.extend(events)
+        self._rows_done = len(self.rows)
+
+    def drop_unfinished_step(self) -> None:
+        """Forget the vehicle rows of a step that never reached `step` (an error or an interrupt
+        inside it): the steps before it stay whole."""
+        del self.rows[self._rows_done:]
+        del self.yielding[self._rows_done:]
 
     def take(self) -> StepBatch:
         batch = StepBatch(np.asarray(self._t, dtype=float), np.asarray(self._loop, dtype=bool),

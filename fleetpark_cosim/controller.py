@@ -36,7 +36,7 @@ from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
 # Plain values of the hot loop (an Enum's .value is a descriptor call).
-_QUEUING, _MANEUVERING = Mode.QUEUING, Mode.MANEUVERING
+_QUEUING, _MANEUVERING, _PARKED = Mode.QUEUING, Mode.MANEUVERING, Mode.PARKED
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
 RESOLUTIONS = ("proceed", "alternative", "replan")  # the values deadlock.resolve may list
@@ -110,7 +110,7 @@ class Agent:
     _cells_cache: tuple[float, int, int] | None = None
 
     def body_bits(self) -> int:
-        if self.mode is Mode.MANEUVERING:
+        if self.mode is _MANEUVERING:
             assert self.plan is not None
             return self.plan.footprints.body[self.plan.k]
         return self.path.body(self.path.index(self.s))
@@ -129,7 +129,7 @@ class Agent:
 
     def pose(self) -> Pose2D:
         """The rear-axle pose (world frame)."""
-        if self.mode is Mode.MANEUVERING or self.mode is Mode.PARKED:
+        if self.mode is _MANEUVERING or self.mode is _PARKED:
             assert self.plan is not None
             return self.plan.pose_list[self.plan.k]
         if self._pose_cache is not None and self._pose_cache[0] == self.s:
@@ -293,7 +293,7 @@ class Controller:
     def _advance(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         """Proceed one step: eq. (1) along the lane, or the next maneuver sample."""
         t_next = t_s + self.cfg.timing.dt_s
-        if a.mode is Mode.QUEUING:
+        if a.mode is _QUEUING:
             before = a.s
             a.s = min(a.s + self.step_m, a.s_start)
             a.moved_m = a.s - before

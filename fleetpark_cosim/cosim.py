@@ -116,6 +116,7 @@ class CoSimulation:
             self.sumo_counters = self.bridge.counters()
             self.bridge.close()
             if self.capture is not None:
+                self.capture.drop_unfinished_step()
                 self._hand_over_capture()
         for agent in self.controller.agents:  # vehicles still in the lot when the run ended
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)

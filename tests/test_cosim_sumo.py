@@ -189,3 +189,29 @@ def test_run_without_a_folder_is_the_same_in_every_process():
                                                      arrivals={"mean_headway_s": 4.0}, run={"seed": 175201521})
     r = run_scenario(cfg, None)["results"]
     assert answers == {f"{r['mtt_s']!r} {r['mql']}"}
+
+
+def test_an_error_inside_a_step_surfaces_and_the_finished_steps_are_kept(monkeypatch):
+    from fleetpark_cosim.context import context_for
+    from fleetpark_cosim.controller import Controller
+    from fleetpark_cosim.cosim import CoSimulation
+    from fleetpark_cosim.sumo.network import ensure_network
+
+    cfg = short_config(run={"seed": 7})
+    ctx = context_for(cfg)
+    sim = CoSimulation(cfg, ctx, detailed=True)
+    real_step, calls = Controller.step, []
+
+    def failing_step(self, t_s):
+        calls.append(t_s)
+        if len(calls) == 120:  # after the capture took this step's poses, before its yielding flags
+            raise RuntimeError("controller failed")
+        return real_step(self, t_s)
+
+    monkeypatch.setattr(Controller, "step", failing_step)
+    with pytest.raises(RuntimeError, match="controller failed"):
+        sim.run(ensure_network(cfg, ctx.lot))
+    traj = sim.log.trajectories.to_frame()
+    # every step before the failing one, and none of it
+    assert traj["t_s"].max() == pytest.approx(calls[-2]) and len(traj) > 0
+    assert sim.log.occupancy.t[0].size == 119

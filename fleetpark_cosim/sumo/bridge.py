@@ -192,8 +192,9 @@ class SumoBridge:
         self._closed = False
         self._time_s = api.simulation.getTime()
         veh = api.vehicle
-        # Bound methods: a step calls these many times.
-        self._move_to_xy = veh.moveToXY
+        # Bound methods: a step calls these many times. libsumo's Python wrappers only forward to its
+        # extension module; moveToXY, called for every maneuvering vehicle each step, goes there directly.
+        self._move_to_xy = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", veh.moveToXY)
         self._get_position = veh.getPosition
         self._get_angle = veh.getAngle
         self._get_distance = veh.getDistance
