@@ -269,7 +269,8 @@ class Controller:
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
             return out
-        self._end_deadlock()
+        if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
+            self._end_deadlock()
 
         step_m = self.step_m
         for i, a in enumerate(agents):
@@ -332,14 +333,15 @@ class Controller:
 
     def _blocker(self, a: Agent, rule: str, bodies: list[int], i: int) -> str:
         """The vehicle a yield is owed to (first in priority order), for the event log."""
-        mine = a.plan.footprints.remaining[a.plan.k] if a.mode is Mode.MANEUVERING and a.plan else self._reach(a)
+        mine = a.plan.footprints.remaining[a.plan.k] if a.mode is _MANEUVERING and a.plan else self._reach(a)
+        against_bodies = rule == _QUEUE_BODY or rule == _MANEUVER_BODY
         for j, b in enumerate(self.agents):
             if j == i:
                 continue
-            if rule in (Rule.QUEUE_BODY.value, Rule.MANEUVER_BODY.value):
+            if against_bodies:
                 if mine & bodies[j]:
                     return b.vehicle_id
-            elif j < i and b.mode is Mode.MANEUVERING and b.plan is not None:
+            elif j < i and b.mode is _MANEUVERING and b.plan is not None:
                 if mine & b.plan.footprints.remaining[b.plan.k]:
                     return b.vehicle_id
         return ""

@@ -126,7 +126,7 @@ class CoSimulation:
         bridge = self.bridge
         assert bridge is not None
         bridge.step()
-        t = round(bridge.time_s, 9)
+        t = bridge.time_s
         events: list[Event] = []
         self._note_arrivals(t, events)
         self._take_over(t, events)

@@ -273,14 +273,15 @@ class SumoBridge:
 
     @property
     def time_s(self) -> float:
-        """SUMO's simulation time after the last step (s)."""
+        """SUMO's simulation time after the last step (s), rounded to 1 ns."""
         return self._time_s
 
     def step(self) -> None:
         """One simulationStep of cfg.timing.dt_s."""
         self._add_due_arrivals()
         self._step()
-        self._time_s = self._api.simulation.getTime()  # read once per step: the loop asks often
+        # read once per step (the loop asks often), without the float noise of repeated dt additions
+        self._time_s = round(self._api.simulation.getTime(), 9)
         self._moved.clear()
         if self._leaving:
             for vid in self._leaving:
