@@ -83,7 +83,7 @@ class CoSimulation:
                         if detailed or recorder is not None else None)
         if self.capture is not None:
             index = self.capture.lane_index
-            self.capture_lane = {a.vehicle_id: index[a.lane] for a in self.arrivals}
+            self._capture_lane = {a.vehicle_id: index[a.lane] for a in self.arrivals}
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
@@ -209,7 +209,7 @@ class CoSimulation:
         their distance to the gate on the straight approach), then the lot's in priority order."""
         cap = self.capture
         rows = cap.rows
-        lane_of = self.capture_lane
+        lane_of = self._capture_lane
         # the approach lane's arc length of the reference point: the gate is at s = 0
         back_m = self.shape.front_m - self.controller.ref_offset
         outside = self.bridge.outside_distances()

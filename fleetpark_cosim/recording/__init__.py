@@ -12,8 +12,23 @@ the same whether it was recorded live or afterwards. See docs/recording.md.
 
 from __future__ import annotations
 
-from .from_run import record_run_dir
-from .stream import RunRecorder
-from .target import RecordingError, RecordingTarget
+import importlib
+from typing import TYPE_CHECKING, Any
 
-__all__ = ["RecordingError", "RecordingTarget", "RunRecorder", "record_run_dir"]
+# name -> the submodule that defines it, imported on first use: a command that does not record
+# (`fleetpark run` without --record, the CLI's start) never imports Rerun.
+_EXPORTS = {"record_run_dir": "from_run", "RunRecorder": "stream", "RecordingError": "target",
+            "RecordingTarget": "target"}
+__all__ = sorted(_EXPORTS)
+
+if TYPE_CHECKING:
+    from .from_run import record_run_dir
+    from .stream import RunRecorder
+    from .target import RecordingError, RecordingTarget
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f".{module}", __name__), name)

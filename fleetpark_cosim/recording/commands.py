@@ -9,8 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from .from_run import RECORDING_FILE, record_run_dir
-from .target import RecordingError
+# Rerun is imported by the handlers only, so that the CLI starts without it.
 
 
 def register(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
@@ -40,6 +39,9 @@ def has_display() -> bool:
 
 def resolve_recording(path: Path) -> Path:
     """The .rrd to show for PATH: the file itself, or a run folder's recording (built if missing)."""
+    from .from_run import RECORDING_FILE, record_run_dir
+    from .target import RecordingError
+
     if path.is_dir():
         rrd = path / RECORDING_FILE
         return rrd if rrd.is_file() else record_run_dir(path)
@@ -62,6 +64,8 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _record(args: argparse.Namespace) -> int:
+    from .from_run import record_run_dir
+
     out = record_run_dir(args.run_dir, args.out)
     print(out)
     return 0

@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from .build import ReportError, make_report
 from .stats import BootstrapSettings
 
 
@@ -24,6 +23,8 @@ def register(subparsers: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    from .build import ReportError, make_report  # matplotlib: only when a report is made
+
     if args.bootstrap < 100:
         raise ReportError(f"--bootstrap: at least 100 resamples, got {args.bootstrap}")
     if args.seed < 0:
