@@ -2,10 +2,11 @@
 
 The loop hands over step batches (`capture.StepBatch`: numpy columns of many steps); only what
 changed is kept, and every `flush_steps` steps or FLUSH_INTERVAL_S of wall time (and at close)
-the buffers go out with one `send_columns` call per entity and component, which costs far less
-than one `log` call per vehicle per step. A vehicle whose pose, mode and yielding flag did not change since its
-previous row is not logged again, nor is an unchanged grid: the viewer shows the latest
-value, so the picture is the same.
+the buffers go out as Arrow columns built from numpy (`arrow.py`): per vehicle one
+`send_columns` call for its body, heading and colours and one for its plans, which costs far
+less than one `log` call per vehicle per step. A vehicle whose pose, mode and yielding flag did
+not change since its previous row is not logged again, nor is an unchanged grid: the viewer
+shows the latest value, so the picture is the same.
 
 Per vehicle entity (lot/vehicles/<id>): LineStrips2D (the rotated body, coloured by mode,
 labelled with the id) and Arrows2D (origin = body centre, vector along the heading).
