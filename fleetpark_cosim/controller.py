@@ -169,6 +169,7 @@ class Controller:
         self.ref_offset = queue_reference_offset(cfg)
         self.step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
         self.preview_m = cfg.grid.preview_steps * self.step_m
+        self._reserve_all = cfg.rules.reserve_maneuvers == "all"
         self.deadlocks = 0
         self.deadlocks_unresolved = 0
         # Deadlocks by the resolution that got them moving: the last one applied before a step
@@ -212,7 +213,11 @@ class Controller:
         queue_reach = [0] * n
         for i, a in enumerate(agents):
             if a.mode is _QUEUING:
-                bodies[i], queue_reach[i] = a.queue_cells(preview_m)
+                cells = a._cells_cache  # (s, B, D): a standing vehicle keeps its cells
+                if cells is None or cells[0] != a.s:
+                    a.queue_cells(preview_m)
+                    cells = a._cells_cache
+                bodies[i], queue_reach[i] = cells[1], cells[2]
             else:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]
@@ -228,7 +233,7 @@ class Controller:
         rule: list[str] = [""] * n
         reserved = 0
         reach = 0
-        reserve_all = self.cfg.rules.reserve_maneuvers == "all"
+        reserve_all = self._reserve_all
         for i, a in enumerate(agents):
             if a.mode is _MANEUVERING:
                 plan = a.plan
