@@ -3,9 +3,10 @@
 A step appends plain Python values (one tuple per vehicle, three grid bitsets, three counts);
 `StepCapture.take` turns the steps buffered so far into a `StepBatch` of numpy columns in one
 go. A vehicle on its lane (outside, or queuing) is captured by its arc length on the lane path
-alone, and its pose is computed for all such rows at once in `take`. Both consumers take batches: `outputs` writes trajectories.parquet and occupancy.npz from
-them, and `recording.RunRecorder.log_batch` streams them to Rerun, so the loop never builds a
-per-vehicle object or a grid image per step.
+alone, and its pose is computed for all such rows at once in `take`. Both consumers take
+batches: `outputs` writes trajectories.parquet and occupancy.npz from them, and
+`recording.RunRecorder.log_batch` streams them to Rerun, so the loop never builds a per-vehicle
+object or a grid image per step.
 """
 
 from __future__ import annotations
@@ -127,8 +128,8 @@ class StepCapture:
         self._events: list[Event] = []
         # Appended directly by the loop: (t, vehicle id, mode, rear-axle pose, EXPLICIT, 0.0), or for
         # a vehicle on its lane (t, vehicle id, mode, None, lane_index[lane], arc length of its
-        # reference point);
-        # and, row for row, whether the vehicle yields in that step (known only after the rules ran).
+        # reference point); and, row for row, whether the vehicle yields in that step (known only
+        # after the rules ran).
         self.rows: list[VehicleRow] = []
         self.yielding: list[bool] = []
         self._rows_done = 0  # rows of the steps ended with `step`

@@ -323,7 +323,7 @@ def validate(cfg: ScenarioConfig) -> None:
             raise ConfigError(f"lot.{name}: {radius} m turn does not fit the "
                               f"{lot.turning_area_width_m} m turning area")
     if lot.outer_turn_radius_m - lot.inner_turn_radius_m < lot.lane_width_m - 1e-9:
-        raise ConfigError(f"lot.outer_turn_radius_m: lanes in the U-turn closer than the lane width")
+        raise ConfigError("lot.outer_turn_radius_m: lanes in the U-turn closer than the lane width")
     n_spots = 4 * lot.columns
     if not 0 < lot.initially_free <= n_spots - len(lot.always_occupied):
         raise ConfigError(f"lot.initially_free: {lot.initially_free} is not in "

@@ -213,11 +213,7 @@ class Controller:
         queue_reach = [0] * n
         for i, a in enumerate(agents):
             if a.mode is _QUEUING:
-                cells = a._cells_cache  # (s, B, D): a standing vehicle keeps its cells
-                if cells is None or cells[0] != a.s:
-                    a.queue_cells(preview_m)
-                    cells = a._cells_cache
-                bodies[i], queue_reach[i] = cells[1], cells[2]
+                bodies[i], queue_reach[i] = a.queue_cells(preview_m)
             else:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]

@@ -17,7 +17,9 @@ def test_the_lazy_package_names_still_resolve():
     from fleetpark_cosim import recording, report
 
     assert recording.RunRecorder.__name__ == "RunRecorder" and report.make_report.__name__ == "make_report"
-    assert set(recording.__all__) == {"RecordingError", "RecordingTarget", "RunRecorder", "record_run_dir"}
+    for package in (recording, report):  # every exported name resolves, and only those
+        assert set(package.__all__) == set(package._EXPORTS)
+        assert all(getattr(package, name) is not None for name in package.__all__)
     try:
         recording.no_such_name
     except AttributeError as exc:

@@ -1,7 +1,6 @@
 """`fleetpark maneuvers build | check | export` handlers, called through a tiny argparse."""
 
 import argparse
-import shutil
 
 import numpy as np
 import pandas as pd

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import libsumo
-import numpy as np
 import pytest
 
 from fleetpark_cosim.config import ConfigError, load_config

@@ -15,7 +15,7 @@ import numpy as np
 def rhs(state: Any, control: Any, wheelbase: float) -> Any:
     """ds/dt; works on numpy arrays (..., 4) / (..., 2) and on CasADi column vectors."""
     if isinstance(state, (ca.SX, ca.MX, ca.DM)):
-        x, y, th, v = state[0], state[1], state[2], state[3]
+        th, v = state[2], state[3]
         d, a = control[0], control[1]
         return ca.vertcat(v * ca.cos(th), v * ca.sin(th), v * ca.tan(d) / wheelbase, a)
     s = np.asarray(state, dtype=float)

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 # (`fleetpark run` without --record, the CLI's start) never imports Rerun.
 _EXPORTS = {"record_run_dir": "from_run", "RunRecorder": "stream", "RecordingError": "target",
             "RecordingTarget": "target"}
-__all__ = sorted(_EXPORTS)
+__all__ = ["RecordingError", "RecordingTarget", "RunRecorder", "record_run_dir"]
 
 if TYPE_CHECKING:
     from .from_run import record_run_dir

@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Any
 _EXPORTS = {"Report": "build", "ReportError": "build", "make_report": "build", "report_from_table": "build",
             "BootstrapSettings": "stats", "best_dp": "stats", "improvement_over_rs": "stats",
             "setting_stats": "stats"}
-__all__ = sorted(_EXPORTS)
+__all__ = ["BootstrapSettings", "Report", "ReportError", "best_dp", "improvement_over_rs", "make_report",
+           "report_from_table", "setting_stats"]
 
 if TYPE_CHECKING:
     from .build import Report, ReportError, make_report, report_from_table

@@ -35,7 +35,7 @@ def write_report(path: Path, df: pd.DataFrame, stats: pd.DataFrame, impr: pd.Dat
                  pairs: dict[str, pd.DataFrame], figures: list[Path], boot: BootstrapSettings,
                  source: str) -> None:
     """Write report.md next to the figures."""
-    lines = [f"# Sweep report", "", f"Results: `{source}`", ""]
+    lines = ["# Sweep report", "", f"Results: `{source}`", ""]
     counts = df["status"].value_counts()
     lines += [f"{len(df)} runs in {len(stats)} settings: "
               + ", ".join(f"{counts.get(s, 0)} {s}" for s in ("ok", "failed", "stalled", "timeout")) + ".",
