@@ -122,3 +122,25 @@ def test_the_report_does_not_depend_on_the_order_runs_finished_in(tmp_path: Path
     shuffled = fixture_table().sample(frac=1.0, random_state=11).reset_index(drop=True)
     again = report_from_table(shuffled, tmp_path / "s", BootstrapSettings(resamples=400, seed=3))
     pd.testing.assert_frame_equal(again.improvements, report.improvements)
+
+
+@pytest.mark.filterwarnings("error")
+def test_an_rs_mean_of_zero_gives_no_percentage_and_no_warning() -> None:
+    from fleetpark_cosim.report.stats import improvement_over_rs
+
+    rows = []
+    for policy, dp, values in (("rs", None, [0.0, 0.0, 0.0, 2.0]), ("is", 1, [1.0, 1.0, 1.0, 1.0])):
+        for r, v in enumerate(values):
+            row = {c: None for c in COLUMNS}
+            row.update(policy=policy, dp=dp, lanes=1, mean_headway_s=7.0, run_index=r, playback="per_step",
+                       status="ok", mtt_s=50.0, mql=v, deadlocks=0, deadlocks_unresolved=0)
+            rows.append(row)
+    df = pd.DataFrame(rows)
+    boot = BootstrapSettings(resamples=400, seed=3)
+    res = improvement_over_rs(df, "is", "1", 1, 7.0, "per_step", "mql", boot)
+    # RS's mean 0.5 gives -100 %; resamples that drew only RS zeros are left out of the interval,
+    # so it is finite (at most +50 %: RS's mean is at most 2, IS's is 1)
+    assert res["improvement_pct"] == pytest.approx(-100.0)
+    assert np.isfinite(res["ci_low_pct"]) and res["ci_low_pct"] <= res["ci_high_pct"] <= 50.0
+    zero = improvement_over_rs(df[df.run_index < 3], "is", "1", 1, 7.0, "per_step", "mql", boot)
+    assert np.isnan(zero["improvement_pct"]) and np.isnan(zero["ci_low_pct"]) and np.isnan(zero["ci_high_pct"])

@@ -113,7 +113,8 @@ def improvement_over_rs(df: pd.DataFrame, policy: str, dp: str, lanes: int, head
         rm = ra[rng.integers(0, len(ra), size=(boot.resamples, len(ra)))].mean(axis=1)
         draws = _pct(rm, xm)
     alpha = (1.0 - boot.confidence) / 2.0
-    lo, hi = np.nanquantile(draws, [alpha, 1.0 - alpha])
+    # resamples in which RS's mean is 0 have no relative improvement: the interval is over the others
+    lo, hi = np.nanquantile(draws, [alpha, 1.0 - alpha]) if np.isfinite(draws).any() else (np.nan, np.nan)
     return {**out, "improvement_pct": float(point), "ci_low_pct": float(lo), "ci_high_pct": float(hi)}
 
 
@@ -128,5 +129,8 @@ def improvements(df: pd.DataFrame, stats: pd.DataFrame, metric: str, boot: Boots
 
 
 def _pct(rs_mean: np.ndarray | float, x_mean: np.ndarray | float) -> np.ndarray | float:
+    """100 (RS - X) / RS; NaN where RS's mean is 0 (e.g. no queue at all): no relative change exists."""
+    rs, x = np.asarray(rs_mean, dtype=float), np.asarray(x_mean, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return 100.0 * (rs_mean - x_mean) / rs_mean
+        out = np.where(rs != 0.0, 100.0 * (rs - x) / rs, np.nan)
+    return out if out.ndim else float(out)
