@@ -73,3 +73,23 @@ def test_record_afterwards_gives_the_same_poses_as_live(recorded_run):
     for vid in set(traj["vehicle_id"]):
         np.testing.assert_allclose(readback.latest_at(a, vid, times), readback.latest_at(b, vid, times),
                                    atol=1e-6, equal_nan=True, err_msg=vid)
+
+
+def test_every_body_shows_the_colour_of_its_mode_at_every_step(recorded_run):
+    from fleetpark_cosim.frames import Mode
+
+    out, live, _ = recorded_run
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    colors = readback.vehicle_colors(live)
+    assert set(colors["vehicle_id"]) == set(traj["vehicle_id"])
+    looks = 0
+    for vid, rows in traj.groupby("vehicle_id"):
+        g = colors[colors["vehicle_id"] == vid]
+        idx = np.searchsorted(g["t_s"].to_numpy(), rows["t_s"].to_numpy() + 1e-6, side="right") - 1
+        assert (idx >= 0).all(), vid  # a colour from the vehicle's first row on
+        shown = g[["r", "g", "b"]].to_numpy()[idx]
+        expected = np.array([style.VEHICLE_RGB[style.VehicleLook.of(Mode(m), bool(y))]
+                             for m, y in zip(rows["mode"], rows["yielding"])])
+        np.testing.assert_array_equal(shown, expected, err_msg=vid)
+        looks = max(looks, len({tuple(c) for c in expected}))
+    assert looks >= 3  # the run shows vehicles in several looks (outside, queuing, maneuvering, ...)

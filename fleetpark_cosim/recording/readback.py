@@ -59,6 +59,19 @@ def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
     return out
 
 
+def vehicle_colors(path: Path) -> pd.DataFrame:
+    """Every logged body colour: t_s, vehicle_id, r, g, b (0-255)."""
+    parts = []
+    for vid, batch in _vehicle_batches(path, "LineStrips2D:colors"):
+        t = batch.column(style.TIMELINE).to_numpy().astype("timedelta64[ns]").astype(np.int64) / 1e9
+        rgba = np.array([row[0] for row in batch.column("LineStrips2D:colors").to_pylist()], dtype=np.uint32)
+        parts.append(pd.DataFrame({"t_s": t, "vehicle_id": vid, "r": rgba >> 24, "g": (rgba >> 16) & 255,
+                                   "b": (rgba >> 8) & 255}))
+    if not parts:
+        return pd.DataFrame(columns=["t_s", "vehicle_id", "r", "g", "b"])
+    return pd.concat(parts, ignore_index=True).sort_values(["vehicle_id", "t_s"], ignore_index=True)
+
+
 def entity_paths(path: Path, *, static: bool) -> set[str]:
     """Entity paths holding static (or temporal) data in the recording."""
     return {c.entity_path for c in _reader(path).stream() if c.is_static == static}
