@@ -12,8 +12,9 @@ the same whether it was recorded live or afterwards. See docs/recording.md.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from ..lazy import lazy_exports
 
 # name -> the submodule that defines it, imported on first use: a command that does not record
 # (`fleetpark run` without --record, the CLI's start) never imports Rerun.
@@ -26,9 +27,4 @@ if TYPE_CHECKING:
     from .stream import RunRecorder
     from .target import RecordingError, RecordingTarget
 
-
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(f".{module}", __name__), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

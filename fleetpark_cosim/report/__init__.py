@@ -3,8 +3,9 @@ figures (PNG + CSV) and report.md (see docs/sweeps.md)."""
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from ..lazy import lazy_exports
 
 # name -> the submodule that defines it, imported on first use: the CLI's start does not import
 # matplotlib unless a report is made.
@@ -18,9 +19,4 @@ if TYPE_CHECKING:
     from .build import Report, ReportError, make_report, report_from_table
     from .stats import BootstrapSettings, best_dp, improvement_over_rs, setting_stats
 
-
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(f".{module}", __name__), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)
