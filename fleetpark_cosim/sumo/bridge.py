@@ -205,8 +205,7 @@ class SumoBridge:
         self._seen: dict[str, ApproachVehicle] = {}  # last answer per vehicle: reused while it stands
         # The approach is straight, along the lane's heading at the gate: a vehicle's pose on it
         # follows from its distance to the gate alone (one getter instead of three). Per vehicle,
-        # its lane's gate pose (x, y, heading, cos, sin of the heading); one tuple per lane, so it
-        # also tells the lanes apart.
+        # its lane's gate pose (x, y, heading, cos, sin of the heading).
         gate: dict[LaneId, tuple[float, float, float, float, float]] = {}
         for lane in LaneId:
             gx, gy, gh = (float(v[0]) for v in lot.lane(lane).pose_at(0.0))
@@ -370,39 +369,36 @@ class SumoBridge:
         """
         x, y, angle = pose_to_sumo(pose, self._shape)
         hit = self._straight.locate(x, y, pose.heading) if on_lane else None
-        if hit is not None:
-            last = self._on_straight.get(vehicle_id)
-            runs = last[2] + 1 if last is not None and last[0] == hit[0] else 1
-            self._on_straight[vehicle_id] = (hit[0], hit[1], runs)
-            if runs > FAST_AFTER_PLACEMENTS:
-                speed = (hit[1] - last[1]) / self._dt
-                start = hit[1] - speed * self._dt
-                if speed >= 0.0 and start >= 0.0:
-                    cruise = self._cruising.get(vehicle_id)
-                    if cruise is not None and cruise[0] == hit[0] and abs(cruise[1] - speed) < 1e-9 \
-                            and abs(cruise[2] + speed * self._dt - hit[1]) < 1e-6:
-                        # Same lane, same speed, and SUMO's own step (speed mode 0: exactly speed * dt)
-                        # takes it where it must be: no command needed.
-                        self._cruising[vehicle_id] = (hit[0], speed, hit[1])
-                        return
-                    # Put it where it was and give it the speed that takes it to the new position in
-                    # this step (speed mode 0: exactly speed * dt), so followers see its true speed.
-                    self._move_to(vehicle_id, hit[0], start)
-                    self._set_speed(vehicle_id, speed)
-                    self._speed_set.add(vehicle_id)
+        if hit is None:
+            self.place_exact(vehicle_id, (x, y, angle))
+            return
+        last = self._on_straight.get(vehicle_id)
+        runs = last[2] + 1 if last is not None and last[0] == hit[0] else 1
+        self._on_straight[vehicle_id] = (hit[0], hit[1], runs)
+        if runs > FAST_AFTER_PLACEMENTS:
+            speed = (hit[1] - last[1]) / self._dt
+            start = hit[1] - speed * self._dt
+            if speed >= 0.0 and start >= 0.0:
+                cruise = self._cruising.get(vehicle_id)
+                if cruise is not None and cruise[0] == hit[0] and abs(cruise[1] - speed) < 1e-9 \
+                        and abs(cruise[2] + speed * self._dt - hit[1]) < 1e-6:
+                    # Same lane, same speed, and SUMO's own step (speed mode 0: exactly speed * dt)
+                    # takes it where it must be: no command needed.
                     self._cruising[vehicle_id] = (hit[0], speed, hit[1])
                     return
-            # The first placements on this straight piece go through moveToXY, which maps the
-            # vehicle and zeroes its lateral offset and lateral speed (in the U-turn the front
-            # bumper is off the lane's centre line; moveTo right after that misplaces it once).
-        else:
-            self._on_straight.pop(vehicle_id, None)
+                # Put it where it was and give it the speed that takes it to the new position in
+                # this step (speed mode 0: exactly speed * dt), so followers see its true speed.
+                self._move_to(vehicle_id, hit[0], start)
+                self._set_speed(vehicle_id, speed)
+                self._speed_set.add(vehicle_id)
+                self._cruising[vehicle_id] = (hit[0], speed, hit[1])
+                return
+        # The first placements on this straight piece go through moveToXY, which maps the vehicle
+        # and zeroes its lateral offset and lateral speed (in the U-turn the front bumper is off the
+        # lane's centre line; moveTo right after that misplaces it once).
         self._stop_cruising(vehicle_id)
         self._moved.add(vehicle_id)
-        if hit is not None:
-            self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
-        else:
-            self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
+        self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
 
     def _stop_cruising(self, vehicle_id: str) -> None:
         self._cruising.pop(vehicle_id, None)

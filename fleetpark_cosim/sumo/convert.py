@@ -50,9 +50,8 @@ def pose_to_sumo(pose: Pose2D, shape: VehicleShape) -> tuple[float, float, float
 def poses_to_sumo(poses: np.ndarray, shape: VehicleShape) -> list[tuple[float, float, float]]:
     """`pose_to_sumo` of every row of rear-axle poses (M, 3), as plain floats."""
     p = np.asarray(poses, dtype=float).reshape(-1, 3)
-    h = p[:, 2]
-    x, y = p[:, 0] + shape.front_m * np.cos(h), p[:, 1] + shape.front_m * np.sin(h)
-    return list(zip(x.tolist(), y.tolist(), np.mod(90.0 - np.degrees(h), 360.0).tolist()))
+    x, y = rear_axle_to_front(p[:, 0], p[:, 1], p[:, 2], shape)
+    return list(zip(x.tolist(), y.tolist(), heading_to_sumo_angle(p[:, 2]).tolist()))
 
 
 def sumo_to_pose(x: float, y: float, angle_deg: float, shape: VehicleShape) -> Pose2D:
