@@ -270,8 +270,7 @@ class Controller:
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
             return out
-        if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
-            self._end_deadlock()
+        self._end_deadlock()
 
         step_m = self.step_m
         for i, a in enumerate(agents):

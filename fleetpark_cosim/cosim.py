@@ -242,14 +242,14 @@ class CoSimulation:
         rows = cap.rows
         cap.yielding.extend([a.yielding for a in in_lot])
         bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
-        queue, in_lot = self.n_arrived - len(self.entered), len(self.controller.agents)
-        cap.step(t, bits, queue, in_lot, self.n_parked, events)
+        queue, n_in_lot = self.n_arrived - len(self.entered), len(self.controller.agents)
+        cap.step(t, bits, queue, n_in_lot, self.n_parked, events)
         if outcome.parked:
             t_next = round(t + self.cfg.timing.dt_s, 9)
             for agent in outcome.parked:
                 rows.append((t_next, agent.vehicle_id, Mode.PARKED, agent.pose(), EXPLICIT, 0.0))
                 cap.yielding.append(False)
-            cap.step(t_next, bits, queue, in_lot, self.n_parked, loop_step=False)
+            cap.step(t_next, bits, queue, n_in_lot, self.n_parked, loop_step=False)
         if len(cap) >= CAPTURE_BATCH_STEPS:
             self._hand_over_capture()
 

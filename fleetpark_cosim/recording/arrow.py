@@ -26,9 +26,9 @@ class ArrowBatch:
         return self._array
 
 
-def column(descriptor: rr.ComponentDescriptor, array: pa.Array) -> rr.ComponentColumn:
-    """One value of `array` per row of a `send_columns` call."""
-    return rr.ComponentColumn(descriptor, ArrowBatch(array))
+def column(descriptor: rr.ComponentDescriptor, array: pa.Array, lengths=None) -> rr.ComponentColumn:
+    """Values of `array` per row of a `send_columns` call: one each, or `lengths[i]` in row i."""
+    return rr.ComponentColumn(descriptor, ArrowBatch(array), lengths=lengths)
 
 
 def batch(descriptor: rr.ComponentDescriptor, array: pa.Array) -> rr.DescribedComponentBatch:

@@ -327,16 +327,14 @@ class RunRecorder:
         points = np.concatenate(buf.plan)
         strips = arrow.strips2d(points, lengths[lengths > 0])
         self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.plan_t))],
-                               columns=[rr.ComponentColumn(_STRIPS, arrow.ArrowBatch(strips),
-                                                           lengths=(lengths > 0).astype(np.int32))])
+                               columns=[arrow.column(_STRIPS, strips, lengths=(lengths > 0).astype(np.int32))])
 
     def _flush_spots(self) -> None:
         if not self._spot_t:
             return
         rgb = arrow.colors(np.concatenate(self._spot_colors))
         self._rec.send_columns(style.SPOTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(self._spot_t))],
-                               columns=[rr.ComponentColumn(_STRIP_COLORS, arrow.ArrowBatch(rgb),
-                                                           lengths=[len(c) for c in self._spot_colors])])
+                               columns=[arrow.column(_STRIP_COLORS, rgb, lengths=[len(c) for c in self._spot_colors])])
         self._spot_t, self._spot_colors = [], []
 
     def _flush_grid(self) -> None:
