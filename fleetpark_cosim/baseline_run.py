@@ -12,6 +12,7 @@ from pathlib import Path
 
 from .arrivals import make_arrivals, run_streams
 from .config import ScenarioConfig, to_dict
+from .controller import RESOLUTIONS
 from .layout import build_lot
 from .sumo.baseline import run_sumo_parking
 from .sumo.network import ensure_network
@@ -32,7 +33,7 @@ def run_baseline(cfg: ScenarioConfig, out_dir: Path | None = None) -> dict:
     results = {
         "mtt_s": result["mtt_s"], "mql": result["mql"], "n_vehicles": result["n_vehicles"],
         "n_parked": result["n_parked"], "deadlocks": 0, "deadlocks_unresolved": 0,
-        "deadlocks_proceed": 0, "deadlocks_alternative": 0, "deadlocks_replan": 0,
+        **{f"deadlocks_{how}": 0 for how in RESOLUTIONS},
         "sim_time_s": result["sim_time_s"], "wall_time_s": result["wall_time_s"], "status": result["status"],
         "stuck_vehicles": [], "sumo_collisions": result["collisions"], "sumo_teleports": result["teleports"],
     }

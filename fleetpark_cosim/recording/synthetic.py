@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from ..config import ScenarioConfig, to_dict
+from ..controller import RESOLUTIONS
 from ..frames import Event, EventKind, Mode, Rule, StepFrame, VehicleFrame
 from ..layout import LaneId, Lot, SectionId
 from .from_run import GridSpec, PlanCall
@@ -205,7 +206,7 @@ def write_run_folder(run: SyntheticRun, cfg: ScenarioConfig, out_dir: Path) -> P
         "results": {"mtt_s": float((run.vehicles["parked_s"] - run.vehicles["arrival_s"])[parked].mean()),
                     "mql": None, "n_vehicles": len(run.vehicles), "n_parked": int(parked.sum()),
                     "deadlocks": 0, "deadlocks_unresolved": 0,
-                    "deadlocks_proceed": 0, "deadlocks_alternative": 0, "deadlocks_replan": 0,
+                    **{f"deadlocks_{how}": 0 for how in RESOLUTIONS},
                     "sim_time_s": run.frames[-1].t_s if run.frames else 0.0, "wall_time_s": 0.0,
                     "status": "completed" if parked.all() else "timeout", "stuck_vehicles": []},
     }
