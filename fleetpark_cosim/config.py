@@ -121,7 +121,8 @@ class ManeuverConfig:
     safety_distance_m: float = 0.05      # d_min of the optimization
     replan_max_iter: int = 300           # IPOPT iterations of an online re-plan (deadlock resolution): a
                                          # fixed budget, not a wall-clock one, so that a run's outcome does
-                                         # not depend on the machine or its load (successful re-plans: 26-91)
+                                         # not depend on the machine or its load (successful re-plans of the
+                                         # results sweep took up to 282, docs/maneuvers.md)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,

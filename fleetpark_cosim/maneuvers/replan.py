@@ -27,7 +27,7 @@ from .warmstart import SearchSettings
 # a coarser, greedier search than the library's: a re-plan must answer within about a second
 REPLAN_SEARCH = SearchSettings(step_m=1.0, check_spacing_m=0.34, heuristic_weight=3.0)
 # the library's builds needed up to 0.047 m more than d_min at the samples to keep the fine clearance
-# >= 0; a re-plan has no time for refinement re-solves, so it starts tightened
+# >= 0; a re-plan starts tightened, so that it seldom needs the refinement re-solves
 INITIAL_TIGHTENING_M = 0.04
 INITIAL_BOUNDARY_M = 0.01   # the same for the back line (the samples before the goal)
 # the library's sampling times are 0.28-0.33 s; a re-plan's motion between samples is kept as fine, so
