@@ -30,7 +30,7 @@ import numpy as np
 from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .config import ScenarioConfig
 from .frames import Event, EventKind, Mode, Rule
-from .geometry import Pose2D, VehicleShape, body_corners, polygons_overlap
+from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
 from .layout import LaneId, LanePath, Lot, ParkPose, Spot
 
@@ -446,15 +446,13 @@ class Controller:
         x, y, h = a.lane_path.pose_at(samples)
         d = a.ref_offset
         swept = body_corners(x - d * np.cos(h), y - d * np.sin(h), h, self.cfg.vehicle.shape)
-        reach_m = self.preview_m + self.cfg.vehicle.length_m
-        for b in self.agents:
-            if b is a:
-                continue
-            pb = b.pose()
-            if math.hypot(pb.x - x[0], pb.y - y[0]) > reach_m + self.cfg.vehicle.length_m:
-                continue
-            other = body_corners(pb.x, pb.y, pb.heading, self.cfg.vehicle.shape)
-            if any(polygons_overlap(poly, other) for poly in swept):
+        reach_m = self.preview_m + 2.0 * self.cfg.vehicle.length_m
+        near = [pb for pb in (b.pose() for b in self.agents if b is not a)
+                if math.hypot(pb.x - x[0], pb.y - y[0]) <= reach_m]
+        if near:
+            others = body_corners(np.array([p.x for p in near]), np.array([p.y for p in near]),
+                                  np.array([p.heading for p in near]), self.cfg.vehicle.shape)
+            if any_polygons_overlap(swept, others):
                 return False, ""
         self._advance(a, t_s, out)
         a.yielding, a.yield_rule = False, ""

@@ -109,3 +109,27 @@ def polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> bool:
             if pa.max() <= pb.min() + tol or pb.max() <= pa.min() + tol:
                 return False
     return True
+
+
+def any_polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> bool:
+    """Whether any polygon of a (A, n, 2) overlaps any of b (B, m, 2): `polygons_overlap` on every pair.
+
+    The same separating-axis test in one set of array operations, for the many-against-many checks
+    of a swept body (a Python loop over pairs costs about 90 us per pair).
+    """
+    if len(a) == 0 or len(b) == 0:
+        return False
+    separated = _separated_on_normals_of(a, b, tol) | _separated_on_normals_of(b, a, tol).T
+    return not bool(separated.all())
+
+
+def _separated_on_normals_of(a: np.ndarray, b: np.ndarray, tol: float) -> np.ndarray:
+    """(A, B) bool: some edge normal of polygon a[i] separates it from b[j]."""
+    edges = np.roll(a, -1, axis=1) - a                                   # (A, n, 2)
+    nx, ny = -edges[..., 1], edges[..., 0]                               # (A, n) normals
+    own = a[:, None, :, 0] * nx[..., None] + a[:, None, :, 1] * ny[..., None]            # (A, n, n)
+    other = (b[None, None, :, :, 0] * nx[:, :, None, None]
+             + b[None, None, :, :, 1] * ny[:, :, None, None])                            # (A, n, B, m)
+    own_min, own_max = own.min(axis=2)[..., None], own.max(axis=2)[..., None]           # (A, n, 1)
+    other_min, other_max = other.min(axis=3), other.max(axis=3)                         # (A, n, B)
+    return ((own_max <= other_min + tol) | (other_max <= own_min + tol)).any(axis=1)
