@@ -79,28 +79,48 @@ class SearchFailed(Exception):
 class CollisionChecker:
     """Fast body-versus-scene test for many rear-axle poses (closed-form rectangle projections).
 
-    All polygons are stacked (padded by repeating a vertex and a normal, which changes nothing), so a
-    call costs a fixed number of numpy operations whatever the number of obstacles.
+    The search calls it once per expansion on a few dozen poses, where the number of numpy operations
+    is the cost, so everything the body's heading is projected on is one array of 2-D rows: the
+    half-planes' normals and the polygons' edge normals, the same turned by -90 degrees, the polygons'
+    vertices, and those turned by -90 degrees. One product with (cos, sin) of every pose gives the
+    body's extents along every axis and every vertex on the body's two axes. (A row turned by -90
+    degrees, (y, -x), gives y*c - x*s exactly: the products' sign flips are exact.) Polygons are
+    stacked, padded by repeating a vertex and a normal, which changes nothing; arrays are laid out
+    (row, pose) so that every reduction runs over the leading axis, numpy's fast case.
     """
 
     def __init__(self, scene: Scene, shape: VehicleShape, extra_margin: float) -> None:
         self.shape = shape
-        self.hp_a = np.array([hp.a for hp in scene.half_planes], dtype=float).reshape(-1, 2)
-        self.hp_b = np.array([hp.b - hp.margin - extra_margin for hp in scene.half_planes])
+        hp_a = np.array([hp.a for hp in scene.half_planes], dtype=float).reshape(-1, 2)
+        self.hp_b = np.array([hp.b - hp.margin - extra_margin for hp in scene.half_planes])[:, None]
+        self.n_hp = len(hp_a)
         self.margin = scene.polygon_margin + extra_margin
         polys = [np.asarray(p, dtype=float) for p in scene.polygons]
         self.n_poly = len(polys)
         k = max((len(p) for p in polys), default=1)
-        self.verts = np.zeros((self.n_poly, k, 2))
-        self.normals = np.zeros((self.n_poly, k, 2))
+        self.k = k
+        verts = np.zeros((k, self.n_poly, 2))      # vertex-major: (vertex or edge, polygon, xy)
+        normals = np.zeros((k, self.n_poly, 2))
         for i, poly in enumerate(polys):
             e = np.roll(poly, -1, axis=0) - poly
             n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]
             pad = k - len(poly)
-            self.verts[i] = np.concatenate([poly, np.repeat(poly[-1:], pad, axis=0)])
-            self.normals[i] = np.concatenate([n, np.repeat(n[-1:], pad, axis=0)])
-        pr = np.einsum("mvd,mad->mva", self.verts, self.normals)       # (M, vertices, axes)
-        self.pmin, self.pmax = pr.min(axis=1), pr.max(axis=1)           # (M, axes)
+            verts[:, i] = np.concatenate([poly, np.repeat(poly[-1:], pad, axis=0)])
+            normals[:, i] = np.concatenate([n, np.repeat(n[-1:], pad, axis=0)])
+        pr = np.einsum("vmd,amd->avm", verts, normals)                  # (axes, vertices, M)
+        self.pmin = pr.min(axis=1).reshape(-1, 1)                       # (K * M, 1) per polygon axis
+        self.pmax = pr.max(axis=1).reshape(-1, 1)
+        axes = np.concatenate([hp_a, normals.reshape(-1, 2)])           # half-planes, then polygon axes
+        self.ax, self.ay = axes[:, :1], axes[:, 1:]
+        self.n_axes = len(axes)
+
+        def turned(a: np.ndarray) -> np.ndarray:
+            return np.stack([a[..., 1], -a[..., 0]], axis=-1)
+
+        # per vertex k: the M vertices, then the M turned vertices (their body-u and body-n projections)
+        both = np.concatenate([verts, turned(verts)], axis=1).reshape(-1, 2)
+        rows = np.concatenate([axes, turned(axes), both])
+        self.rx, self.ry = rows[:, :1], rows[:, 1:]
 
     def free(self, poses: np.ndarray) -> np.ndarray:
         """Boolean (P,): the body at each pose keeps every margin."""
@@ -109,26 +129,28 @@ class CollisionChecker:
         half_l, hw, off = s.length_m / 2.0, s.half_width_m, s.center_offset_m
         cx, cy = poses[:, 0] + off * c, poses[:, 1] + off * sn     # body centre
         ok = np.ones(len(poses), dtype=bool)
-        if len(self.hp_a):
-            ax, ay = self.hp_a[:, 0], self.hp_a[:, 1]
-            au = ax * c[:, None] + ay * sn[:, None]
-            an = ay * c[:, None] - ax * sn[:, None]
-            reach = ax * cx[:, None] + ay * cy[:, None] + np.abs(au) * half_l + np.abs(an) * hw
-            ok &= (reach <= self.hp_b).all(axis=1)
+        q = self.n_axes
+        if not q:
+            return ok
+        proj = self.rx * c + self.ry * sn                            # (rows, P): every row on the body's u
+        # the body's half extent along each axis, and its centre's projection on it: (axes, P)
+        along = np.abs(proj[:q]) * half_l
+        across = np.abs(proj[q:2 * q]) * hw
+        centre = self.ax * cx + self.ay * cy
+        j = self.n_hp
+        if j:
+            ok &= (centre[:j] + along[:j] + across[:j] <= self.hp_b).all(axis=0)
         if self.n_poly:
-            nx, ny = self.normals[..., 0], self.normals[..., 1]        # (M, K)
-            C, S = c[:, None, None], sn[:, None, None]
-            ext = np.abs(nx * C + ny * S) * half_l + np.abs(ny * C - nx * S) * hw
-            bc = nx * cx[:, None, None] + ny * cy[:, None, None]
-            gap = np.maximum(bc - ext - self.pmax, self.pmin - bc - ext).max(axis=2)   # (P, M)
-            vx, vy = self.verts[..., 0], self.verts[..., 1]
-            pu = vx * C + vy * S
-            pn = vy * C - vx * S
-            bu = (cx * c + cy * sn)[:, None]
-            bn = (cy * c - cx * sn)[:, None]
-            gu = np.maximum(bu - half_l - pu.max(2), pu.min(2) - bu - half_l)
-            gn = np.maximum(bn - hw - pn.max(2), pn.min(2) - bn - hw)
-            ok &= (np.maximum(gap, np.maximum(gu, gn)) >= self.margin).all(axis=1)
+            m, n_p = self.n_poly, len(poses)
+            bc, ext = centre[j:], along[j:] + across[j:]
+            gap = np.maximum(bc - ext - self.pmax, self.pmin - bc - ext).reshape(self.k, m, n_p).max(axis=0)
+            verts = proj[2 * q:].reshape(self.k, 2 * m, n_p)           # vertices on the body's u, then n
+            vmax, vmin = verts.max(axis=0), verts.min(axis=0)           # (2M, P)
+            bu = cx * c + cy * sn
+            bn = cy * c - cx * sn
+            gu = np.maximum(bu - half_l - vmax[:m], vmin[:m] - bu - half_l)
+            gn = np.maximum(bn - hw - vmax[m:], vmin[m:] - bn - hw)
+            ok &= (np.maximum(gap, np.maximum(gu, gn)) >= self.margin).all(axis=0)
         return ok
 
 
@@ -170,31 +192,34 @@ class _Heuristic:
         pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
         r = min(shape.half_width_m, shape.rear_m)
         free = (_point_clearance(pts, scene) >= r - res).reshape(nx, ny)
-        dist = np.full((nx, ny), np.inf)
         gi, gj = self._cell(goal.x, goal.y)
         gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
         free[gi, gj] = True
-        dist[gi, gj] = 0.0
+        # nested lists, not arrays: the loop reads one cell at a time, where numpy's indexing is slow
+        is_free = free.tolist()
+        dist = [[math.inf] * ny for _ in range(nx)]
+        dist[gi][gj] = 0.0
         heap = [(0.0, gi, gj)]
         steps = [(di, dj, res * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
         while heap:
             d, i, j = heapq.heappop(heap)
-            if d > dist[i, j]:
+            if d > dist[i][j]:
                 continue
             for di, dj, c in steps:
                 a, b = i + di, j + dj
-                if 0 <= a < nx and 0 <= b < ny and free[a, b] and d + c < dist[a, b]:
-                    dist[a, b] = d + c
+                if 0 <= a < nx and 0 <= b < ny and is_free[a][b] and d + c < dist[a][b]:
+                    dist[a][b] = d + c
                     heapq.heappush(heap, (d + c, a, b))
-        self.dist = dist
+        self.rows = dist                 # rows[i][j]: distance (m) of grid cell (i, j)
+        self.dist = np.array(dist)
 
     def _cell(self, x: float, y: float) -> tuple[int, int]:
         return int(round((x - self.x0) / self.res)), int(round((y - self.y0) / self.res))
 
     def __call__(self, x: float, y: float) -> float:
         i, j = self._cell(x, y)
-        if 0 <= i < self.dist.shape[0] and 0 <= j < self.dist.shape[1]:
-            return float(self.dist[i, j])
+        if 0 <= i < len(self.rows) and 0 <= j < len(self.rows[0]):
+            return self.rows[i][j]
         return math.inf
 
 
@@ -241,30 +266,37 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
 
     r_min = wheelbase / math.tan(max_steer)
     gc, gs = math.cos(goal.heading), math.sin(goal.heading)
-
-    def heuristic(x: float, y: float, th: float) -> float:
-        # both terms are lower bounds of the remaining path length: the point-robot distance, and
-        # the arc length needed to turn the remaining heading at the minimum radius
-        return max(heur(x, y), r_min * abs(_wrap(th - goal.heading)))
-
-    inv_xy, inv_th = 1.0 / st.xy_resolution_m, st.heading_bins / (2 * math.pi)
+    inv_xy, inv_th, bins = 1.0 / st.xy_resolution_m, st.heading_bins / (2 * math.pi), st.heading_bins
+    # The loop below runs some 30,000 times per failed search: the lattice key, the heuristic and the
+    # primitive costs are written out inline on Python floats (the same arithmetic, in the same order,
+    # as the readable forms in `_wrap`, `_Heuristic.__call__` and the cost comments).
+    pi, tau = math.pi, 2.0 * math.pi
+    h_rows, h_x0, h_y0, h_res = heur.rows, heur.x0, heur.y0, heur.res
+    h_ni, h_nj = len(h_rows), len(h_rows[0])
+    goal_h = goal.heading
+    gear_of = [int(g) for g in prim_gear]
+    steer_of = [float(s) for s in prim_steer]
+    # length (reverse costs more) plus steering; the steering change and a gear change are added per use
+    base_cost = [st.step_m * (st.reverse_factor if pg < 0 else 1.0) + st.steer_cost_m * abs(ps) / max_steer
+                 for pg, ps in zip(gear_of, steer_of)]
 
     def key(x: float, y: float, th: float) -> tuple[int, int, int]:
-        b = math.floor(_wrap(th) * inv_th + 0.5) % st.heading_bins
+        b = math.floor(_wrap(th) * inv_th + 0.5) % bins
         return math.floor(x * inv_xy + 0.5), math.floor(y * inv_xy + 0.5), b
 
-    # node: (x, y, th, gear, steer, parent, poses of the arc into it)
-    nodes: list[tuple[float, float, float, int, float, int, np.ndarray]] = [
-        (start.x, start.y, start.heading, 0, 0.0, -1, start_arr)]
-    best_g = {key(start.x, start.y, start.heading): 0.0}
+    # node: (x, y, th, gear, steer, parent, poses of the arc into it, lattice key)
+    k0 = key(start.x, start.y, start.heading)
+    nodes: list[tuple[float, float, float, int, float, int, np.ndarray, tuple[int, int, int]]] = [
+        (start.x, start.y, start.heading, 0, 0.0, -1, start_arr, k0)]
+    best_g = {k0: 0.0}
     g_of = [0.0]
     heap = [(st.heuristic_weight * h0, 0)]
     expansions = 0
     while heap:
         _, idx = heapq.heappop(heap)
-        x, y, th, gear, steer, _, _ = nodes[idx]
+        x, y, th, gear, steer, _, _, k = nodes[idx]
         g = g_of[idx]
-        if best_g.get(key(x, y, th), math.inf) < g - 1e-9:
+        if best_g.get(k, math.inf) < g - 1e-9:
             continue
         expansions += 1
         if expansions > st.max_expansions:
@@ -283,23 +315,28 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         arcs[..., 1] = y + s * templ[..., 0] + c * templ[..., 1]
         arcs[..., 2] = th + templ[..., 2]
         ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:2]).all(1)
-        for p in np.flatnonzero(ok):
-            nx_, ny_, nth = arcs[p, -1]
-            pg, ps = int(prim_gear[p]), float(prim_steer[p])
-            cost = st.step_m * (st.reverse_factor if pg < 0 else 1.0)
-            cost += st.steer_cost_m * abs(ps) / max_steer
-            cost += st.steer_change_cost_m * abs(ps - steer) / max_steer
+        ends = arcs[:, -1].tolist()
+        for p in np.flatnonzero(ok).tolist():
+            nx_, ny_, nth = ends[p]
+            pg = gear_of[p]
+            cost = base_cost[p] + st.steer_change_cost_m * abs(steer_of[p] - steer) / max_steer
             if gear != 0 and pg != gear:
                 cost += st.gear_change_cost_m
             ng = g + cost
-            k = key(nx_, ny_, nth)
+            k = (math.floor(nx_ * inv_xy + 0.5), math.floor(ny_ * inv_xy + 0.5),
+                 math.floor(((nth + pi) % tau - pi) * inv_th + 0.5) % bins)
             if ng >= best_g.get(k, math.inf) - 1e-9:
                 continue
-            hh = heuristic(nx_, ny_, nth)
+            # both terms are lower bounds of the remaining path length: the point-robot distance, and
+            # the arc length needed to turn the remaining heading at the minimum radius
+            i, j = int(round((nx_ - h_x0) / h_res)), int(round((ny_ - h_y0) / h_res))
+            if not (0 <= i < h_ni and 0 <= j < h_nj):
+                continue
+            hh = max(h_rows[i][j], r_min * abs((nth - goal_h + pi) % tau - pi))
             if not math.isfinite(hh):
                 continue
             best_g[k] = ng
-            nodes.append((float(nx_), float(ny_), float(nth), pg, ps, idx, arcs[p]))
+            nodes.append((nx_, ny_, nth, pg, steer_of[p], idx, arcs[p], k))
             g_of.append(ng)
             heapq.heappush(heap, (ng + st.heuristic_weight * hh, len(nodes) - 1))
     raise SearchFailed("the search space was exhausted without reaching the goal")
