@@ -123,6 +123,10 @@ class ManeuverConfig:
                                          # fixed budget, not a wall-clock one, so that a run's outcome does
                                          # not depend on the machine or its load (successful re-plans of the
                                          # results sweep took up to 282, docs/maneuvers.md)
+    replan_max_hessian_perturbation: float = 1e20  # IPOPT's largest Hessian regularization in a re-plan
+                                         # (its default); an iteration that needs more goes to the
+                                         # restoration phase. 1e10 ends the rare diverging solves sooner,
+                                         # but changes some re-plans' outcomes (docs/maneuvers.md)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
@@ -366,6 +370,7 @@ def validate(cfg: ScenarioConfig) -> None:
     _positive("maneuvers.start_offset_m", man.start_offset_m)
     if man.replan_max_iter < 1:
         raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
+    _positive("maneuvers.replan_max_hessian_perturbation", man.replan_max_hessian_perturbation)
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):

@@ -42,6 +42,10 @@ def test_paper_config_holds_the_spec_values():
     ("timing", "playback", "fast", "timing.playback: 'fast' is not one of per_step, physical"),
     ("vehicle", "width_m", True, "vehicle.width_m: expected a number"),
     ("maneuvers", "replan_max_iter", 0, "maneuvers.replan_max_iter: must be at least 1, got 0"),
+    ("maneuvers", "replan_max_hessian_perturbation", 0.0,
+     "maneuvers.replan_max_hessian_perturbation: must be positive, got 0.0"),
+    ("maneuvers", "replan_max_hessian_perturbation", float("inf"),
+     "maneuvers.replan_max_hessian_perturbation: expected a finite number, got inf"),
     ("maneuvers", "replan_time_limit_s", 10.0, "unknown key 'maneuvers.replan_time_limit_s'"),
 ])
 def test_bad_values_name_their_key(section, key, value, needle):

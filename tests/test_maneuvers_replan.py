@@ -106,3 +106,28 @@ def test_the_iteration_budget_decides_not_the_clock(world):
     a = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
     b = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
     np.testing.assert_array_equal(a.poses, b.poses)
+
+
+def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch):
+    """maneuvers.replan_max_hessian_perturbation reaches IPOPT's options (the library keeps IPOPT's default)."""
+    import importlib
+
+    from fleetpark_cosim.maneuvers.problem import SolverOptions
+
+    replan_module = importlib.import_module("fleetpark_cosim.maneuvers.replan")  # the package exports the function
+
+    cfg, lot, _ = world
+    cfg = cfg.with_overrides(maneuvers={"replan_max_hessian_perturbation": 1e9})
+    seen = []
+
+    def capture(*args, options, **kwargs):
+        seen.append(options)
+        raise replan_module.SearchFailed("stop here")
+
+    monkeypatch.setattr(replan_module, "solve_from", capture)
+    spot = lot.spot_at(SectionId.FAR, 6, 1)
+    res = replan(cfg, lot, Pose2D(0.0, 0.0, 0.0), spot, ParkPose.FORWARD, [], max_iter=50)
+    assert not res.ok and "stop here" in res.reason
+    assert seen[0].max_hessian_perturbation == 1e9 and seen[0].max_iter == 50
+    assert seen[0].ipopt()["ipopt.max_hessian_perturbation"] == 1e9
+    assert SolverOptions().ipopt()["ipopt.max_hessian_perturbation"] == 1e20

@@ -37,13 +37,15 @@ class SolverOptions:
     acceptable_tol: float = 1e-6
     max_iter: int = 3000
     max_wall_time_s: float = 1e6        # IPOPT's own wall-clock limit: effectively none (work is bounded by max_iter)
+    max_hessian_perturbation: float = 1e20  # IPOPT's largest inertia-correction regularization (its default)
     h_min_s: float = 0.02               # bounds of the sampling time
     h_max_s: float = 1.0
 
     def ipopt(self) -> dict:
         return {"ipopt.tol": self.tol, "ipopt.constr_viol_tol": self.constr_viol_tol,
                 "ipopt.acceptable_tol": self.acceptable_tol, "ipopt.max_iter": self.max_iter,
-                "ipopt.max_wall_time": self.max_wall_time_s, "ipopt.print_level": 0,
+                "ipopt.max_wall_time": self.max_wall_time_s,
+                "ipopt.max_hessian_perturbation": self.max_hessian_perturbation, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False}
 
 

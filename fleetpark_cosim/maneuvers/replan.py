@@ -4,7 +4,9 @@ The problem is the library's (same model, bounds, free space and checks) in the 
 the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
 stand (v = 0) at its start pose, as it does in a deadlock. The work is bounded by counts, not by
 wall time (the search's expansions, IPOPT's iterations, the refinement re-solves), so a re-plan
-gives the same answer on any machine under any load.
+gives the same answer on any machine under any load. `maneuvers.replan_max_hessian_perturbation`
+caps IPOPT's inertia-correction regularization: an iteration that needs more goes to the
+restoration phase.
 """
 
 from __future__ import annotations
@@ -103,7 +105,8 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
 
     try:
         sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys, search=REPLAN_SEARCH,
-                         options=SolverOptions(h_max_s=REPLAN_H_MAX_S, max_iter=max_iter),
+                         options=SolverOptions(h_max_s=REPLAN_H_MAX_S, max_iter=max_iter,
+                                               max_hessian_perturbation=cfg.maneuvers.replan_max_hessian_perturbation),
                          initial_tightening_m=INITIAL_TIGHTENING_M, initial_boundary_m=INITIAL_BOUNDARY_M,
                          # one sample count for every re-plan, so the compiled problem is reused
                          samples=(cfg.maneuvers.max_samples, cfg.maneuvers.max_samples))
