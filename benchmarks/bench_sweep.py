@@ -4,8 +4,10 @@ projected wall time and core-hours of the paper's full sweep (52,800 runs) on th
     /tmp/venv/bin/python benchmarks/bench_sweep.py                  # the real co-simulation
     /tmp/venv/bin/python benchmarks/bench_sweep.py --synthetic 0.5  # 0.5 s of CPU per run (pool overhead only)
 
-The sample grid is the paper's grid cut down: both lane openings, 1/lambda = 2 and 4 s,
-RS, and IS / FS at dp 0, 7, 14, 21, with --runs runs each (the same runs for both worker counts).
+The sample grid is the paper's grid cut down: both lane openings, all four mean headways
+(1/lambda = 1, 2, 4, 7 s), RS, and IS / FS at dp 0, 7, 14, 21, with --runs runs each (the same runs
+for both worker counts). The loss of parallel efficiency is split into the slowdown of each run
+when two run at once (shared caches and memory) and the workers' idle time at the end.
 """
 
 from __future__ import annotations
@@ -65,28 +67,34 @@ def main() -> None:
     else:
         fn = execute
     base = load_sweep_config(CONFIG_DIR / "paper_sweep.toml")
-    grid = SweepGrid(policies=(Policy.RS, Policy.IS, Policy.FS), headways_s=(2.0, 4.0), lanes=(1, 2),
+    grid = SweepGrid(policies=(Policy.RS, Policy.IS, Policy.FS), headways_s=(1.0, 2.0, 4.0, 7.0), lanes=(1, 2),
                      dp=(0, 7, 14, 21), runs=args.runs, rs_runs=args.runs, seed=base.grid.seed)
     cfg = base.with_grid(**{k: getattr(grid, k) for k in ("policies", "headways_s", "lanes", "dp", "runs",
                                                          "rs_runs", "seed")})
     walls: dict[int, float] = {}
-    table = None
+    tables: dict[int, pd.DataFrame] = {}
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as tmp:
             start = time.perf_counter()
             outcome = run_sweep(cfg, Path(tmp), workers=workers, execute_fn=fn, progress=False)
             walls[workers] = time.perf_counter() - start
-            if workers == 1:
-                table = read_results(tmp)  # per-run times without contention: the core time of a run
+            tables[workers] = read_results(tmp)
         print(f"{workers} worker(s): {outcome.ran} runs in {walls[workers]:.1f} s "
               f"({walls[workers] / outcome.ran:.3f} s per run), {outcome.failed} failed, {outcome.stalled} stalled")
-    assert table is not None
+    table = tables[1]  # per-run times without contention: the core time of a run
+    slowest = table.nlargest(3, "worker_wall_s")
+    print("slowest runs, 1 worker (s):", ", ".join(f"{k} {w:.1f}" for k, w in
+                                                 zip(slowest["run_key"], slowest["worker_wall_s"])))
     if (table["status"] == "failed").any():
         print("WARNING: failed runs; first error:", table.loc[table.status == "failed", "error"].iloc[0])
     per_run = table.groupby("policy")["worker_wall_s"].mean()
     print("mean worker wall time per run, 1 worker (s):", ", ".join(f"{p} {v:.3f}" for p, v in per_run.items()))
     speedup = walls[1] / walls[2]
     print(f"speed-up 1 -> 2 workers: {speedup:.2f} (efficiency {100 * speedup / 2:.0f}%)")
+    slowdown = tables[2]["worker_wall_s"].sum() / table["worker_wall_s"].sum()
+    busy = tables[2]["worker_wall_s"].sum() / (2 * walls[2])
+    print(f"  a run takes {slowdown:.2f}x as long when two run at once; the workers are busy "
+          f"{100 * busy:.0f}% of the 2-worker wall time")
     counts = paper_counts()
     core_s = sum(n * per_run.get(p, per_run.mean()) for p, n in counts.items())
     n_total = sum(counts.values())
