@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
+import argparse
+import sys
 from pathlib import Path
 
 import pytest
 
-import argparse
-import sys
-
-from fleetpark_cosim.sweep import commands
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.paths import CONFIG_DIR
-from fleetpark_cosim.sweep import Playback, Policy, SweepError, SweepGrid, load_sweep_config, run_seed
+from fleetpark_cosim.sweep import Playback, Policy, SweepError, SweepGrid, commands, load_sweep_config, run_seed
 from fleetpark_cosim.sweep.grid import parse_int_list
 
 
@@ -103,12 +101,9 @@ def test_bad_sweep_files(tmp_path: Path) -> None:
         load_sweep_config(f)
 
 
-def test_scheduler_without_dask_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    try:
-        import dask.distributed  # noqa: F401
-        pytest.skip("dask.distributed is installed")
-    except ImportError:
-        pass
+def test_scheduler_without_dask_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # what an install without the extra sees
     code = cli_main(["sweep", "--config", str(CONFIG_DIR / "example_sweep.toml"), "--out", str(tmp_path / "s"),
                      "--scheduler", "tcp://127.0.0.1:8786"])
     err = capsys.readouterr().err
