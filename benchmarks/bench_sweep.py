@@ -16,6 +16,7 @@ import argparse
 import importlib
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
@@ -58,6 +59,8 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=2, help="runs per setting of the sample grid")
     ap.add_argument("--synthetic", type=float, help="CPU seconds per run instead of the real simulation")
     ap.add_argument("--execute", help="module:function run function instead of the real one")
+    ap.add_argument("--mirror-lot", action="store_true",
+                    help="keep every vehicle in SUMO until it parks (sumo.mirror_lot = true; the sweep file has false)")
     args = ap.parse_args()
     if args.synthetic is not None:
         fn = _Synthetic(args.synthetic)
@@ -67,6 +70,8 @@ def main() -> None:
     else:
         fn = execute
     base = load_sweep_config(CONFIG_DIR / "paper_sweep.toml")
+    if args.mirror_lot:
+        base = replace(base, scenario={**base.scenario, "sumo": {**base.scenario.get("sumo", {}), "mirror_lot": True}})
     grid = SweepGrid(policies=(Policy.RS, Policy.IS, Policy.FS), headways_s=(1.0, 2.0, 4.0, 7.0), lanes=(1, 2),
                      dp=(0, 7, 14, 21), runs=args.runs, rs_runs=args.runs, seed=base.grid.seed)
     cfg = base.with_grid(**{k: getattr(grid, k) for k in ("policies", "headways_s", "lanes", "dp", "runs",

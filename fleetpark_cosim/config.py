@@ -170,6 +170,10 @@ class SumoConfig:
     sigma: float = 0.0                   # Krauss driver imperfection in [0, 1]; 0: deterministic queue
     depart_speed_mps: float = 0.0        # speed of an arrival inserted at the back of the queue
     parking_maneuver: bool = True        # baseline: SUMO's --parking.maneuver entering times
+    mirror_lot: bool = True              # every controlled vehicle stays in SUMO until it parks; false:
+                                         # it leaves SUMO once no vehicle SUMO drives can meet it (off the
+                                         # road, or far enough past the gate): the same results with less
+                                         # SUMO work, for sweeps; sumo-gui then shows no lot (docs/sumo.md)
 
 
 @dataclass(frozen=True)

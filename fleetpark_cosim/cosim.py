@@ -30,7 +30,7 @@ from .layout import LaneId, SectionId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.bridge import SumoBridge
-from .sumo.network import ensure_network
+from .sumo.network import ensure_network, unreachable_past_gate_m
 
 
 _OUTSIDE, _QUEUING = Mode.OUTSIDE, Mode.QUEUING  # plain values for the per-step loops
@@ -93,6 +93,11 @@ class CoSimulation:
         self.status = RunStatus.COMPLETED
         self.bridge: SumoBridge | None = None
         self._placements: dict[str, tuple] = {}  # vehicle -> (its maneuver plan, the plan's SUMO placements)
+        # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
+        self._mirror_lot = cfg.sumo.mirror_lot
+        self._released: set[str] = set()
+        # a queuing vehicle's reference point beyond this arc length has its rear out of reach
+        self._release_s = unreachable_past_gate_m(cfg) + self.controller.ref_offset + cfg.vehicle.shape.rear_m
         self.sim_time_s = 0.0
         self.sumo_counters = None
 
@@ -144,8 +149,11 @@ class CoSimulation:
                         self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
         keeps_cruising = bridge.keeps_cruising
         placements = self._placements
+        released = self._released
         for agent in self.controller.agents:
             vid = agent.vehicle_id
+            if not self._mirror_lot and (vid in released or self._release(agent)):
+                continue
             if agent.mode is _QUEUING:
                 if not keeps_cruising(vid, agent.moved_m):
                     bridge.place(vid, agent.pose(), on_lane=True)
@@ -157,11 +165,31 @@ class CoSimulation:
             bridge.place_exact(vid, cached[1][plan.k])
         for agent in outcome.parked:
             placements.pop(agent.vehicle_id, None)
-            bridge.remove(agent.vehicle_id)
+            if agent.vehicle_id in released:
+                released.discard(agent.vehicle_id)
+            else:
+                bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
         if self.capture is not None:
             self._log_step(t, in_lot, outcome, events)
         return outcome.stalled
+
+    def _release(self, agent: Agent) -> bool:
+        """sumo.mirror_lot = false: take `agent` out of SUMO if no vehicle SUMO drives can meet it
+        any more, and say so. A maneuvering vehicle goes once SUMO has it off the road (from the
+        step after its first placement: until then it may still be a leader on its lane); a
+        queuing one once its rear is out of reach past the gate (`unreachable_past_gate_m`).
+        Either way the vehicles SUMO drives see exactly what they would have seen."""
+        vid = agent.vehicle_id
+        if agent.mode is _QUEUING:
+            if agent.s <= self._release_s:
+                return False
+        elif vid not in self._placements or not self.bridge.is_off_road(vid):
+            return False
+        self._released.add(vid)
+        self._placements.pop(vid, None)
+        self.bridge.remove(vid)
+        return True
 
     def _take_over(self, t: float, events: list[Event]) -> None:
         """Allocation mode for vehicles at the takeover line."""

@@ -12,6 +12,7 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.geometry import VehicleShape, body_corners, polygons_overlap
 from fleetpark_cosim.paths import DEFAULT_CONFIG
+from fleetpark_cosim.sumo.bridge import SumoBridge
 
 pytestmark = pytest.mark.sumo
 
@@ -145,6 +146,31 @@ def test_same_seed_gives_byte_identical_csvs(run_1l, tmp_path):
     a = pd.read_parquet(out / "trajectories.parquet")
     b = pd.read_parquet(again / "trajectories.parquet")
     pd.testing.assert_frame_equal(a, b)
+
+
+def test_without_mirroring_the_lot_vehicles_leave_sumo_early_and_the_run_is_the_same(run_2l, tmp_path,
+                                                                                     monkeypatch):
+    """sumo.mirror_lot = false takes vehicles out of SUMO before they park; nothing else changes."""
+    _, out = run_2l
+    left: dict[str, float] = {}
+    remove = SumoBridge.remove
+
+    def noting_remove(self, vehicle_id):
+        left[vehicle_id] = self.time_s
+        remove(self, vehicle_id)
+
+    monkeypatch.setattr(SumoBridge, "remove", noting_remove)
+    lean = tmp_path / "lean"
+    run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2},
+                              sumo={"mirror_lot": False}), lean)
+    for name in ("vehicles.csv", "spots.csv", "events.csv"):
+        assert (out / name).read_bytes() == (lean / name).read_bytes(), name
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "trajectories.parquet"),
+                                  pd.read_parquet(lean / "trajectories.parquet"))
+    vehicles = pd.read_csv(lean / "vehicles.csv").set_index("vehicle_id")
+    assert set(left) == set(vehicles.index)
+    for vid, row in vehicles.iterrows():   # out of SUMO at the latest one step into its maneuver
+        assert left[vid] <= row["maneuver_start_s"] + 0.1 + 1e-9 < row["parked_s"], vid
 
 
 def test_every_vehicle_appears_behind_the_takeover_line(run_1l, run_2l):

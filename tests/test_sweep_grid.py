@@ -125,3 +125,18 @@ def test_runs_start_longest_first_and_none_is_lost():
     per_step = [s.setting for s, is_slow in zip(last, slow) if not is_slow]
     assert (per_step[0].lanes, per_step[0].mean_headway_s) == (2, 2.0)
     assert (per_step[-1].lanes, per_step[-1].mean_headway_s) == (1, 4.0)
+
+
+def test_the_sweep_files_scenario_table_changes_the_base_scenario(tmp_path: Path) -> None:
+    f = tmp_path / "s.toml"
+    base = f'[sweep]\nbase_config = "{CONFIG_DIR / "paper.toml"}"\n'
+    f.write_text(base + '[scenario.sumo]\nmirror_lot = false\n[scenario.arrivals]\nvehicles = 12\n')
+    cfg = load_sweep_config(f).load_base()
+    assert cfg.sumo.mirror_lot is False and cfg.arrivals.vehicles == 12
+    assert load_config(CONFIG_DIR / "paper.toml").sumo.mirror_lot is True   # the file itself is unchanged
+    f.write_text(base + '[scenario.sumo]\nmirror_lots = false\n')
+    with pytest.raises(SweepError, match=r"\[scenario\] of the sweep: unknown key 'sumo.mirror_lots'"):
+        load_sweep_config(f).load_base()
+    f.write_text(base + '[scenario]\nsumo = 3\n')
+    with pytest.raises(SweepError, match="scenario.sumo must be a table of settings, got 3"):
+        load_sweep_config(f)

@@ -459,6 +459,10 @@ class SumoBridge:
         """Vehicles on the road or still to be inserted (0 once every arrival has left the network)."""
         return self._api.simulation.getMinExpectedNumber() + len(self._pending) - self._next
 
+    def is_off_road(self, vehicle_id: str) -> bool:
+        """Whether SUMO has this vehicle off its lanes (placed beside them by moveToXY)."""
+        return self._api.vehicle.getLaneID(vehicle_id) == ""
+
     def pose_of(self, vehicle_id: str) -> Pose2D:
         """SUMO's current pose of any vehicle on the road, as a rear-axle pose (tests, checks)."""
         x, y = self._get_position(vehicle_id)

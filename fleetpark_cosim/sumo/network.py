@@ -88,6 +88,23 @@ PLACED_MAX_SPEED_MPS = 1000.0
 # (SUMO-driven vehicles drive at v_ref) and SUMO does not judge placed vehicles by the lane's limit.
 EDGE_SPEED_MPS = 1000.0
 PLACED_DECEL_MPS2 = 10000.0
+SUMO_DEFAULT_TAU_S = 1.0       # the driven type sets no tau: SUMO's default reaction time (s)
+RELEASE_MARGIN_M = 5.0         # beyond the distance at which a controlled vehicle could hold one SUMO drives
+
+
+def unreachable_past_gate_m(cfg: ScenarioConfig) -> float:
+    """Arc length past the gate (m) beyond which the rear of a controlled vehicle on its lane can
+    hold no vehicle SUMO drives (`sumo.mirror_lot = false` takes it out of SUMO there).
+
+    A vehicle SUMO drives is taken over when its front reaches the takeover line, so its front is
+    never more than one step of v_ref beyond it. Krauss holds a follower at full speed v behind a
+    leader that can stop at once (the placed type's apparentDecel) only when the gap after minGap
+    is below v * tau + v^2 / (2 decel); a rear further ahead than that, plus a margin, is out of reach.
+    """
+    v, dt = cfg.timing.v_ref_mps, cfg.timing.dt_s
+    front = -cfg.lot.takeover_before_gate_m + v * dt
+    hold = cfg.sumo.min_gap_m + v * SUMO_DEFAULT_TAU_S + v * v / (2.0 * cfg.sumo.decel_mps2)
+    return front + hold + RELEASE_MARGIN_M
 
 
 # The lot settings the files depend on (not e.g. the takeover line or the initial occupancy).

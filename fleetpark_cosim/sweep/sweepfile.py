@@ -15,6 +15,9 @@ runs = 100
 rs_runs = 2200
 playback = ["per_step"]
 seed = 0
+
+[scenario.sumo]              # optional: settings of the base scenario changed for this sweep,
+mirror_lot = false           # one table per scenario section
 ```
 """
 
@@ -44,12 +47,19 @@ class SweepConfig:
     base_config: Path                          # absolute path of the scenario TOML
     grid: SweepGrid = field(default_factory=SweepGrid)
     options: SweepOptions = field(default_factory=SweepOptions)
+    # [scenario] of the sweep file: section -> {field: value} applied to the base scenario
+    scenario: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def load_base(self) -> ScenarioConfig:
+        """The base scenario with the sweep's [scenario] settings, validated."""
         try:
-            return load_config(self.base_config)
+            base = load_config(self.base_config)
         except ConfigError as exc:
             raise SweepError(f"base_config: {exc}") from None
+        try:
+            return base.with_overrides(**self.scenario) if self.scenario else base
+        except ConfigError as exc:
+            raise SweepError(f"[scenario] of the sweep: {exc}") from None
 
     def with_grid(self, **changes: Any) -> "SweepConfig":
         """A copy with some grid fields replaced (flags on the command line); validated."""
@@ -66,8 +76,12 @@ def load_sweep_config(path: str | Path) -> SweepConfig:
     except tomllib.TOMLDecodeError as exc:
         raise SweepError(f"{path}: not valid TOML: {exc}") from None
     for key in data:
-        if key not in ("sweep", "grid"):
-            raise SweepError(f"{path}: unknown table [{key}] (expected [sweep] and [grid])")
+        if key not in ("sweep", "grid", "scenario"):
+            raise SweepError(f"{path}: unknown table [{key}] (expected [sweep], [grid] and [scenario])")
+    scenario = data.get("scenario", {})
+    for section, values in scenario.items():
+        if not isinstance(values, dict):
+            raise SweepError(f"{path}: scenario.{section} must be a table of settings, got {values!r}")
     sweep = dict(data.get("sweep", {}))
     base = sweep.pop("base_config", None)
     if not isinstance(base, str):
@@ -77,7 +91,7 @@ def load_sweep_config(path: str | Path) -> SweepConfig:
         base_path = (path.resolve().parent / base_path).resolve()
     options = _options(sweep, path)
     grid = SweepGrid.from_dict(dict(data.get("grid", {})), where=f"{path}: grid")
-    return SweepConfig(base_path, grid, options)
+    return SweepConfig(base_path, grid, options, scenario)
 
 
 def _options(data: dict[str, Any], path: Path) -> SweepOptions:
