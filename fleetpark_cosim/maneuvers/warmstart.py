@@ -211,7 +211,6 @@ class _Heuristic:
                     dist[a][b] = d + c
                     heapq.heappush(heap, (d + c, a, b))
         self.rows = dist                 # rows[i][j]: distance (m) of grid cell (i, j)
-        self.dist = np.array(dist)
 
     def _cell(self, x: float, y: float) -> tuple[int, int]:
         return int(round((x - self.x0) / self.res)), int(round((y - self.y0) / self.res))
