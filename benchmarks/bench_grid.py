@@ -8,7 +8,7 @@ Measures, on the paper lot (configs/paper.toml unless --config is given):
     queue_reach (D of eq. 5), and one whole step of the four yield tests for --vehicles
     vehicles, done pairwise and with union_except / union_prefix.
 
-Run: /tmp/venv/bin/python benchmarks/bench_grid.py [--json out.json]
+Run: python benchmarks/bench_grid.py [--json out.json]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Benchmark of the maneuver library: full build time and online re-plan time.
 
-    /tmp/venv/bin/python benchmarks/bench_maneuvers.py [--config FILE] [--cases 20] [--seed 0]
+    python benchmarks/bench_maneuvers.py [--config FILE] [--cases 20] [--seed 0]
 
 Build: all 8 cases from scratch with cfg.maneuvers.build_processes processes (nothing written).
 Re-plan: `--cases` deadlock-like situations drawn with `--seed`: a vehicle stopped at a random sample

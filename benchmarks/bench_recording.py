@@ -1,6 +1,6 @@
 """Cost of recording: RunRecorder driven with synthetic frames (30 vehicles, 2000 steps).
 
-    /tmp/venv/bin/python benchmarks/bench_recording.py [--vehicles 30] [--steps 2000]
+    python benchmarks/bench_recording.py [--vehicles 30] [--steps 2000]
 
 Prints the recorder's wall time per step (the frames handed over in batches of 1000 steps as the
 co-simulation does, plus log_plan and close amortised) and the size of the .rrd. Frame

@@ -1,8 +1,8 @@
 """Sweep throughput: wall time per run, the speed-up from 1 to 2 local workers, and the
 projected wall time and core-hours of the paper's full sweep (52,800 runs) on this machine.
 
-    /tmp/venv/bin/python benchmarks/bench_sweep.py                  # the real co-simulation
-    /tmp/venv/bin/python benchmarks/bench_sweep.py --synthetic 0.5  # 0.5 s of CPU per run (pool overhead only)
+    python benchmarks/bench_sweep.py                  # the real co-simulation
+    python benchmarks/bench_sweep.py --synthetic 0.5  # 0.5 s of CPU per run (pool overhead only)
 
 The sample grid is the paper's grid cut down: both lane openings, all four mean headways
 (1/lambda = 1, 2, 4, 7 s), RS, and IS / FS at dp 0, 7, 14, 21, with --runs runs each (the same runs
