@@ -131,3 +131,52 @@ def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch
     assert seen[0].max_hessian_perturbation == 1e9 and seen[0].max_iter == 50
     assert seen[0].ipopt()["ipopt.max_hessian_perturbation"] == 1e9
     assert SolverOptions().ipopt()["ipopt.max_hessian_perturbation"] == 1e20
+
+
+# A deadlocked vehicle of FS(17), 2L, 1/lambda = 4 s, seed 1802160804, and the grid boxes of the 21
+# others (x0, y0, x1, y1): a re-plan whose IPOPT iterates depend on OpenBLAS's thread count.
+_HARD_START = (-16.5, 1.5, 0.0)
+_HARD_SPOT = 7
+_HARD_BOXES = [(0, 13, 6, 16), (-3, 0, 3, 3), (5, -3, 10, 0), (-6, -3, 0, 0), (-6, 15, 0, 19), (8, 0, 13, 3),
+               (11, 13, 16, 16), (15, -3, 21, 0), (-16, -3, -11, 0), (18, 0, 24, 3), (18, 16, 24, 19),
+               (26, -3, 31, 0), (27, 13, 33, 16), (-27, -3, -21, 0), (-28, 0, -23, 3), (29, 0, 34, 3),
+               (29, 16, 35, 19), (36, -2, 41, 4), (36, 6, 38, 12), (38, 9, 42, 15), (-37, -3, -31, 0)]
+_HARD_REPLAN = f"""
+import hashlib, importlib
+import numpy as np
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.geometry import Pose2D, Rect
+from fleetpark_cosim.layout import ParkPose, build_lot
+from fleetpark_cosim.maneuvers import replan
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+solve = importlib.import_module("fleetpark_cosim.maneuvers.solve")
+states = []
+inner = solve.solve_maneuver
+def keep(*a, **k):  # the optimizer's last iterate, which the re-plan's failure does not return
+    r = inner(*a, **k)
+    states.append(r.states)
+    return r
+solve.solve_maneuver = keep
+cfg = load_config(DEFAULT_CONFIG)
+lot = build_lot(cfg.lot)
+spot = next(s for s in lot.spots if s.spot_id == {_HARD_SPOT})
+boxes = [Rect(x0, x1, y0, y1).corners() for x0, y0, x1, y1 in {_HARD_BOXES!r}]
+replan(cfg, lot, Pose2D(*{_HARD_START!r}), spot, ParkPose.REVERSE, boxes, max_iter=40)
+print(hashlib.sha1(np.ascontiguousarray(states[0]).tobytes()).hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_a_replan_is_the_same_whatever_openblas_thread_count_the_environment_sets():
+    import os
+    import subprocess
+    import sys
+
+    digests = []
+    for threads in ("1", "4"):
+        env = {**os.environ, "OPENBLAS_NUM_THREADS": threads}
+        run = subprocess.run([sys.executable, "-c", _HARD_REPLAN], env=env, capture_output=True, text=True,
+                             timeout=300)
+        assert run.returncode == 0, run.stderr
+        digests.append(run.stdout.strip().splitlines()[-1])
+    assert digests[0] == digests[1]

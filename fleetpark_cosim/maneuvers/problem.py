@@ -16,6 +16,7 @@ The body is {R_k z + t_k : G z <= g}: the rectangle around the rear axle t_k = (
 from __future__ import annotations
 
 import functools
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -26,6 +27,13 @@ from ..config import VehicleConfig
 from ..geometry import Pose2D, VehicleShape
 from .model import midpoint_step
 from .scene import Scene
+
+# IPOPT's linear algebra (MUMPS) runs on CasADi's bundled OpenBLAS, and its results depend on the
+# number of threads OpenBLAS uses: a hard re-plan's iterates differ between 1 and 2 threads after
+# about 35 iterations, so a re-plan could succeed on one machine and fail on another. One thread,
+# set before the first solver loads the library (OpenBLAS reads it then), makes a solve the same
+# everywhere, whatever the environment asks for; problems this small gain nothing from more.
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 
 @dataclass(frozen=True)
