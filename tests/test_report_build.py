@@ -122,6 +122,10 @@ def test_the_report_does_not_depend_on_the_order_runs_finished_in(tmp_path: Path
     shuffled = fixture_table().sample(frac=1.0, random_state=11).reset_index(drop=True)
     again = report_from_table(shuffled, tmp_path / "s", BootstrapSettings(resamples=400, seed=3))
     pd.testing.assert_frame_equal(again.improvements, report.improvements)
+    csvs = sorted(p.name for p in report.report_md.parent.glob("*.csv"))
+    assert "settings.csv" in csvs and len(csvs) > 3
+    for name in csvs:   # to the last digit: means summed in the same order
+        assert (tmp_path / "s" / name).read_bytes() == (report.report_md.parent / name).read_bytes(), name
 
 
 @pytest.mark.filterwarnings("error")

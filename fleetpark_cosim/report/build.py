@@ -47,6 +47,10 @@ def report_from_table(df: pd.DataFrame, out_dir: Path, boot: BootstrapSettings =
         raise ReportError(f"{source}: missing columns {', '.join(missing)} (expected {len(COLUMNS)} columns)")
     if df.empty:
         raise ReportError(f"{source}: no runs to report on")
+    # Rows in a canonical order, not the order runs finished in: sums (means) then take their
+    # terms in the same order, and every number written is the same to the last digit.
+    df = df.sort_values(["policy", "lanes", "mean_headway_s", "playback", "dp", "run_index"],
+                        na_position="first", kind="stable").reset_index(drop=True)
     out_dir.mkdir(parents=True, exist_ok=True)
     stats = setting_stats(df)
     stats.to_csv(out_dir / "settings.csv", index=False)
