@@ -1,5 +1,10 @@
 """Online re-plan: from a vehicle's pose mid-maneuver, around another vehicle, or an explicit failure."""
 
+import importlib
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -7,6 +12,7 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import Pose2D, body_corners, polygons_overlap
 from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
 from fleetpark_cosim.maneuvers import ManeuverCase, ManeuverError, ManeuverLibrary, place_maneuver, replan
+from fleetpark_cosim.maneuvers.problem import SolverOptions
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 
@@ -110,10 +116,6 @@ def test_the_iteration_budget_decides_not_the_clock(world):
 
 def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch):
     """maneuvers.replan_max_hessian_perturbation reaches IPOPT's options (the library keeps IPOPT's default)."""
-    import importlib
-
-    from fleetpark_cosim.maneuvers.problem import SolverOptions
-
     replan_module = importlib.import_module("fleetpark_cosim.maneuvers.replan")  # the package exports the function
 
     cfg, lot, _ = world
@@ -168,10 +170,6 @@ print(hashlib.sha1(np.ascontiguousarray(states[0]).tobytes()).hexdigest())
 
 @pytest.mark.slow
 def test_a_replan_is_the_same_whatever_openblas_thread_count_the_environment_sets():
-    import os
-    import subprocess
-    import sys
-
     digests = []
     for threads in ("1", "4"):
         env = {**os.environ, "OPENBLAS_NUM_THREADS": threads}
