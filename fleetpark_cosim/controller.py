@@ -66,22 +66,29 @@ class Replanned:
         return self.poses is not None
 
 
-@dataclass
+@dataclass(slots=True)
 class ManeuverPlan:
     poses: np.ndarray            # (M, 3) world rear-axle poses, one per step
     footprints: ManeuverFootprints
     k: int = 0                   # current sample
-    pose_list: list[Pose2D] = field(init=False, repr=False)  # the rows as poses, read every step
+    # the rows as Python floats, made poses only when asked for (a run without a run folder
+    # or recording reads few of them)
+    _rows: list[list[float]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.pose_list = [Pose2D(x, y, h) for x, y, h in np.asarray(self.poses, dtype=float).tolist()]
+        self._rows = np.asarray(self.poses, dtype=float).tolist()
+
+    def pose(self) -> Pose2D:
+        """The rear-axle pose of the current sample."""
+        x, y, h = self._rows[self.k]
+        return Pose2D(x, y, h)
 
     @property
     def finished(self) -> bool:
         return self.k >= len(self.poses) - 1
 
 
-@dataclass
+@dataclass(slots=True)
 class Agent:
     """A vehicle in the lot (the set A(k) of the paper)."""
 
@@ -131,7 +138,7 @@ class Agent:
         """The rear-axle pose (world frame)."""
         if self.mode is _MANEUVERING or self.mode is _PARKED:
             assert self.plan is not None
-            return self.plan.pose_list[self.plan.k]
+            return self.plan.pose()
         if self._pose_cache is not None and self._pose_cache[0] == self.s:
             return self._pose_cache[1]
         x, y, h = self.lane_path.pose_at_scalar(self.s)
@@ -140,7 +147,7 @@ class Agent:
         return pose
 
 
-@dataclass
+@dataclass(slots=True)
 class StepOutcome:
     """What one controller step did."""
 
@@ -213,7 +220,11 @@ class Controller:
         queue_reach = [0] * n
         for i, a in enumerate(agents):
             if a.mode is _QUEUING:
-                bodies[i], queue_reach[i] = a.queue_cells(preview_m)
+                cached = a._cells_cache  # Agent.queue_cells written out: it runs for every queuing vehicle
+                if cached is not None and cached[0] == a.s:
+                    bodies[i], queue_reach[i] = cached[1], cached[2]
+                else:
+                    bodies[i], queue_reach[i] = a.queue_cells(preview_m)
             else:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]
@@ -270,7 +281,8 @@ class Controller:
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
             return out
-        self._end_deadlock()
+        if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
+            self._end_deadlock()
 
         step_m = self.step_m
         for i, a in enumerate(agents):
