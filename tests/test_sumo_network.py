@@ -104,9 +104,9 @@ def test_stamp_skips_rebuild_and_changes_with_the_geometry(built, tmp_path) -> N
 
 
 def test_committed_paper_network_is_current() -> None:
-    cfg = load_config(DEFAULT_CONFIG)
-    stamp = cfg.resolve_path(cfg.sumo.net_dir) / "lot.stamp.json"
-    assert json.loads(stamp.read_text())["input_hash"] == input_hash(cfg)
+    from conftest import COMMITTED_PAPER_STAMP  # as checked out, before any test rebuilt it
+
+    assert json.loads(COMMITTED_PAPER_STAMP)["input_hash"] == input_hash(load_config(DEFAULT_CONFIG))
 
 
 def test_unrepresentable_uturn_is_a_clear_error(tmp_path) -> None:
