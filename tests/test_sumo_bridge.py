@@ -8,6 +8,7 @@ import libsumo
 import pytest
 
 from fleetpark_cosim.config import ConfigError, load_config
+from fleetpark_cosim.controller import queue_reference_offset
 from fleetpark_cosim.geometry import Pose2D
 from fleetpark_cosim.layout import LaneId, SectionId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
@@ -157,20 +158,20 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
         bridge.close()
 
 
-# The outer lane's first step on the far aisle after the U-turn: SUMO reports the on-lane pose of a
-# body whose back is still in the curve 1.4 mm and 0.02 degrees off (measured with SUMO 1.28).
-_CRUISE_TOL = {LaneId.INNER: (POS_TOL_M, 1e-6), LaneId.OUTER: (2e-3, 1e-3)}
-
-
+@pytest.mark.parametrize("reference", ["rear_axle", "body_center"])
 @pytest.mark.parametrize("lane", list(LaneId))
-def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(setup, capfd, lane) -> None:
+def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(setup, capfd, lane,
+                                                                               reference) -> None:
     """The loop's cheap path: a vehicle that keeps its speed on a straight piece (standing still
     included) is not sent anything, yet SUMO shows it at the controller's pose every step, through
-    stops, restarts and the U-turn."""
+    stops, restarts and the U-turn. The point that follows the lane's centre line is the rear axle
+    or, as in the paper scenario, the body centre (rules.queue_reference): then the body is already
+    straight while its back is still in the U-turn."""
     cfg, lot, net = setup
+    cfg = cfg.with_overrides(rules={"queue_reference": reference})
+    offset = queue_reference_offset(cfg)
     bridge = SumoBridge(cfg, lot, net, [Arrival("c", 0.1, lane)], seed=2)
     path = lot.lane(lane)
-    pos_tol, heading_tol = _CRUISE_TOL[lane]
     ds = cfg.timing.v_ref_mps * cfg.timing.dt_s
     try:
         for _ in range(3):
@@ -180,16 +181,15 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
         while s < path.length - 10.0:
             moved = 0.0 if k % 40 >= 30 else ds  # drive 30 steps, stand 10
             s += moved
-            x, y, h = path.pose_at(s)
-            pose = Pose2D(float(x[0]), float(y[0]), float(h[0]))
+            x, y, h = (float(v[0]) for v in path.pose_at(s))
+            pose = Pose2D(x - offset * math.cos(h), y - offset * math.sin(h), h)
             if bridge.keeps_cruising("c", moved):
                 skipped += 1
             else:
                 bridge.place("c", pose, on_lane=True)
             bridge.step()
             shown = bridge.pose_of("c")
-            if math.hypot(shown.x - pose.x, shown.y - pose.y) > pos_tol \
-                    or abs(math.remainder(shown.heading - pose.heading, 2 * math.pi)) > heading_tol:
+            if not _same_pose(shown, pose):
                 mismatches.append((k, s, shown, pose))
             k += 1
         assert mismatches == []

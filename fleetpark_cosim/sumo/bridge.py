@@ -135,7 +135,7 @@ class StraightLanes:
     vehicles with moveTo + setSpeed (a few us) instead of moveToXY's route mapping (about 20 us).
     """
 
-    def __init__(self, lot: Lot, approach_length_m: float, exit_length_m: float) -> None:
+    def __init__(self, lot: Lot, approach_length_m: float, exit_length_m: float, body_length_m: float) -> None:
         c = lot.config
         self._near = lot.aisle(SectionId.NEAR)
         self._far = lot.aisle(SectionId.FAR)
@@ -144,6 +144,9 @@ class StraightLanes:
         self._half = c.lane_width_m / 2.0
         self._approach = approach_length_m
         self._exit = exit_length_m
+        # SUMO turns an on-lane body by the lanes under its front and back: while the back is
+        # still in the U-turn it would show the body turned, so the far aisle counts only from there.
+        self._body = body_length_m
         aisle_m = self._x1 - self._x0
         # The largest front position `locate` maps to each straight lane (the exit has no end there).
         ends = {EdgeId.APPROACH: approach_length_m, EdgeId.LOT_NEAR: aisle_m, EdgeId.LOT_FAR: aisle_m,
@@ -170,6 +173,8 @@ class StraightLanes:
         else:
             if -self._x1 <= lx <= -self._x0:
                 edge, pos = EdgeId.LOT_FAR, lx + self._x1
+                if pos < self._body:
+                    return None  # the back is in the U-turn
             elif lx > -self._x0:
                 edge, pos = EdgeId.EXIT, lx + self._x0
             else:
@@ -217,7 +222,8 @@ class SumoBridge:
         self._driven_in: dict[LaneId, dict[str, float]] = {lane: {} for lane in LaneId}
         self._placed: set[str] = set()
         self._moved: set[str] = set()         # placed since the last step (a moveToXY is pending)
-        self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m)
+        self._straight = StraightLanes(lot, cfg.lot.approach_length_m, cfg.lot.exit_length_m,
+                                       self._shape.length_m)
         self._on_straight: dict[str, tuple[str, float, int]] = {}  # vehicle -> (lane, position, placements)
         self._speed_set: set[str] = set()     # vehicles whose speed the bridge set (moveTo path)
         # vehicles SUMO moves by itself at a set speed: (lane, speed, lane position of the front)
