@@ -30,6 +30,13 @@ def _same_pose(a: Pose2D, b: Pose2D) -> bool:
             and abs(math.remainder(a.heading - b.heading, 2 * math.pi)) < 1e-6)
 
 
+def _assert_no_sumo_warnings(bridge: SumoBridge, capfd) -> None:
+    """Once closed: SUMO warned about nothing but the expected (sumo/messages.py)."""
+    err = capfd.readouterr().err
+    assert "Warning" not in err, err
+    assert bridge.unexpected_warnings == []
+
+
 def _hold_first_and_queue(cfg, lot, net, arrivals, steps):
     """Take over the first vehicle at the takeover line and hold it there; SUMO queues the rest."""
     bridge = SumoBridge(cfg, lot, net, arrivals, seed=3)
@@ -150,12 +157,11 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
         bridge.place("b", pose_b, on_lane=True)
         bridge.step()
         assert "a" not in libsumo.vehicle.getIDList()
-        err = capfd.readouterr().err
-        assert "Warning" not in err, err
         c = bridge.counters()
         assert (c.collisions, c.teleports, c.emergency_stops, c.emergency_braking) == (0, 0, 0, 0)
     finally:
         bridge.close()
+    _assert_no_sumo_warnings(bridge, capfd)
 
 
 @pytest.mark.parametrize("reference", ["rear_axle", "body_center"])
@@ -194,11 +200,11 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
             k += 1
         assert mismatches == []
         assert skipped > k / 2  # the fast path did most of the work
-        assert "Warning" not in capfd.readouterr().err
         c = bridge.counters()
         assert (c.collisions, c.teleports, c.emergency_stops, c.emergency_braking) == (0, 0, 0, 0)
     finally:
         bridge.close()
+    _assert_no_sumo_warnings(bridge, capfd)
 
 
 def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:

@@ -7,7 +7,9 @@ it. Conversions to and from SUMO's conventions are in convert.py.
 How placed vehicles stay clear of SUMO's collision check (docs/sumo.md has the details):
 - a taken-over vehicle gets speed mode 0 and the vehicle type `fleet_placed`, whose
   collisionMinGapFactor is 0 (a collision is a real overlap of bodies, not a gap below minGap)
-  and whose speed and deceleration limits are far above anything moveToXY does;
+  and whose speed and deceleration limits are far above anything moveToXY does; its 1 s action
+  step spares SUMO its driver model for them on most steps (SUMO's one warning about that is
+  expected, messages.py);
 - on a straight lane piece it is moved along the lane (moveTo + setSpeed, or nothing while it
   cruises), after two placements with moveToXY keepRoute=3 that put it onto the lane;
 - elsewhere (maneuvering, and in the U-turn) it is placed with keepRoute=2 and matchThreshold 0:
@@ -32,6 +34,7 @@ from ..geometry import Pose2D
 from ..layout import LaneId, Lot, SectionId
 from .binaries import sumo_binary
 from .convert import pose_to_sumo, poses_to_sumo, sumo_lane_index, sumo_to_pose
+from .messages import SumoWarnings
 from .network import ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId
 
 # moveToXY keepRoute bits: 1 = stay on the route's edges, 2 = exact position, off-road allowed.
@@ -94,12 +97,17 @@ def check_sumo_settings(cfg: ScenarioConfig) -> None:
 
 def sumo_command(cfg: ScenarioConfig, net: NetworkFiles, seed: int, gui: bool = False,
                  additional: Sequence[str] = (), extra: Sequence[str] = ()) -> list[str]:
-    """The SUMO command line of one run, from explicit fields (binary first)."""
+    """The SUMO command line of one run, from explicit fields (binary first).
+
+    The integration is SUMO's default, Euler, stated explicitly: otherwise the placed type's
+    action step would make SUMO switch every vehicle to the ballistic update.
+    """
     files = [str(net.fleet), *additional]
     return [str(sumo_binary("sumo-gui" if gui else "sumo")),
             "--net-file", str(net.net),
             "--additional-files", ",".join(files),
             "--step-length", repr(cfg.timing.dt_s),
+            "--step-method.ballistic", "false",
             "--begin", "0",
             "--seed", str(seed),
             "--collision.action", "warn",   # count collisions, never remove or teleport vehicles
@@ -193,7 +201,8 @@ class SumoBridge:
         self._shape = cfg.vehicle.shape
         self._gate_s = cfg.lot.approach_length_m
         self._gui = gui
-        self._api = api = open_sumo(sumo_command(cfg, net, seed, gui), gui)
+        self._warnings = SumoWarnings()
+        self._api = api = open_sumo(sumo_command(cfg, net, seed, gui, extra=self._warnings.options()), gui)
         self._closed = False
         self._time_s = api.simulation.getTime()
         veh = api.vehicle
@@ -497,3 +506,10 @@ class SumoBridge:
                 for vid in sorted((self._placed | set(self._driven)) & on_road):
                     self._api.vehicle.remove(vid, REMOVE_PARKING)
             self._api.close()
+            self._warnings.collect()
+
+    @property
+    def unexpected_warnings(self) -> list[str]:
+        """SUMO's warnings of the run but the expected one (messages.py), once closed; they also
+        went to stderr."""
+        return list(self._warnings.unexpected)

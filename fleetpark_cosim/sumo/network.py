@@ -42,7 +42,7 @@ from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
-BUILDER_VERSION = 6
+BUILDER_VERSION = 7
 # Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
 # error below 0.3 mm on a 7 m radius.
 ARC_STEP_RAD = math.radians(1.0)
@@ -90,6 +90,12 @@ EDGE_SPEED_MPS = 1000.0
 PLACED_DECEL_MPS2 = 10000.0
 SUMO_DEFAULT_TAU_S = 1.0       # the driven type sets no tau: SUMO's default reaction time (s)
 RELEASE_MARGIN_M = 5.0         # beyond the distance at which a controlled vehicle could hold one SUMO drives
+
+
+def placed_action_step_s(dt_s: float) -> float:
+    """The placed type's action step: the longest multiple of the step length up to SUMO's
+    default tau (SUMO warns about a longer one)."""
+    return max(1, math.floor(SUMO_DEFAULT_TAU_S / dt_s + 1e-9)) * dt_s
 
 
 def unreachable_past_gate_m(cfg: ScenarioConfig) -> float:
@@ -374,10 +380,13 @@ def fleet_xml(cfg: ScenarioConfig) -> str:
     # must not warn about their steps (eq. 1 stops from v_ref within one step), and a collision
     # is a real overlap of bodies (collisionMinGapFactor 0). A SUMO-driven follower reads the
     # leader's large apparentDecel and so keeps a gap it could stop in if the leader stops at once.
+    # SUMO's driver never decides for them either: a long action step spares SUMO its car-following
+    # and lane-change work for them on most steps (placements are applied on every step).
     placed = (f'    <vType id="{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
               f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
               f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
               f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
+              f'actionStepLength="{_fmt(placed_action_step_s(cfg.timing.dt_s))}" '
               f'collisionMinGapFactor="0" color="1,0.6,0"/>')
     route = f'    <route id="{ROUTE_ID}" edges="{" ".join(e.value for e in ROUTE_EDGES)}"/>'
     return "\n".join(['<additional>', driven, placed, route, '</additional>']) + "\n"
