@@ -42,7 +42,7 @@ from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
-BUILDER_VERSION = 7
+BUILDER_VERSION = 8
 # Angular step of the polylines approximating the U-turn arcs: 1 degree keeps the chord
 # error below 0.3 mm on a 7 m radius.
 ARC_STEP_RAD = math.radians(1.0)
@@ -405,6 +405,8 @@ def sumocfg_xml(cfg: ScenarioConfig, files: NetworkFiles) -> str:
         f'        <step-length value="{_fmt(cfg.timing.dt_s)}"/>',
         '    </time>',
         '    <processing>',
+        # the runs' integration: without it SUMO switches to ballistic for the placed type's action step
+        '        <step-method.ballistic value="false"/>',
         '        <collision.action value="warn"/>',
         '        <time-to-teleport value="-1"/>',
         '    </processing>',
