@@ -220,11 +220,7 @@ class Controller:
         queue_reach = [0] * n
         for i, a in enumerate(agents):
             if a.mode is _QUEUING:
-                cached = a._cells_cache  # Agent.queue_cells written out: it runs for every queuing vehicle
-                if cached is not None and cached[0] == a.s:
-                    bodies[i], queue_reach[i] = cached[1], cached[2]
-                else:
-                    bodies[i], queue_reach[i] = a.queue_cells(preview_m)
+                bodies[i], queue_reach[i] = a.queue_cells(preview_m)
             else:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]
