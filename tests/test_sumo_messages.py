@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+import tempfile
+
 import libsumo
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.layout import build_lot
+from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.bridge import Arrival, SumoBridge
 from fleetpark_cosim.sumo.messages import SumoWarnings
 from fleetpark_cosim.sumo.network import ensure_network
-from fleetpark_cosim.layout import LaneId
 
 EXPECTED = ("Warning: Action step length '1.00' is used for vehicle type 'fleet_placed' but "
             "step-method.ballistic was not set. This may cause collisions.")
@@ -53,3 +55,14 @@ def test_a_real_warning_reaches_stderr_and_the_expected_one_does_not(capfd) -> N
     assert "collision" in err and "Action step length" not in err
     assert bridge.unexpected_warnings and all("collision" in w for w in bridge.unexpected_warnings)
     assert not libsumo.simulation.isLoaded()
+
+
+@pytest.mark.sumo
+def test_a_sumo_that_cannot_start_leaves_no_log_behind(tmp_path, monkeypatch) -> None:
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    cfg = load_config(DEFAULT_CONFIG)
+    lot = build_lot(cfg.lot)
+    net = dataclasses.replace(ensure_network(cfg, lot), net=tmp_path / "missing.net.xml")
+    with pytest.raises(Exception):
+        SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.INNER)], seed=1)
+    assert list(tmp_path.glob("fleetpark-sumo-*.log")) == []

@@ -202,7 +202,11 @@ class SumoBridge:
         self._gate_s = cfg.lot.approach_length_m
         self._gui = gui
         self._warnings = SumoWarnings()
-        self._api = api = open_sumo(sumo_command(cfg, net, seed, gui, extra=self._warnings.options()), gui)
+        try:
+            self._api = api = open_sumo(sumo_command(cfg, net, seed, gui, extra=self._warnings.options()), gui)
+        except Exception:
+            self._warnings.collect()  # what SUMO wrote before it gave up
+            raise
         self._closed = False
         self._time_s = api.simulation.getTime()
         veh = api.vehicle
