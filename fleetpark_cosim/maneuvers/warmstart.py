@@ -72,6 +72,9 @@ class WarmStart:
     path: WarmPath
 
 
+CHECK_BATCH = 16  # nodes whose primitives one collision check call covers (see hybrid_astar)
+
+
 class SearchFailed(Exception):
     """Hybrid A* found no path (message says why)."""
 
@@ -291,6 +294,39 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     g_of = [0.0]
     heap = [(st.heuristic_weight * h0, 0)]
     expansions = 0
+
+    # The primitives of a node are checked for collisions when it is expanded. A check's cost is
+    # mostly numpy's per-call overhead, so the node about to be expanded is checked together with
+    # up to CHECK_BATCH - 1 other live nodes near the top of the heap, which are likely to be
+    # expanded soon (a failing search expands nearly every node it pushes). A node's answer does
+    # not depend on the others in its batch, so the search is the same as checking one at a time.
+    checked: dict[int, tuple[np.ndarray, list[int], list]] = {}
+
+    def live(i: int) -> bool:
+        return i not in checked and best_g.get(nodes[i][7], math.inf) >= g_of[i] - 1e-9
+
+    def check_batch(first: int) -> None:
+        batch = [first]
+        for _, i in heap[:CHECK_BATCH * 2]:
+            if len(batch) == CHECK_BATCH:
+                break
+            if i != first and live(i):
+                batch.append(i)
+        n = len(batch)
+        xs = np.array([nodes[i][0] for i in batch])[:, None, None]
+        ys = np.array([nodes[i][1] for i in batch])[:, None, None]
+        ths = [nodes[i][2] for i in batch]
+        cs = np.array([math.cos(t) for t in ths])[:, None, None]
+        ss = np.array([math.sin(t) for t in ths])[:, None, None]
+        arcs = np.empty((n,) + templ.shape)
+        arcs[..., 0] = xs + cs * templ[..., 0] - ss * templ[..., 1]
+        arcs[..., 1] = ys + ss * templ[..., 0] + cs * templ[..., 1]
+        arcs[..., 2] = np.array(ths)[:, None, None] + templ[..., 2]
+        ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:3]).all(2)
+        ends = arcs[:, :, -1].tolist()
+        for j, i in enumerate(batch):
+            checked[i] = (arcs[j], np.flatnonzero(ok[j]).tolist(), ends[j])
+
     while heap:
         _, idx = heapq.heappop(heap)
         x, y, th, gear, steer, _, _, k = nodes[idx]
@@ -308,14 +344,10 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
             final = _final_connection(x, y, th, goal, n_sub)
             if final_check.free(final).all():
                 return _assemble(nodes, idx, final, x, y, th, goal, expansions)
-        c, s = math.cos(th), math.sin(th)
-        arcs = np.empty_like(templ)
-        arcs[..., 0] = x + c * templ[..., 0] - s * templ[..., 1]
-        arcs[..., 1] = y + s * templ[..., 0] + c * templ[..., 1]
-        arcs[..., 2] = th + templ[..., 2]
-        ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:2]).all(1)
-        ends = arcs[:, -1].tolist()
-        for p in np.flatnonzero(ok).tolist():
+        if idx not in checked:
+            check_batch(idx)
+        arcs, free_prims, ends = checked.pop(idx)
+        for p in free_prims:
             nx_, ny_, nth = ends[p]
             pg = gear_of[p]
             cost = base_cost[p] + st.steer_change_cost_m * abs(steer_of[p] - steer) / max_steer
