@@ -324,8 +324,8 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         arcs[..., 2] = np.array(ths)[:, None, None] + templ[..., 2]
         ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:3]).all(2)
         ends = arcs[:, :, -1].tolist()
-        for j, i in enumerate(batch):
-            checked[i] = (arcs[j], np.flatnonzero(ok[j]).tolist(), ends[j])
+        for j, (i, row) in enumerate(zip(batch, ok.tolist())):
+            checked[i] = (arcs[j], [p for p, free in enumerate(row) if free], ends[j])
 
     while heap:
         _, idx = heapq.heappop(heap)
