@@ -88,7 +88,7 @@ PLACED_MAX_SPEED_MPS = 1000.0
 # (SUMO-driven vehicles drive at v_ref) and SUMO does not judge placed vehicles by the lane's limit.
 EDGE_SPEED_MPS = 1000.0
 PLACED_DECEL_MPS2 = 10000.0
-SUMO_DEFAULT_TAU_S = 1.0       # the driven type sets no tau: SUMO's default reaction time (s)
+SUMO_DEFAULT_TAU_S = 1.0       # neither vehicle type sets tau: SUMO's default reaction time (s)
 RELEASE_MARGIN_M = 5.0         # beyond the distance at which a controlled vehicle could hold one SUMO drives
 
 
