@@ -95,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # Per-step operations on the last ds's tables. Bitsets from the far section are the
     # longest ints (highest cell indices), so they are the slow case of AND.
-    t_in = tables[LaneId.INNER]
+    t_in = tables[LaneId.LEFT]
     horizon = preview_distance_m(cfg.grid.preview_steps, cfg.timing.v_ref_mps, cfg.timing.dt_s)
     s_far = t_in.path.length - 20.0
     i_far = t_in.index(s_far)

@@ -29,14 +29,14 @@ def replan_cases(cfg, lot, lib, n: int, seed: int):
     targets = [s for s in lot.spots if s.spot_id not in lot.always_occupied]
     for _ in range(n):
         spot = targets[rng.integers(len(targets))]
-        lane = LaneId.INNER if rng.random() < 0.5 else LaneId.OUTER
+        lane = LaneId.LEFT if rng.random() < 0.5 else LaneId.RIGHT
         pose = ParkPose.FORWARD if rng.random() < 0.5 else ParkPose.REVERSE
         m = lib.get(ManeuverCase(lane, spot.row_side(lane), pose))
         P = place_maneuver(m, lot, spot)
         k = int(rng.integers(1, m.n_samples // 2))
         goal = pose if rng.random() < 0.5 else (ParkPose.REVERSE if pose is ParkPose.FORWARD else ParkPose.FORWARD)
         aisle = lot.aisle(spot.section)
-        other = LaneId.OUTER if lane is LaneId.INNER else LaneId.INNER
+        other = LaneId.RIGHT if lane is LaneId.LEFT else LaneId.LEFT
         x, y, h = aisle.to_world(lot.spot_local_x(spot) + rng.uniform(6.0, 12.0), aisle.lane_offset(other), 0.0)
         yield Pose2D(*P[k]), spot, goal, [body_corners(float(x), float(y), float(h), cfg.vehicle.shape)]
 

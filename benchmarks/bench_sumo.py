@@ -50,7 +50,7 @@ def main() -> None:
     print(f"load  (libsumo.load  + {len(arrivals)} vehicle.add): {_median_ms(loads):.2f} ms")
 
     # one step with 20 vehicles SUMO drives on the road, and the bridge's approaching()
-    twenty = [Arrival(f"s{i}", round(0.1 + 0.1 * i, 1), LaneId.INNER if i % 2 else LaneId.OUTER) for i in range(20)]
+    twenty = [Arrival(f"s{i}", round(0.1 + 0.1 * i, 1), LaneId.LEFT if i % 2 else LaneId.RIGHT) for i in range(20)]
     b = SumoBridge(cfg, lot, net, twenty, seed)
     for _ in range(40):
         b.step()
@@ -62,7 +62,7 @@ def main() -> None:
     step_us = (time.perf_counter() - t) / k * 1e6
     b.close()
     # approaching() once per step, as the loop calls it, on a held outside queue of 20
-    b = SumoBridge(cfg, lot, net, [Arrival("h", 0.1, LaneId.INNER)] + twenty[1:], seed)
+    b = SumoBridge(cfg, lot, net, [Arrival("h", 0.1, LaneId.LEFT)] + twenty[1:], seed)
     for _ in range(3):
         b.step()
     held = b.approaching()[0]
@@ -80,11 +80,11 @@ def main() -> None:
           f"{len(queue)}: {appr_us:.1f} us per step")
 
     # place(): moveToXY on the lane and off the road, per call
-    b = SumoBridge(cfg, lot, net, [Arrival("p", 0.1, LaneId.INNER)], seed)
+    b = SumoBridge(cfg, lot, net, [Arrival("p", 0.1, LaneId.LEFT)], seed)
     b.step()
     b.step()
     b.take_over("p")
-    path = lot.lane(LaneId.INNER)
+    path = lot.lane(LaneId.LEFT)
     poses = []
     for s in (10.0 + 0.4 * i for i in range(100)):
         x, y, h = path.pose_at(s)

@@ -56,9 +56,9 @@ def make_arrivals(cfg: ScenarioConfig, streams: dict[str, np.random.Generator]) 
         step = max(math.ceil(times[i] / dt - 1e-9), last_step, 1)
         last_step = step
         if cfg.policy.lanes == 1:
-            lane = LaneId(cfg.policy.one_lane)
+            lane = LaneId.LEFT if cfg.policy.one_lane == cfg.lot.lane_names[0] else LaneId.RIGHT
         else:
-            lane = LaneId.INNER if lane_draws[i] < arr.inner_lane_probability else LaneId.OUTER
+            lane = LaneId.LEFT if lane_draws[i] < arr.left_lane_probability else LaneId.RIGHT
         pose = ParkPose.FORWARD if pose_draws[i] < arr.forward_probability else ParkPose.REVERSE
         out.append(Arrival(f"v{i:03d}", i, round(step * dt, 9), lane, pose))
     return out

@@ -37,19 +37,47 @@ class SpotRef:
 
 
 @dataclass(frozen=True)
-class LotConfig:
-    """The paper-style lot: two aisles of two lanes with a row of spots on each side, joined by a U-turn."""
+class AisleConfig:
+    """One aisle (a section of the lot): a straight two-lane corridor with a row of spots on either side.
 
-    x_start_m: float = -33.0             # world x of the gate end of both aisles
-    columns: int = 22                    # spot columns per row (N_X)
+    Aisles are listed in driving order. The first one drives +x from `lot.x_start_m`; each next one
+    begins where the previous one ends and drives the other way, joined to it by a U-turn (docs/layouts.md).
+    """
+
+    name: str = "near"                   # the section's name in spot addresses and outputs
+    center_y_m: float = 0.0              # y of the aisle's centre line (between its two lanes)
+    columns: int = 22                    # spot columns per row (N_X of this section)
+    rows: tuple[str, ...] = ("left", "right")  # the sides (in the driving direction) with a row of spots
+
+
+@dataclass(frozen=True)
+class TurnConfig:
+    """The U-turn that joins an aisle to the next one (the i-th turn joins aisles i and i + 1)."""
+
+    inner_radius_m: float = 4.0          # centre-line radius of the lane on the inside of the turn
+    outer_radius_m: float = 7.0          # ... and of the lane on the outside
+    area_width_m: float = 9.0            # the turning area beyond the aisles' end, up to the wall
+
+
+PAPER_AISLES = (AisleConfig("near", 0.0), AisleConfig("far", 16.0))
+
+
+@dataclass(frozen=True)
+class LotConfig:
+    """A lot: aisles joined by U-turns into one driving path per lane (docs/layouts.md).
+
+    Lanes are named by their side in the driving direction, the same along the whole path (lanes
+    never cross in a turn): the left lane and the right lane.
+    """
+
+    x_start_m: float = -33.0             # world x of the entrance gate (the first aisle's start)
+    aisles: tuple[AisleConfig, ...] = PAPER_AISLES
+    turns: tuple[TurnConfig, ...] = (TurnConfig(),)  # one fewer than aisles
     spot_width_m: float = 3.0            # along the aisle
     spot_depth_m: float = 5.0            # across the aisle
     lane_width_m: float = 3.0
-    near_center_y_m: float = 0.0         # y of the near aisle's centre line (between its lanes)
-    far_center_y_m: float = 16.0
-    turning_area_width_m: float = 9.0    # from the aisles' end to the right wall
-    inner_turn_radius_m: float = 4.0
-    outer_turn_radius_m: float = 7.0
+    lane_names: tuple[str, ...] = ("left", "right")  # how outputs and policy.one_lane name the left
+                                         # and the right lane (the paper's lot: inner, outer)
     grid_margin_before_gate_m: float = 12.0   # the grid also covers this much of the approach
     takeover_before_gate_m: float = 7.0       # the controller takes a vehicle over when its front
                                               # bumper is this far before the entrance gate: behind every
@@ -59,6 +87,14 @@ class LotConfig:
     initially_free: int = 48             # spots free at the start of a run (the others are parked)
     always_occupied: tuple[SpotRef, ...] = ()  # spots that are never free
     search_order: tuple[str, ...] = ("far", "near")  # sections in the order SpotSearch fills them
+
+    @property
+    def n_spots(self) -> int:
+        return sum(a.columns * len(a.rows) for a in self.aisles)
+
+    @property
+    def max_columns(self) -> int:
+        return max(a.columns for a in self.aisles)
 
 
 @dataclass(frozen=True)
@@ -101,7 +137,7 @@ class ArrivalConfig:
     vehicles: int = 48                   # arrivals per run
     mean_headway_s: float = 2.0          # 1/lambda, mean of the exponential inter-arrival times
     forward_probability: float = 0.5     # chance that a vehicle's final maneuver is forward parking
-    inner_lane_probability: float = 0.5  # 2L: chance that a vehicle picks the inner lane
+    left_lane_probability: float = 0.5   # 2L: chance that a vehicle picks the left lane
 
 
 @dataclass(frozen=True)
@@ -110,7 +146,7 @@ class PolicyConfig:
                                          # "module:attribute" of a user policy
     dp: int = 4                          # search interval Delta p (IS, FS)
     lanes: int = 1                       # lanes open: 1 (1L) or 2 (2L)
-    one_lane: Literal["inner", "outer"] = "inner"  # the lane open under 1L
+    one_lane: str = "left"               # the lane open under 1L, by its name in lot.lane_names
 
 
 @dataclass(frozen=True)
@@ -295,14 +331,55 @@ def _positive(key: str, value: float) -> None:
         raise ConfigError(f"{key}: must be positive, got {value}")
 
 
+ROW_SIDES = ("left", "right")  # a row's side in its aisle's driving direction; its index is the row Y
+
+
+def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
+    """Aisles and turns that join into one driving path, with rows that do not overlap."""
+    if not lot.aisles:
+        raise ConfigError("lot.aisles: a lot needs at least one aisle")
+    if len(lot.turns) != len(lot.aisles) - 1:
+        raise ConfigError(f"lot.turns: {len(lot.turns)} turns for {len(lot.aisles)} aisles "
+                          f"(a U-turn joins each aisle to the next: need {len(lot.aisles) - 1})")
+    names = [a.name for a in lot.aisles]
+    w, depth = lot.lane_width_m, lot.spot_depth_m
+    for i, a in enumerate(lot.aisles):
+        key = f"lot.aisles[{i}]"
+        if not a.name or names.count(a.name) > 1:
+            raise ConfigError(f"{key}.name: {a.name!r} must be a unique, non-empty name")
+        if a.columns < 1:
+            raise ConfigError(f"{key}.columns: must be at least 1, got {a.columns}")
+        if len(set(a.rows)) != len(a.rows) or not set(a.rows) <= set(ROW_SIDES):
+            raise ConfigError(f"{key}.rows: {list(a.rows)} must list 'left' and/or 'right' at most once each")
+    for i, (a, b, turn) in enumerate(zip(lot.aisles, lot.aisles[1:], lot.turns)):
+        key = f"lot.turns[{i}]"
+        for name in ("inner_radius_m", "outer_radius_m", "area_width_m"):
+            _positive(f"{key}.{name}", getattr(turn, name))
+        gap = abs(b.center_y_m - a.center_y_m)
+        # the rows facing each other across the gap between the two aisles' centre lines
+        up = b.center_y_m > a.center_y_m
+        direction = 1 if i % 2 == 0 else -1
+        # the side of each aisle that faces the other: the same side, as b drives the other way
+        side = "left" if up == (direction > 0) else "right"
+        need = 2 * w + depth * ((side in a.rows) + (side in b.rows))
+        if gap < need - 1e-9:
+            raise ConfigError(f"lot.aisles[{i + 1}].center_y_m: {b.center_y_m} m puts aisle {b.name!r} "
+                              f"{gap:g} m from aisle {a.name!r}: their lanes and rows overlap (need {need:g} m)")
+        if turn.outer_radius_m - turn.inner_radius_m < w - 1e-9:
+            raise ConfigError(f"{key}.outer_radius_m: lanes in the turn closer than the lane width")
+        if 2 * turn.inner_radius_m > gap - w + 1e-9 or 2 * turn.outer_radius_m > gap + w + 1e-9:
+            raise ConfigError(f"{key}: radii {turn.inner_radius_m} / {turn.outer_radius_m} m cannot join "
+                              f"aisles {a.name!r} and {b.name!r}, {gap:g} m apart")
+        if turn.outer_radius_m + veh.width_m / 2 > turn.area_width_m + 1e-9:
+            raise ConfigError(f"{key}.outer_radius_m: {turn.outer_radius_m} m turn does not fit the "
+                              f"{turn.area_width_m} m turning area")
+
+
 def validate(cfg: ScenarioConfig) -> None:
     """Reject impossible settings with a message naming the key."""
     lot, veh = cfg.lot, cfg.vehicle
-    for name in ("spot_width_m", "spot_depth_m", "lane_width_m", "turning_area_width_m",
-                 "inner_turn_radius_m", "outer_turn_radius_m", "approach_length_m", "exit_length_m"):
+    for name in ("spot_width_m", "spot_depth_m", "lane_width_m", "approach_length_m", "exit_length_m"):
         _positive(f"lot.{name}", getattr(lot, name))
-    if lot.columns < 1:
-        raise ConfigError(f"lot.columns: must be at least 1, got {lot.columns}")
     for name in ("length_m", "width_m", "wheelbase_m", "max_steer_rad", "max_accel_mps2",
                  "max_speed_mps", "max_steer_rate_radps"):
         _positive(f"vehicle.{name}", getattr(veh, name))
@@ -319,29 +396,23 @@ def validate(cfg: ScenarioConfig) -> None:
     if veh.width_m >= lot.lane_width_m:
         raise ConfigError(f"lot.lane_width_m: {lot.lane_width_m} m lane is not wider than the "
                           f"{veh.width_m} m vehicle")
-    half_row = lot.lane_width_m + lot.spot_depth_m
-    if lot.far_center_y_m - lot.near_center_y_m < 2 * half_row - 1e-9:
-        raise ConfigError(f"lot.far_center_y_m: aisles {lot.far_center_y_m - lot.near_center_y_m} m apart "
-                          f"overlap (need at least {2 * half_row} m)")
-    gap = lot.far_center_y_m - lot.near_center_y_m
-    for name, radius, offset in (("inner_turn_radius_m", lot.inner_turn_radius_m, lot.lane_width_m / 2),
-                                 ("outer_turn_radius_m", lot.outer_turn_radius_m, -lot.lane_width_m / 2)):
-        if 2 * radius > gap - 2 * offset + 1e-9:
-            raise ConfigError(f"lot.{name}: {radius} m is too large for aisles {gap} m apart")
-        if radius + veh.width_m / 2 > lot.turning_area_width_m + 1e-9:
-            raise ConfigError(f"lot.{name}: {radius} m turn does not fit the "
-                              f"{lot.turning_area_width_m} m turning area")
-    if lot.outer_turn_radius_m - lot.inner_turn_radius_m < lot.lane_width_m - 1e-9:
-        raise ConfigError("lot.outer_turn_radius_m: lanes in the U-turn closer than the lane width")
-    n_spots = 4 * lot.columns
+    validate_aisles(lot, veh)
+    n_spots = lot.n_spots
     if not 0 < lot.initially_free <= n_spots - len(lot.always_occupied):
         raise ConfigError(f"lot.initially_free: {lot.initially_free} is not in "
                           f"[1, {n_spots - len(lot.always_occupied)}]")
+    names = [a.name for a in lot.aisles]
     for i, ref in enumerate(lot.always_occupied):
-        if ref.section not in ("near", "far") or not 0 <= ref.X < lot.columns or ref.Y not in (0, 1):
+        aisle = next((a for a in lot.aisles if a.name == ref.section), None)
+        if aisle is None or not 0 <= ref.X < aisle.columns or ref.Y not in (0, 1) \
+                or ROW_SIDES[ref.Y] not in aisle.rows:
             raise ConfigError(f"lot.always_occupied[{i}]: no spot {ref.section} X={ref.X} Y={ref.Y}")
-    if sorted(lot.search_order) != ["far", "near"]:
-        raise ConfigError(f"lot.search_order: must name 'far' and 'near' once each, got {list(lot.search_order)}")
+    if sorted(lot.search_order) != sorted(names):
+        raise ConfigError(f"lot.search_order: must name every aisle once ({', '.join(names)}), "
+                          f"got {list(lot.search_order)}")
+    if len(lot.lane_names) != 2 or len(set(lot.lane_names)) != 2 or not all(lot.lane_names):
+        raise ConfigError(f"lot.lane_names: must be two different names (left lane, right lane), "
+                          f"got {list(lot.lane_names)}")
     if lot.takeover_before_gate_m < 0 or lot.takeover_before_gate_m > lot.grid_margin_before_gate_m:
         raise ConfigError(f"lot.takeover_before_gate_m: {lot.takeover_before_gate_m} must be in "
                           f"[0, lot.grid_margin_before_gate_m]")
@@ -359,15 +430,18 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"arrivals.vehicles: {arr.vehicles} vehicles but only "
                           f"{lot.initially_free} free spots (lot.initially_free)")
     _positive("arrivals.mean_headway_s", arr.mean_headway_s)
-    for name in ("forward_probability", "inner_lane_probability"):
+    for name in ("forward_probability", "left_lane_probability"):
         p = getattr(arr, name)
         if not 0.0 <= p <= 1.0:
             raise ConfigError(f"arrivals.{name}: must be in [0, 1], got {p}")
     pol = cfg.policy
     if pol.name not in ("rs", "is", "fs", "sumo") and ":" not in pol.name:
         raise ConfigError(f"policy.name: {pol.name!r} is not rs, is, fs, sumo or 'module:attribute'")
-    if not 0 <= pol.dp < lot.columns:
-        raise ConfigError(f"policy.dp: {pol.dp} is not in [0, {lot.columns - 1}]")
+    if not 0 <= pol.dp < lot.max_columns:
+        raise ConfigError(f"policy.dp: {pol.dp} is not in [0, {lot.max_columns - 1}]")
+    if pol.one_lane not in lot.lane_names:
+        raise ConfigError(f"policy.one_lane: {pol.one_lane!r} is not a lane of the lot "
+                          f"({', '.join(lot.lane_names)}, lot.lane_names)")
     if pol.lanes not in (1, 2):
         raise ConfigError(f"policy.lanes: must be 1 or 2, got {pol.lanes}")
     man = cfg.maneuvers
@@ -389,7 +463,7 @@ def validate(cfg: ScenarioConfig) -> None:
 
 
 __all__ = [
-    "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "ManeuverConfig",
+    "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "ManeuverConfig",
     "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
-    "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
+    "TurnConfig", "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

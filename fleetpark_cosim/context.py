@@ -119,5 +119,5 @@ def check_takeover_line(cfg: ScenarioConfig, lot: Lot, grid: Grid, maneuvers: Li
     if front_x > leftmost + 1e-9:
         need = gate_x - leftmost + cfg.grid.footprint_ds_m / 2
         raise ConfigError(f"lot.takeover_before_gate_m: {cfg.lot.takeover_before_gate_m} m lets vehicles wait "
-                          f"inside the maneuver area of spot {worst.spot_id} ({worst.section.value} X={worst.X} "
+                          f"inside the maneuver area of spot {worst.spot_id} ({worst.section} X={worst.X} "
                           f"Y={worst.Y}), which reaches x = {leftmost:g} m; need at least {need:.2f} m")

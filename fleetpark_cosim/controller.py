@@ -204,8 +204,8 @@ class Controller:
         self.agents.append(agent)
         self.agents.sort(key=_by_priority)
         event = Event(t_s, vehicle_id, EventKind.ASSIGNED,
-                      f"spot={spot.spot_id} section={spot.section.value} X={spot.X} Y={spot.Y} "
-                      f"lane={lane.value} pose={pose.value}")
+                      f"spot={spot.spot_id} section={spot.section} X={spot.X} Y={spot.Y} "
+                      f"lane={self.lot.lane_name(lane)} pose={pose.value}")
         return agent, event
 
     # ------------------------------------------------------------------ one step

@@ -26,7 +26,7 @@ from .context import LotContext, context_for
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
 from .geometry import rear_axle_to_center
-from .layout import LaneId, SectionId
+from .layout import LaneId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.bridge import SumoBridge
@@ -70,7 +70,7 @@ class CoSimulation:
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
         self.controller = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers, policy, self.lot_state)
-        records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, a.lane.value, a.pose.value)
+        records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, ctx.lot.lane_name(a.lane), a.pose.value)
                    for a in self.arrivals}
         self.log = RunLog(records, detailed)
         if detailed:
@@ -86,7 +86,7 @@ class CoSimulation:
             self._capture_lane = {a.vehicle_id: index[a.lane] for a in self.arrivals}
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
-        self.near_aisle = ctx.lot.aisle(SectionId.NEAR)
+        self.entrance_aisle = ctx.lot.aisles[0]  # vehicles are taken over on its lanes' approach
         self.entered: set[str] = set()
         self.n_arrived = 0
         self.n_parked = 0
@@ -198,13 +198,13 @@ class CoSimulation:
             arrival = self.by_id[av.vehicle_id]
             self.bridge.take_over(av.vehicle_id)
             lane_path = self.ctx.lot.lane(arrival.lane)
-            s0 = lane_path.s_of_x_in_aisle(self.near_aisle, av.pose.x + self.controller.ref_offset)
+            s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)
             agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
                                                  s0, t)
             self.entered.add(av.vehicle_id)
             rec = self.log.records[av.vehicle_id]
             rec.enter_lot_s = t
-            rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section.value, agent.spot.X, agent.spot.Y,
+            rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section, agent.spot.X, agent.spot.Y,
                                                       agent.spot.spot_id)
             events.append(event)
             if self.recorder is not None:
@@ -215,7 +215,7 @@ class CoSimulation:
         """Arrival at the system (t0): joining the outside queue, or the gate if there is none."""
         while self.n_arrived < len(self.arrivals) and self.arrivals[self.n_arrived].t_s <= t + 1e-9:
             a = self.arrivals[self.n_arrived]
-            events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={a.lane.value}"))
+            events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
             self.n_arrived += 1
 
     def _plan_xy(self, agent: Agent) -> np.ndarray:

@@ -1,14 +1,18 @@
-"""The parking lot: sections (aisles), spots, lane centre lines, walls and gates.
+"""The parking lot: aisles (sections), spots, lane centre lines, walls and gates.
 
 Geometry only: frozen values and pure functions, built once per lot from a `LotConfig`.
-The paper's lot (SPEC "World frame and the paper's lot") is one instance of the general
-model: a lot is a list of aisles, each a straight two-lane driving corridor with a row of
-spots on each side, joined by turns into one driving path per lane.
+A lot is a list of aisles, each a straight two-lane driving corridor with a row of spots on
+either side (or one, or none), joined by U-turns into one driving path per lane
+(docs/layouts.md). The paper's lot (SPEC "World frame and the paper's lot") is two aisles
+joined by one U-turn.
+
+Lanes are named by their side in the driving direction: the left and the right lane. Lanes
+never cross in a turn, so a lane path is the left (or right) lane of every aisle it passes.
 
 Each aisle has a local frame: x along its driving direction, y to the left of it, origin on
-the aisle's centre line (midway between its two lanes) at world x = 0. The inner lane is at
-local y = +lane_width/2, the outer lane at -lane_width/2; the spot row next to the inner lane
-(Y = 0) is on the left, the row next to the outer lane (Y = 1) on the right.
+the aisle's centre line (midway between its two lanes) at world x = 0. The left lane is at
+local y = +lane_width/2, the right lane at -lane_width/2; the spot row on the left (Y = 0) is
+next to the left lane, the row on the right (Y = 1) next to the right lane.
 """
 
 from __future__ import annotations
@@ -23,20 +27,18 @@ from functools import cached_property
 
 import numpy as np
 
-from .config import LotConfig, SpotRef
+from .config import LotConfig, SpotRef, TurnConfig
 from .geometry import Rect
 
 
-class SectionId(str, Enum):
-    """The paper's two blocks: NEAR is passed first (lanes at y = -1.5 / +1.5), FAR after the U-turn."""
-
-    NEAR = "near"
-    FAR = "far"
-
-
 class LaneId(str, Enum):
-    INNER = "inner"
-    OUTER = "outer"
+    """A lane by its side in the driving direction (the same along the whole lane path)."""
+
+    LEFT = "left"
+    RIGHT = "right"
+
+
+ROW_Y = {LaneId.LEFT: 0, LaneId.RIGHT: 1}  # the row Y next to each lane: the row on the lane's side
 
 
 class RowSide(str, Enum):
@@ -56,16 +58,21 @@ class Aisle:
     """One section: a straight corridor with its local frame (see module docstring).
 
     world x = direction * local x,  world y = center_y + direction * local y.
+    It spans world x from x_start (where vehicles enter it) to x_end, columns spots per row.
     """
 
-    section: SectionId
+    section: str
     center_y: float
     direction: int
     lane_width: float
+    x_start: float = 0.0
+    x_end: float = 0.0
+    columns: int = 0
+    rows: tuple[int, ...] = (0, 1)   # the row indices Y present (0 = left, 1 = right)
 
     def lane_offset(self, lane: LaneId) -> float:
         """Local y of a lane's centre line."""
-        return self.lane_width / 2.0 if lane is LaneId.INNER else -self.lane_width / 2.0
+        return self.lane_width / 2.0 if lane is LaneId.LEFT else -self.lane_width / 2.0
 
     def to_world(self, lx: np.ndarray | float, ly: np.ndarray | float,
                  heading: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -81,13 +88,28 @@ class Aisle:
         return (d * np.asarray(wx, dtype=float), d * (np.asarray(wy, dtype=float) - self.center_y),
                 np.asarray(heading, dtype=float) - rot)
 
+    @property
+    def x_low(self) -> float:
+        return min(self.x_start, self.x_end)
+
+    @property
+    def x_high(self) -> float:
+        return max(self.x_start, self.x_end)
+
+    def extent(self, spot_depth: float) -> tuple[float, float]:
+        """World y of the aisle's lower and upper edge: a row's back line, or the road edge."""
+        w = self.lane_width
+        left, right = (w + spot_depth if 0 in self.rows else w), (w + spot_depth if 1 in self.rows else w)
+        up, down = (left, right) if self.direction > 0 else (right, left)
+        return self.center_y - down, self.center_y + up
+
 
 @dataclass(frozen=True)
 class Spot:
-    """A parking spot. X = 0 is the column farthest along the driving path, Y = 0 the row next to the inner lane."""
+    """A parking spot. X = 0 is the column farthest along the driving path, Y = 0 the row on the left."""
 
     spot_id: int
-    section: SectionId
+    section: str
     X: int
     Y: int
     x_center: float
@@ -102,7 +124,7 @@ class Spot:
 
     def row_side(self, lane: LaneId) -> RowSide:
         """Whether this spot is next to `lane` or across the other lane."""
-        next_to_lane = (self.Y == 0) == (lane is LaneId.INNER)
+        next_to_lane = self.Y == ROW_Y[lane]
         return RowSide.OWN if next_to_lane else RowSide.ACROSS
 
 
@@ -154,6 +176,7 @@ class LanePath:
 
     lane: LaneId
     pieces: tuple[Piece, ...]
+    aisle_pieces: tuple[tuple[str, int], ...] = ()  # (section, index of its straight piece) per aisle
 
     @cached_property
     def _starts(self) -> np.ndarray:
@@ -213,12 +236,17 @@ class LanePath:
 
     def s_of_x_in_aisle(self, aisle: Aisle, world_x: float) -> float:
         """Arc length at which the lane, inside `aisle`, passes world x (aisles are straight)."""
-        first = aisle.section is SectionId.NEAR
-        line = self.pieces[0] if first else self.pieces[-1]
+        i = dict(self.aisle_pieces)[aisle.section]
+        line = self.pieces[i]
         assert isinstance(line, Line)
-        start = 0.0 if first else float(self._starts[-2])
+        start = float(self._starts[i])
         u = (world_x - line.x0) / math.cos(line.heading)
         return start + u
+
+    def aisle_span(self, section: str) -> tuple[float, float]:
+        """The arc lengths (s0, s1) of the lane's straight piece in the aisle `section`."""
+        i = dict(self.aisle_pieces)[section]
+        return float(self._starts[i]), float(self._starts[i + 1])
 
 
 @dataclass(frozen=True)
@@ -235,27 +263,47 @@ class Lot:
     bounds: Rect
     always_occupied: frozenset[int]
 
-    def aisle(self, section: SectionId) -> Aisle:
-        return next(a for a in self.aisles if a.section is section)
+    def aisle(self, section: str) -> Aisle:
+        return self._by_section[section]
+
+    @cached_property
+    def _by_section(self) -> dict[str, Aisle]:
+        return {a.section: a for a in self.aisles}
 
     def lane(self, lane: LaneId) -> LanePath:
         return next(p for p in self.lanes if p.lane is lane)
 
-    def spot_at(self, section: SectionId, X: int, Y: int) -> Spot:
+    def spot_at(self, section: str, X: int, Y: int) -> Spot:
         return self._by_address[(section, X, Y)]
 
+    def has_spot(self, section: str, X: int, Y: int) -> bool:
+        return (section, X, Y) in self._by_address
+
     @cached_property
-    def _by_address(self) -> dict[tuple[SectionId, int, int], Spot]:
+    def _by_address(self) -> dict[tuple[str, int, int], Spot]:
         return {(s.section, s.X, s.Y): s for s in self.spots}
 
     @property
     def columns(self) -> int:
-        return self.config.columns
+        """The most columns of any section: the range of the search interval dp."""
+        return self.config.max_columns
+
+    def section_columns(self, section: str) -> int:
+        """N_X of a section."""
+        return self.aisle(section).columns
 
     @property
-    def search_order(self) -> tuple[SectionId, ...]:
-        """Sections in the order the coordinator fills them (SPEC: the far section first)."""
-        return tuple(SectionId(s) for s in self.config.search_order)
+    def search_order(self) -> tuple[str, ...]:
+        """Sections in the order the coordinator fills them (the paper's lot: the far section first)."""
+        return tuple(self.config.search_order)
+
+    def lane_name(self, lane: LaneId) -> str:
+        """A lane's name in the outputs and in policy.one_lane (lot.lane_names)."""
+        return self.config.lane_names[0 if lane is LaneId.LEFT else 1]
+
+    def lane_named(self, name: str) -> LaneId:
+        """The lane with this name in lot.lane_names."""
+        return LaneId.LEFT if name == self.config.lane_names[0] else LaneId.RIGHT
 
     def spot_local_x(self, spot: Spot) -> float:
         """The spot centre's x in its aisle's local frame."""
@@ -273,69 +321,144 @@ def geometry_hash(payload: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+class LayoutError(ValueError):
+    """A lot description that does not make a lot; the message names the bad value."""
+
+
+def build_aisles(cfg: LotConfig) -> tuple[Aisle, ...]:
+    """The aisles in driving order: the first drives +x from the gate, each next one back from
+    where the previous one ends."""
+    aisles = []
+    x = cfg.x_start_m
+    for i, a in enumerate(cfg.aisles):
+        d = 1 if i % 2 == 0 else -1
+        x_end = x + d * a.columns * cfg.spot_width_m
+        rows = tuple(sorted(ROW_SIDE_Y[side] for side in a.rows))
+        aisles.append(Aisle(a.name, a.center_y_m, d, cfg.lane_width_m, x, x_end, a.columns, rows))
+        x = x_end
+    return tuple(aisles)
+
+
+ROW_SIDE_Y = {"left": 0, "right": 1}
+
+
 def build_lot(cfg: LotConfig) -> Lot:
-    """Build the paper-style lot: two aisles joined by a U-turn at the right end (SPEC geometry)."""
-    w = cfg.lane_width_m
-    half_row = w + cfg.spot_depth_m  # from the aisle centre line to the back of a row
-    near = Aisle(SectionId.NEAR, cfg.near_center_y_m, +1, w)
-    far = Aisle(SectionId.FAR, cfg.far_center_y_m, -1, w)
-    x0 = cfg.x_start_m
-    x1 = x0 + cfg.columns * cfg.spot_width_m
+    """Build the lot: its aisles, their spots, the two lane paths, walls, gates and grid bounds."""
+    aisles = build_aisles(cfg)
     spots: list[Spot] = []
-    for aisle in (near, far):
-        for Y in (0, 1):
+    for aisle in aisles:
+        for Y in aisle.rows:
             side = 1.0 if Y == 0 else -1.0  # local y sign: Y = 0 is left of the driving direction
-            ly = side * (w + cfg.spot_depth_m / 2.0)
+            ly = side * (cfg.lane_width_m + cfg.spot_depth_m / 2.0)
             _, wy, _ = aisle.to_world(0.0, ly, 0.0)
-            for c in range(cfg.columns):
-                xc = x0 + (c + 0.5) * cfg.spot_width_m
+            for c in range(aisle.columns):
+                xc = aisle.x_low + (c + 0.5) * cfg.spot_width_m
                 # X = 0 is the column farthest along the driving path.
-                X = cfg.columns - 1 - c if aisle.direction > 0 else c
+                X = aisle.columns - 1 - c if aisle.direction > 0 else c
                 spots.append(Spot(len(spots), aisle.section, X, Y, xc, float(wy),
                                   cfg.spot_width_m, cfg.spot_depth_m))
-    lanes = tuple(_lane_path(cfg, near, far, lane) for lane in (LaneId.INNER, LaneId.OUTER))
-    y_bottom = near.center_y - half_row
-    y_top = far.center_y + half_row
-    x_wall = x1 + cfg.turning_area_width_m
-    walls = (
-        ((x0, y_bottom), (x_wall, y_bottom)),
-        ((x_wall, y_bottom), (x_wall, y_top)),
-        ((x_wall, y_top), (x0, y_top)),
-        ((x0, near.center_y + half_row), (x0, far.center_y - half_row)),  # back-to-back rows' end
-    )
-    entrance = ((x0, near.center_y - w), (x0, near.center_y + w))
-    outlet = ((x0, far.center_y - w), (x0, far.center_y + w))
-    margin = cfg.grid_margin_before_gate_m
-    bounds = Rect(math.floor(x0 - margin), math.ceil(x_wall), math.floor(y_bottom), math.ceil(y_top))
+    lanes = tuple(_lane_path(cfg, aisles, lane) for lane in LaneId)
+    walls = _walls(cfg, aisles)
+    w = cfg.lane_width_m
+    first, last = aisles[0], aisles[-1]
+    entrance = ((first.x_start, first.center_y - w), (first.x_start, first.center_y + w))
+    outlet = ((last.x_end, last.center_y - w), (last.x_end, last.center_y + w))
+    xs = [p[0] for wall in walls for p in wall] + [first.x_start - cfg.grid_margin_before_gate_m]
+    ys = [p[1] for wall in walls for p in wall]
+    for aisle in aisles:
+        xs += [aisle.x_low, aisle.x_high]
+        ys += list(aisle.extent(cfg.spot_depth_m))
+    bounds = Rect(math.floor(min(xs)), math.ceil(max(xs)), math.floor(min(ys)), math.ceil(max(ys)))
     occupied = frozenset(_resolve_refs(spots, cfg.always_occupied))
-    return Lot(cfg, (near, far), tuple(spots), lanes, walls, entrance, outlet, bounds, occupied)
+    return Lot(cfg, aisles, tuple(spots), lanes, walls, entrance, outlet, bounds, occupied)
 
 
-def _lane_path(cfg: LotConfig, near: Aisle, far: Aisle, lane: LaneId) -> LanePath:
-    x0 = cfg.x_start_m
-    x1 = x0 + cfg.columns * cfg.spot_width_m
-    radius = cfg.inner_turn_radius_m if lane is LaneId.INNER else cfg.outer_turn_radius_m
-    _, y_near, _ = near.to_world(0.0, near.lane_offset(lane), 0.0)
-    _, y_far, _ = far.to_world(0.0, far.lane_offset(lane), 0.0)
-    c_low = float(y_near) + radius
-    c_high = float(y_far) - radius
+def _walls(cfg: LotConfig, aisles: tuple[Aisle, ...]) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
+    """The lot's outline for drawing: the outer edges of the lowest and highest aisles (with the
+    turning areas at their ends), each turn's end wall and edges, and the wall between two
+    aisles at the end where they are not joined."""
+    depth = cfg.spot_depth_m
+    ext = [a.extent(depth) for a in aisles]
+    turn_x = {}  # aisle index -> the x of its turning area's outer wall, per end
+    walls: list[tuple[tuple[float, float], tuple[float, float]]] = []
+    turn_walls: list[tuple[tuple[float, float], tuple[float, float]]] = []
+    for i, turn in enumerate(cfg.turns):
+        a, b = aisles[i], aisles[i + 1]
+        x_wall = a.x_end + a.direction * turn.area_width_m
+        lo, hi = min(ext[i][0], ext[i + 1][0]), max(ext[i][1], ext[i + 1][1])
+        turn_x.setdefault(i, {})["end"] = x_wall
+        turn_x.setdefault(i + 1, {})["start"] = x_wall
+        turn_walls.append(((x_wall, lo), (x_wall, hi)))
+        lowest, highest = min(e[0] for e in ext), max(e[1] for e in ext)
+        if lo > lowest + 1e-9:
+            turn_walls.append(((a.x_end, lo), (x_wall, lo)))
+        if hi < highest - 1e-9:
+            turn_walls.append(((x_wall, hi), (a.x_end, hi)))
+    low_i = min(range(len(aisles)), key=lambda i: ext[i][0])
+    high_i = max(range(len(aisles)), key=lambda i: ext[i][1])
+
+    def span(i: int) -> tuple[float, float]:
+        a = aisles[i]
+        ends = turn_x.get(i, {})
+        xs = [a.x_start, a.x_end, *ends.values()]
+        return min(xs), max(xs)
+
+    x0, x1 = span(low_i)
+    walls.append(((x0, ext[low_i][0]), (x1, ext[low_i][0])))
+    walls += turn_walls
+    x0, x1 = span(high_i)
+    walls.append(((x1, ext[high_i][1]), (x0, ext[high_i][1])))
+    for i in range(len(aisles) - 1):
+        a, b = aisles[i], aisles[i + 1]
+        lower, upper = (i, i + 1) if a.center_y < b.center_y else (i + 1, i)
+        walls.append(((a.x_start, ext[lower][1]), (a.x_start, ext[upper][0])))
+    return tuple(walls)
+
+
+def _lane_path(cfg: LotConfig, aisles: tuple[Aisle, ...], lane: LaneId) -> LanePath:
+    """The lane's centre line: each aisle's straight piece, joined by the turns (quarter circle,
+    straight piece, quarter circle; docs/layouts.md)."""
+    pieces: list[Piece] = []
+    aisle_pieces: list[tuple[str, int]] = []
+    for i, aisle in enumerate(aisles):
+        _, y_lane, _ = aisle.to_world(0.0, aisle.lane_offset(lane), 0.0)
+        aisle_pieces.append((aisle.section, len(pieces)))
+        pieces.append(Line(aisle.x_start, float(y_lane), 0.0 if aisle.direction > 0 else math.pi,
+                           abs(aisle.x_end - aisle.x_start)))
+        if i == len(cfg.turns):
+            break
+        nxt = aisles[i + 1]
+        _, y_next, _ = nxt.to_world(0.0, nxt.lane_offset(lane), 0.0)
+        pieces += _u_turn(cfg.turns[i], aisle, float(y_lane), float(y_next), lane)
+    return LanePath(lane, tuple(pieces), tuple(aisle_pieces))
+
+
+def _u_turn(turn: TurnConfig, aisle: Aisle, y_from: float, y_to: float, lane: LaneId) -> list[Piece]:
+    """A lane's U-turn from `aisle`'s end at y_from to the next aisle at y_to: a quarter circle,
+    a straight piece across (if the radius leaves one), a quarter circle."""
+    d = aisle.direction
+    up = 1.0 if y_to > y_from else -1.0
+    turn_sign = d * up  # +1: a left (counter-clockwise) turn
+    inner = LaneId.LEFT if turn_sign > 0 else LaneId.RIGHT
+    radius = turn.inner_radius_m if lane is inner else turn.outer_radius_m
+    x_turn = aisle.x_end
+    if up > 0:
+        c_low, c_high = y_from + radius, y_to - radius
+    else:
+        c_low, c_high = y_to + radius, y_from - radius
     if c_high < c_low - 1e-9:
-        raise ValueError(f"lot: turn radius {radius} m too large for the gap between the aisles")
-    pieces: list[Piece] = [
-        Line(x0, float(y_near), 0.0, x1 - x0),
-        Arc(x1, c_low, radius, -math.pi / 2, math.pi / 2),
-    ]
+        raise LayoutError(f"lot.turns: turn radius {radius} m too large for the gap between the aisles")
+    c_first, c_second = (c_low, c_high) if up > 0 else (c_high, c_low)
+    quarter = turn_sign * math.pi / 2
+    pieces: list[Piece] = [Arc(x_turn, c_first, radius, -up * math.pi / 2, quarter)]
     if c_high - c_low > 1e-9:
-        pieces.append(Line(x1 + radius, c_low, math.pi / 2, c_high - c_low))
-    pieces += [
-        Arc(x1, c_high, radius, 0.0, math.pi / 2),
-        Line(x1, float(y_far), math.pi, x1 - x0),
-    ]
-    return LanePath(lane, tuple(pieces))
+        pieces.append(Line(x_turn + d * radius, c_first, up * math.pi / 2, c_high - c_low))
+    pieces.append(Arc(x_turn, c_second, radius, 0.0 if d > 0 else math.pi, quarter))
+    return pieces
 
 
 def _resolve_refs(spots: list[Spot], refs: tuple[SpotRef, ...]) -> list[int]:
-    by_addr = {(s.section.value, s.X, s.Y): s.spot_id for s in spots}
+    by_addr = {(s.section, s.X, s.Y): s.spot_id for s in spots}
     ids = []
     for ref in refs:
         key = (ref.section, ref.X, ref.Y)

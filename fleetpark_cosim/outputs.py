@@ -87,7 +87,7 @@ class OccupancyBuffer:
 
 
 def spots_frame(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[int, str]) -> pd.DataFrame:
-    rows = [{"spot_id": s.spot_id, "section": s.section.value, "X": s.X, "Y": s.Y, "x_center": s.x_center,
+    rows = [{"spot_id": s.spot_id, "section": s.section, "X": s.X, "Y": s.Y, "x_center": s.x_center,
              "y_center": s.y_center, "width": s.width, "depth": s.depth,
              "initially_occupied": s.spot_id in initially_occupied, "assigned_to": assigned_to.get(s.spot_id, "")}
             for s in lot.spots]

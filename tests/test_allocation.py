@@ -22,10 +22,10 @@ from fleetpark_cosim.allocation import (AllocationError, AssignmentRequest, Fart
                                         LotState, RandomSearch, choose_lane, initial_occupancy, make_policy,
                                         spot_search)
 from fleetpark_cosim.config import LotConfig, PolicyConfig, load_config
-from fleetpark_cosim.layout import LaneId, Lot, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, Lot, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
-I, O = LaneId.INNER, LaneId.OUTER
+I, O = LaneId.LEFT, LaneId.RIGHT
 N_X = 22
 Addr = tuple[str, int, int]
 
@@ -42,7 +42,7 @@ def paper_lot() -> Lot:
 
 
 def ids(lot: Lot, addrs: Sequence[Addr]) -> frozenset[int]:
-    return frozenset(lot.spot_at(SectionId(s), X, Y).spot_id for s, X, Y in addrs)
+    return frozenset(lot.spot_at(s, X, Y).spot_id for s, X, Y in addrs)
 
 
 def assign_all(lot: Lot, name: str, dp: int, lanes: Sequence[LaneId],
@@ -54,7 +54,7 @@ def assign_all(lot: Lot, name: str, dp: int, lanes: Sequence[LaneId],
     for i, lane in enumerate(lanes):
         spot = policy.assign(AssignmentRequest(f"v{i}", i, lane), state)
         state.assign(f"v{i}", spot)
-        out.append((spot.section.value, spot.X, spot.Y))
+        out.append((spot.section, spot.X, spot.Y))
     return out
 
 
@@ -289,7 +289,7 @@ def test_is_dp1_fills_far_section_then_near_with_the_guard(lot: Lot) -> None:
     assert got == expected
     # The printed rule indeed never ends for vehicle 44.
     state = LotState(lot, ids(lot, got[:43]))
-    taken = lambda X, Y: state.is_taken(lot.spot_at(SectionId.FAR, X, Y).spot_id)  # noqa: E731
+    taken = lambda X, Y: state.is_taken(lot.spot_at("far", X, Y).spot_id)  # noqa: E731
     assert printed_spot_search(1, 21 + 1 + 1, 0, N_X, taken) == NO_END
 
 
@@ -357,7 +357,7 @@ def test_sections_in_search_order_with_the_same_x0(lot: Lot) -> None:
 
 
 def test_search_policies_raise_when_the_lot_is_full(lot: Lot) -> None:
-    everything = [(s.section.value, s.X, s.Y) for s in lot.spots]
+    everything = [(s.section, s.X, s.Y) for s in lot.spots]
     for name in ("is", "fs", "rs"):
         with pytest.raises(AllocationError, match="no free spot left for vehicle 'v0'"):
             assign_all(lot, name, 2, [I], everything)
@@ -366,9 +366,9 @@ def test_search_policies_raise_when_the_lot_is_full(lot: Lot) -> None:
 def test_search_x_within_the_spot_geometry(lot: Lot) -> None:
     """X = 0 of the far section is at the outlet end, of the near section at the U-turn end (SPEC)."""
     first_far = assign_all(lot, "fs", 0, [I])
-    spot = lot.spot_at(SectionId.FAR, *first_far[0][1:])
+    spot = lot.spot_at("far", *first_far[0][1:])
     assert spot.x_center == pytest.approx(-31.5) and spot.y_center == pytest.approx(10.5)  # inner-side row
-    near0 = lot.spot_at(SectionId.NEAR, 0, 0)
+    near0 = lot.spot_at("near", 0, 0)
     assert near0.x_center == pytest.approx(31.5) and near0.y_center == pytest.approx(5.5)
 
 
@@ -419,8 +419,8 @@ def test_rs_is_reproducible_with_its_seed(paper_lot: Lot) -> None:
 
 def test_one_lane_is_the_configured_lane_and_draws_nothing() -> None:
     rng = np.random.default_rng(1)
-    assert {choose_lane(PolicyConfig(lanes=1, one_lane="inner"), 0.0, rng) for _ in range(20)} == {I}
-    assert {choose_lane(PolicyConfig(lanes=1, one_lane="outer"), 1.0, rng) for _ in range(20)} == {O}
+    assert {choose_lane(PolicyConfig(lanes=1, one_lane="left"), 0.0, rng) for _ in range(20)} == {I}
+    assert {choose_lane(PolicyConfig(lanes=1, one_lane="right"), 1.0, rng) for _ in range(20)} == {O}
     assert rng.random() == np.random.default_rng(1).random()
 
 
@@ -443,7 +443,7 @@ def test_bad_lane_settings_raise() -> None:
     rng = np.random.default_rng(0)
     with pytest.raises(AllocationError, match="policy.lanes: .* got 3"):
         choose_lane(PolicyConfig(lanes=3), 0.5, rng)
-    with pytest.raises(AllocationError, match="inner_lane_probability: .* 1.5"):
+    with pytest.raises(AllocationError, match="left_lane_probability: .* 1.5"):
         choose_lane(PolicyConfig(lanes=2), 1.5, rng)
 
 

@@ -19,7 +19,9 @@ def paper_dict() -> dict:
 
 def test_paper_config_holds_the_spec_values():
     cfg = load_config(DEFAULT_CONFIG)
-    assert (cfg.lot.columns, cfg.lot.spot_width_m, cfg.lot.spot_depth_m) == (22, 3.0, 5.0)
+    assert [(a.name, a.center_y_m, a.columns) for a in cfg.lot.aisles] == [("near", 0.0, 22), ("far", 16.0, 22)]
+    assert (cfg.lot.spot_width_m, cfg.lot.spot_depth_m, cfg.lot.n_spots) == (3.0, 5.0, 88)
+    assert [(t.inner_radius_m, t.outer_radius_m, t.area_width_m) for t in cfg.lot.turns] == [(4.0, 7.0, 9.0)]
     assert (cfg.vehicle.length_m, cfg.vehicle.width_m, cfg.vehicle.wheelbase_m) == (4.7, 2.0, 2.7)
     assert cfg.vehicle.shape.front_m == pytest.approx(3.7) and cfg.vehicle.shape.rear_m == 1.0
     assert (cfg.grid.cell_m, cfg.grid.preview_steps) == (1.0, 15)
@@ -38,7 +40,7 @@ def test_paper_config_holds_the_spec_values():
     ("arrivals", "mean_headway_s", -2.0, "arrivals.mean_headway_s: must be positive"),
     ("arrivals", "vehicles", 60, "arrivals.vehicles: 60 vehicles but only 48 free spots"),
     ("lot", "spot_width_m", 1.8, "lot.spot_width_m: 1.8 m spot is not wider than the 2.0 m vehicle"),
-    ("lot", "inner_turn_radius_m", 9.0, "lot.inner_turn_radius_m"),
+    ("lot", "search_order", ["far"], "lot.search_order: must name every aisle once"),
     ("timing", "playback", "fast", "timing.playback: 'fast' is not one of per_step, physical"),
     ("vehicle", "width_m", True, "vehicle.width_m: expected a number"),
     ("maneuvers", "replan_max_iter", 0, "maneuvers.replan_max_iter: must be at least 1, got 0"),

@@ -14,7 +14,7 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s, queue_shape
 from fleetpark_cosim.frames import EventKind, Mode
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
-from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 
@@ -97,7 +97,7 @@ def make_controller(world, spots, shapes=None, replan_result=None):
 
 def near_spot(lot, column_x):
     """The near-aisle inner-side spot (Y = 0) whose centre is at world x = column_x."""
-    return next(s for s in lot.spots if s.section is SectionId.NEAR and s.Y == 0 and s.x_center == column_x)
+    return next(s for s in lot.spots if s.section == "near" and s.Y == 0 and s.x_center == column_x)
 
 
 def yields(outcome, vehicle_id):
@@ -108,7 +108,7 @@ def test_eq1_free_vehicle_moves_v_ref_dt_per_step(world):
     cfg, lot, _, _ = world
     spot = near_spot(lot, 19.5)
     ctl, _ = make_controller(world, {"a": spot})
-    agent, _ = ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)
+    agent, _ = ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
     for k in range(10):
         ctl.step(k * 0.1)
     assert agent.mode is Mode.QUEUING
@@ -119,7 +119,7 @@ def test_queuing_vehicle_reaches_maneuver_start_exactly_and_parks(world):
     _, lot, _, _ = world
     spot = near_spot(lot, -22.5)
     ctl, _ = make_controller(world, {"a": spot})
-    agent, _ = ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)
+    agent, _ = ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
     parked_at = None
     for k in range(200):
         out = ctl.step(k * 0.1)
@@ -139,8 +139,8 @@ def test_5a_queuing_vehicle_yields_to_body_ahead_and_goes_when_clear(world):
     far = near_spot(lot, 31.5)
     far2 = near_spot(lot, 28.5)
     ctl, _ = make_controller(world, {"a": far, "b": far2})
-    ctl.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, 10.0, 0.0)
-    b, _ = ctl.admit("b", 1, LaneId.INNER, ParkPose.FORWARD, 3.0, 0.0)   # D(b) reaches a's rear (s = 9)
+    ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, 10.0, 0.0)
+    b, _ = ctl.admit("b", 1, LaneId.LEFT, ParkPose.FORWARD, 3.0, 0.0)   # D(b) reaches a's rear (s = 9)
     a = ctl.agents[0]
     a.s_start = a.s  # hold a in place: it is at its (pretend) maneuver start
     out = ctl.step(0.0)
@@ -148,14 +148,14 @@ def test_5a_queuing_vehicle_yields_to_body_ahead_and_goes_when_clear(world):
     assert b.s == 3.0
 
     ctl2, _ = make_controller(world, {"a": far, "b": far2})
-    ctl2.admit("a", 0, LaneId.INNER, ParkPose.FORWARD, 10.0, 0.0)
-    b2, _ = ctl2.admit("b", 1, LaneId.INNER, ParkPose.FORWARD, -5.0, 0.0)  # D(b) ends 2.9 m short of a
+    ctl2.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, 10.0, 0.0)
+    b2, _ = ctl2.admit("b", 1, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)  # D(b) ends 2.9 m short of a
     out2 = ctl2.step(0.0)
     assert not yields(out2, "b")
     assert b2.s == pytest.approx(-4.6)
 
 
-def _maneuvering(ctl, vehicle_id, index, spot, lane=LaneId.INNER, pose=ParkPose.FORWARD):
+def _maneuvering(ctl, vehicle_id, index, spot, lane=LaneId.LEFT, pose=ParkPose.FORWARD):
     agent, _ = ctl.admit(vehicle_id, index, lane, pose, 0.0, 0.0)
     agent.s = agent.s_start
     ctl._start_maneuver(agent, 0.0, type("O", (), {"events": []})())
@@ -170,7 +170,7 @@ def test_5b_queuing_vehicle_yields_to_earlier_maneuver_only(world):
     ctl, _ = make_controller(world, {"m": spot, "q": other}, shapes=shapes)
     m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)
     # D(q) ends near x = -3.1: in m's reversing area, short of m's body (from x = -2.5)
-    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)
+    q, _ = ctl.admit("q", 1, LaneId.LEFT, ParkPose.FORWARD, 20.2, 0.0)
     out = ctl.step(0.0)
     assert [e.rule for e in yields(out, "q")] == ["5b"]
     assert yields(out, "q")[0].other_vehicle_id == "m"
@@ -178,7 +178,7 @@ def test_5b_queuing_vehicle_yields_to_earlier_maneuver_only(world):
 
     # the same scene with the queuing vehicle arrived first: it ignores the later maneuver's reservation
     ctl2, _ = make_controller(world, {"m": spot, "q": other}, shapes=shapes)
-    q2, _ = ctl2.admit("q", 0, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)
+    q2, _ = ctl2.admit("q", 0, LaneId.LEFT, ParkPose.FORWARD, 20.2, 0.0)
     _maneuvering(ctl2, "m", 1, spot, pose=ParkPose.REVERSE)
     out2 = ctl2.step(0.0)
     assert not yields(out2, "q")
@@ -191,7 +191,7 @@ def test_6a_maneuver_yields_to_a_body_in_its_remaining_maneuver_and_goes_without
     other = near_spot(lot, 31.5)
     ctl, _ = make_controller(world, {"m": spot, "q": other})
     m = _maneuvering(ctl, "m", 0, spot)
-    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 37.0, 0.0)  # body x 3..7.7 on the lane: in m's way
+    q, _ = ctl.admit("q", 1, LaneId.LEFT, ParkPose.FORWARD, 37.0, 0.0)  # body x 3..7.7 on the lane: in m's way
     q.s_start = q.s
     out = ctl.step(0.0)
     assert [e.rule for e in yields(out, "m")] == ["6a"]
@@ -200,7 +200,7 @@ def test_6a_maneuver_yields_to_a_body_in_its_remaining_maneuver_and_goes_without
 
     ctl2, _ = make_controller(world, {"m": spot, "q": other})
     m2 = _maneuvering(ctl2, "m", 0, spot)
-    ctl2.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 50.0, 0.0)  # well past the spot
+    ctl2.admit("q", 1, LaneId.LEFT, ParkPose.FORWARD, 50.0, 0.0)  # well past the spot
     out2 = ctl2.step(0.0)
     assert not yields(out2, "m")
     assert m2.plan.k == 1
@@ -223,7 +223,7 @@ def test_6b_later_maneuver_yields_to_earlier_reserved_maneuver(world):
         ctl, _ = make_controller(world, {"a": spot_a, "b": spot_b}, shapes=shapes)
         order = {first: 0, second: 1}
         a = _maneuvering(ctl, "a", order["a"], spot_a, pose=ParkPose.FORWARD)
-        b = _maneuvering(ctl, "b", order["b"], spot_b, lane=LaneId.OUTER, pose=ParkPose.REVERSE)
+        b = _maneuvering(ctl, "b", order["b"], spot_b, lane=LaneId.RIGHT, pose=ParkPose.REVERSE)
         assert a.plan.footprints.remaining[0] & b.plan.footprints.remaining[0]
         assert not a.plan.footprints.remaining[0] & b.body_bits()
         assert not b.plan.footprints.remaining[0] & a.body_bits()
@@ -241,7 +241,7 @@ def _deadlock_scene(world, shapes, replan_result=None):
     other = near_spot(lot, 31.5)
     ctl, source = make_controller(world, {"m": spot, "q": other}, shapes=shapes, replan_result=replan_result)
     m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)   # reverses 6 m first: over q
-    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 0.0, 0.0)
+    q, _ = ctl.admit("q", 1, LaneId.LEFT, ParkPose.FORWARD, 0.0, 0.0)
     q.s = m.s_start - 6.5                                         # right behind m, D(q) meets m's body
     return ctl, source, m, q
 
@@ -303,8 +303,8 @@ def test_reservation_of_a_yielding_maneuver_follows_rules_reserve_maneuvers(worl
     ctl, _ = make_controller(world_r, {"m": spot, "q": near_spot(lot, 31.5), "b": near_spot(lot, 28.5)},
                              shapes=shapes)
     m = _maneuvering(ctl, "m", 0, spot, pose=ParkPose.REVERSE)
-    q, _ = ctl.admit("q", 1, LaneId.INNER, ParkPose.FORWARD, 20.2, 0.0)  # D(q) in m's reversing area only
-    b, _ = ctl.admit("b", 2, LaneId.INNER, ParkPose.FORWARD, 37.0, 0.0)  # body in m's way ahead
+    q, _ = ctl.admit("q", 1, LaneId.LEFT, ParkPose.FORWARD, 20.2, 0.0)  # D(q) in m's reversing area only
+    b, _ = ctl.admit("b", 2, LaneId.LEFT, ParkPose.FORWARD, 37.0, 0.0)  # body in m's way ahead
     b.s_start = b.s
     out = ctl.step(0.0)
     assert [e.rule for e in yields(out, "m")] == ["6a"] and m.plan.k == 0
@@ -324,7 +324,7 @@ def test_a_resolved_later_vehicle_goes_first_when_deadlock_priority_to_resolved(
     spot = near_spot(lot, 4.5)
     ctl, _ = make_controller(world_b, {"m": spot, "q": near_spot(lot, 31.5)},
                              shapes={ParkPose.FORWARD: long_drive, ParkPose.REVERSE: back_then_in})
-    q, _ = ctl.admit("q", 0, LaneId.INNER, ParkPose.FORWARD, 0.0, 0.0)
+    q, _ = ctl.admit("q", 0, LaneId.LEFT, ParkPose.FORWARD, 0.0, 0.0)
     m = _maneuvering(ctl, "m", 1, spot, pose=ParkPose.REVERSE)
     q.s = m.s_start - 6.5
     out = ctl.step(0.0)
@@ -349,11 +349,11 @@ def test_side_by_side_in_the_u_turn_share_grid_cells_and_proceed_resolves_it(res
     grid = Grid.for_lot(lot, cfg.grid.cell_m)
     paths = {lane: PathFootprints(grid, lot.lane(lane), queue_shape(cfg), -20.0, lot.lane(lane).length, 0.1)
              for lane in LaneId}
-    far_spot = lambda X, Y: next(s for s in lot.spots if s.section is SectionId.FAR and s.X == X and s.Y == Y)
+    far_spot = lambda X, Y: next(s for s in lot.spots if s.section == "far" and s.X == X and s.Y == Y)
     ctl, _ = make_controller((cfg, lot, grid, paths), {"i": far_spot(3, 0), "o": far_spot(3, 1)})
     phi = 0.3  # both at the same angle on the first quarter circle
-    ctl.admit("i", 0, LaneId.INNER, ParkPose.FORWARD, 66.0 + 4.0 * phi, 0.0)
-    ctl.admit("o", 1, LaneId.OUTER, ParkPose.FORWARD, 66.0 + 7.0 * phi, 0.0)
+    ctl.admit("i", 0, LaneId.LEFT, ParkPose.FORWARD, 66.0 + 4.0 * phi, 0.0)
+    ctl.admit("o", 1, LaneId.RIGHT, ParkPose.FORWARD, 66.0 + 7.0 * phi, 0.0)
     first = ctl.step(0.0)
     assert first.deadlock
     stalled = False

@@ -300,7 +300,7 @@ def test_path_body_contains_exact_body_within_interval(lot, grid, shape, ds):
 
 def test_path_body_on_straight_is_tight(lot, grid, shape):
     """On a straight piece the body is exactly the union of the end bodies (no growth)."""
-    path = lot.lane(LaneId.INNER)
+    path = lot.lane(LaneId.LEFT)
     table = PathFootprints(grid, path, shape, 10.0, 20.0, 0.1)
     for i in range(len(table)):
         s0, s1 = table.s[i] - 0.05, table.s[i] + 0.05
@@ -310,7 +310,7 @@ def test_path_body_on_straight_is_tight(lot, grid, shape):
 
 
 def test_path_table_covers_approach(lot, grid, shape):
-    path = lot.lane(LaneId.OUTER)
+    path = lot.lane(LaneId.RIGHT)
     table = PathFootprints(grid, path, shape, -15.0, 0.0, 0.1)
     assert table.s[0] == -15.0 and table.s[-1] >= 0.0
     # At s = -15 the body (rear axle at x = -48) reaches x = -44.3: the cell column x in [-45, -44].
@@ -319,7 +319,7 @@ def test_path_table_covers_approach(lot, grid, shape):
 
 
 def test_index_nearest_and_clipped(lot, grid, shape):
-    table = PathFootprints(grid, lot.lane(LaneId.INNER), shape, 0.0, 10.0, 0.1)
+    table = PathFootprints(grid, lot.lane(LaneId.LEFT), shape, 0.0, 10.0, 0.1)
     assert len(table) == 101
     assert table.index(0.0) == 0 and table.index(0.04) == 0 and table.index(0.06) == 1
     assert table.index(5.0) == 50 and table.index(-3.0) == 0 and table.index(99.0) == 100
@@ -328,7 +328,7 @@ def test_index_nearest_and_clipped(lot, grid, shape):
 
 
 def test_reach_equals_naive_union(lot, grid, shape):
-    table = PathFootprints(grid, lot.lane(LaneId.OUTER), shape, 50.0, 120.0, 0.1)
+    table = PathFootprints(grid, lot.lane(LaneId.RIGHT), shape, 50.0, 120.0, 0.1)
     rng = np.random.default_rng(6)
     pairs = [(0, 0), (0, len(table) - 1), (3, 258), (3, 259), (10, 700)]
     for _ in range(200):
@@ -350,7 +350,7 @@ def test_queue_reach_is_d_of_eq5(cfg, lot, grid, shape):
     horizon = preview_distance_m(cfg.grid.preview_steps, cfg.timing.v_ref_mps, cfg.timing.dt_s)
     assert horizon == pytest.approx(6.0)
     tables = lane_footprints(grid, lot, shape, cfg.grid.footprint_s_min_m, cfg.grid.footprint_ds_m)
-    t = tables[LaneId.INNER]
+    t = tables[LaneId.LEFT]
     assert t.queue_reach(20.0, horizon, 100.0) == t.reach(t.index(20.0), t.index(26.0))
     assert t.queue_reach(20.0, horizon, 23.0) == t.reach(t.index(20.0), t.index(23.0))
     # D contains the body now and the body 6 m ahead, and covers cells neither body does.
@@ -358,7 +358,7 @@ def test_queue_reach_is_d_of_eq5(cfg, lot, grid, shape):
     now, ahead = grid.bits_of_bodies(np.stack([x, y, h], axis=1), shape)
     d = t.queue_reach(20.0, horizon, 100.0)
     assert now & ~d == 0 and ahead & ~d == 0 and d & ~(now | ahead)
-    assert tables[LaneId.OUTER].s[-1] >= lot.lane(LaneId.OUTER).length
+    assert tables[LaneId.RIGHT].s[-1] >= lot.lane(LaneId.RIGHT).length
 
 
 def test_body_and_reach_is_body_and_reach_of_the_indices(cfg, lot, grid, shape):
@@ -373,7 +373,7 @@ def test_body_and_reach_is_body_and_reach_of_the_indices(cfg, lot, grid, shape):
 
 
 def test_path_table_rejects_bad_ranges(lot, grid, shape):
-    path = lot.lane(LaneId.INNER)
+    path = lot.lane(LaneId.LEFT)
     with pytest.raises(GridError, match="ds = 0"):
         PathFootprints(grid, path, shape, 0.0, 1.0, 0.0)
     with pytest.raises(GridError, match="s_max = -1"):
@@ -408,7 +408,7 @@ def test_path_body_contains_exact_body_on_fine_grid_with_long_intervals(lot, sha
     """On a 0.25 m grid with ds = 0.5 m the union of the two end bodies misses cells in the
     U-turn (the outer front corner swings out between them); body(i) must not."""
     g = Grid.for_lot(lot, 0.25)
-    path = lot.lane(LaneId.OUTER)
+    path = lot.lane(LaneId.RIGHT)
     turn_end = 66.0 + sum(p.length for p in path.pieces[1:-1])
     ds = 0.5
     table = PathFootprints(g, path, shape, 64.0, turn_end + 2.0, ds)

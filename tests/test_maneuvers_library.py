@@ -49,7 +49,7 @@ def test_metadata_names_versions_and_geometry(cfg, lib):
 
 def test_reverse_parking_ends_on_the_back_line(cfg, lib):
     geo = FrameGeometry.from_config(cfg)
-    m = lib.get(ManeuverCase(LaneId.INNER, RowSide.OWN, ParkPose.REVERSE))
+    m = lib.get(ManeuverCase(LaneId.LEFT, RowSide.OWN, ParkPose.REVERSE))
     rear_y = m.y[-1] - geo.shape.rear_m * np.sin(m.heading[-1])
     assert rear_y == pytest.approx(cfg.lot.lane_width_m + cfg.lot.spot_depth_m, abs=1e-4)
 
@@ -86,7 +86,7 @@ def test_missing_and_tampered_files_are_refused(cfg, tmp_path):
 
 
 def test_resolve_one_case_from_scratch(cfg, lib):
-    case = ManeuverCase(LaneId.OUTER, RowSide.OWN, ParkPose.REVERSE)
+    case = ManeuverCase(LaneId.RIGHT, RowSide.OWN, ParkPose.REVERSE)
     fresh = build_case(cfg, case)
     assert fresh.info.checks.passed, fresh.info.checks.failures
     stored = lib.get(case)

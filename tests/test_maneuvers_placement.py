@@ -57,7 +57,7 @@ def test_every_spot(world, lane, pose):
 
 def test_far_section_is_the_near_one_rotated(world):
     cfg, lot, lib = world
-    m = lib.get(ManeuverCase(LaneId.INNER, RowSide.OWN, ParkPose.REVERSE))
+    m = lib.get(ManeuverCase(LaneId.LEFT, RowSide.OWN, ParkPose.REVERSE))
     near = lot.spot_at(lot.aisles[0].section, 5, 0)
     far = lot.spot_at(lot.aisles[1].section, 5, 0)
     a, b = place_maneuver(m, lot, near), place_maneuver(m, lot, far)
@@ -71,15 +71,15 @@ def test_far_section_is_the_near_one_rotated(world):
 def test_wrong_row_is_refused(world):
     cfg, lot, lib = world
     spot = lot.spots[0]
-    wrong = RowSide.ACROSS if spot.row_side(LaneId.INNER) is RowSide.OWN else RowSide.OWN
+    wrong = RowSide.ACROSS if spot.row_side(LaneId.LEFT) is RowSide.OWN else RowSide.OWN
     with pytest.raises(ManeuverError, match="does not lead into spot"):
-        place_maneuver(lib.get(ManeuverCase(LaneId.INNER, wrong, ParkPose.FORWARD)), lot, spot)
+        place_maneuver(lib.get(ManeuverCase(LaneId.LEFT, wrong, ParkPose.FORWARD)), lot, spot)
 
 
 def test_always_occupied_spots_start_in_the_u_turn(world):
     """The paper keeps the far spots right after the U-turn occupied: 6 m before them is still the turn."""
     cfg, lot, lib = world
-    aisle_end = cfg.lot.x_start_m + cfg.lot.columns * cfg.lot.spot_width_m
+    aisle_end = lot.aisle("near").x_end
     in_turn = {s.spot_id for s in lot.spots
                if s.x_center - lot.aisle(s.section).direction * cfg.maneuvers.start_offset_m > aisle_end}
     assert in_turn and in_turn == set(lot.always_occupied)

@@ -10,7 +10,7 @@ import pytest
 
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import Pose2D, body_corners, polygons_overlap
-from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.maneuvers import ManeuverCase, ManeuverError, ManeuverLibrary, place_maneuver, replan
 from fleetpark_cosim.maneuvers.problem import SolverOptions
 from fleetpark_cosim.paths import DEFAULT_CONFIG
@@ -30,11 +30,11 @@ def _other_car(cfg, lot, spot, lane, ahead_m):
 
 def test_replan_from_mid_maneuver_around_a_vehicle(world):
     cfg, lot, lib = world
-    spot = lot.spot_at(SectionId.FAR, 6, 1)                      # far aisle: rotated frame
-    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    spot = lot.spot_at("far", 6, 1)                      # far aisle: rotated frame
+    m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
     P = place_maneuver(m, lot, spot)
     start = Pose2D(*P[20])
-    other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
+    other = _other_car(cfg, lot, spot, LaneId.RIGHT, 9.0)
     res = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
     assert res.ok, res.reason
     assert res.poses[0] == pytest.approx([start.x, start.y, start.heading], abs=1e-4)
@@ -49,8 +49,8 @@ def test_replan_from_mid_maneuver_around_a_vehicle(world):
 
 def test_blocked_spot_is_reported_not_raised(world):
     cfg, lot, lib = world
-    spot = lot.spot_at(SectionId.NEAR, 10, 0)
-    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.FORWARD))
+    spot = lot.spot_at("near", 10, 0)
+    m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.FORWARD))
     start = Pose2D(*place_maneuver(m, lot, spot)[0])
     r = spot.rect
     blocker = np.array([[r.x_min + 0.5, r.y_min + 1], [r.x_max - 0.5, r.y_min + 1],
@@ -61,8 +61,8 @@ def test_blocked_spot_is_reported_not_raised(world):
 
 def test_start_touching_an_obstacle_is_reported(world):
     cfg, lot, lib = world
-    spot = lot.spot_at(SectionId.NEAR, 10, 0)
-    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    spot = lot.spot_at("near", 10, 0)
+    m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
     start = Pose2D(*place_maneuver(m, lot, spot)[0])
     on_top = body_corners(start.x + 1.0, start.y, start.heading, cfg.vehicle.shape)
     res = replan(cfg, lot, start, spot, ParkPose.REVERSE, [on_top], max_iter=cfg.maneuvers.replan_max_iter)
@@ -80,11 +80,11 @@ def test_obstacles_outside_the_free_space_are_left_out_and_change_nothing(world)
     """Bodies in the other aisle or beyond the corridor cannot meet the maneuvering body: they
     are dropped, and the re-plan is the same with or without them."""
     cfg, lot, lib = world
-    spot = lot.spot_at(SectionId.FAR, 6, 1)
-    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    spot = lot.spot_at("far", 6, 1)
+    m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
     start = Pose2D(*place_maneuver(m, lot, spot)[20])
-    near = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)                 # in the corridor: kept
-    beyond = _other_car(cfg, lot, spot, LaneId.OUTER, 25.0)              # past the corridor's end
+    near = _other_car(cfg, lot, spot, LaneId.RIGHT, 9.0)                 # in the corridor: kept
+    beyond = _other_car(cfg, lot, spot, LaneId.RIGHT, 25.0)              # past the corridor's end
     other_aisle = near - np.array([0.0, 16.0])                           # in the near aisle
     from fleetpark_cosim.maneuvers.cases import FrameGeometry, row_sign_of_spot_y
     from fleetpark_cosim.maneuvers.placement import points_to_maneuver_frame
@@ -103,10 +103,10 @@ def test_obstacles_outside_the_free_space_are_left_out_and_change_nothing(world)
 
 def test_the_iteration_budget_decides_not_the_clock(world):
     cfg, lot, lib = world
-    spot = lot.spot_at(SectionId.FAR, 6, 1)
-    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    spot = lot.spot_at("far", 6, 1)
+    m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
     start = Pose2D(*place_maneuver(m, lot, spot)[20])
-    other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
+    other = _other_car(cfg, lot, spot, LaneId.RIGHT, 9.0)
     starved = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=3)
     assert not starved.ok and "Maximum_Iterations_Exceeded" in starved.reason
     a = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
@@ -127,7 +127,7 @@ def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch
         raise replan_module.SearchFailed("stop here")
 
     monkeypatch.setattr(replan_module, "solve_from", capture)
-    spot = lot.spot_at(SectionId.FAR, 6, 1)
+    spot = lot.spot_at("far", 6, 1)
     res = replan(cfg, lot, Pose2D(0.0, 0.0, 0.0), spot, ParkPose.FORWARD, [], max_iter=50)
     assert not res.ok and "stop here" in res.reason
     assert seen[0].max_hessian_perturbation == 1e9 and seen[0].max_iter == 50

@@ -9,7 +9,7 @@ import fleetpark_cosim.maneuvers.solve as solve_module
 import fleetpark_cosim.maneuvers.warmstart as warmstart
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import Pose2D, body_corners
-from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
@@ -29,15 +29,15 @@ def searches():
 
     solve_module.hybrid_astar = record
     try:
-        spot = lot.spot_at(SectionId.FAR, 6, 1)
-        m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+        spot = lot.spot_at("far", 6, 1)
+        m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
         start = Pose2D(*place_maneuver(m, lot, spot)[20])
         aisle = lot.aisle(spot.section)
-        x, y, h = aisle.to_world(lot.spot_local_x(spot) + 9.0, aisle.lane_offset(LaneId.OUTER), 0.0)
+        x, y, h = aisle.to_world(lot.spot_local_x(spot) + 9.0, aisle.lane_offset(LaneId.RIGHT), 0.0)
         other = body_corners(float(x), float(y), float(h), cfg.vehicle.shape)
         assert replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter).ok
-        spot = lot.spot_at(SectionId.NEAR, 10, 0)
-        m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.FORWARD))
+        spot = lot.spot_at("near", 10, 0)
+        m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.FORWARD))
         start = Pose2D(*place_maneuver(m, lot, spot)[0])
         r = spot.rect
         mouth = r.y_max - 0.3 if abs(start.y - r.y_max) < abs(start.y - r.y_min) else r.y_min + 0.3

@@ -26,13 +26,13 @@ def setup():
 
 def test_sumo_alone_drives_everyone_through_and_out(setup) -> None:
     cfg, lot, net = setup
-    arrivals = [Arrival(f"v{i}", round(0.1 + 2.0 * i, 1), LaneId.INNER if i % 2 else LaneId.OUTER)
+    arrivals = [Arrival(f"v{i}", round(0.1 + 2.0 * i, 1), LaneId.LEFT if i % 2 else LaneId.RIGHT)
                 for i in range(4)]
     res = run_sumo_alone(cfg, lot, net, arrivals, seed=2)
     # the last vehicle arrives at 6.1 s at the gate and drives the lot's edges and the exit at v_ref
     # (plus its start from rest); SUMO measures both lanes along the edge's centre line
     c = cfg.lot
-    route = 2 * c.columns * c.spot_width_m + (math.pi * 5.5 + 5.0) + c.exit_length_m
+    route = sum(a.columns for a in c.aisles) * c.spot_width_m + (math.pi * 5.5 + 5.0) + c.exit_length_m
     assert res.n_vehicles == 4
     assert res.steps == round(res.sim_time_s / cfg.timing.dt_s)
     assert 6.1 + route / cfg.timing.v_ref_mps < res.sim_time_s < 6.1 + route / cfg.timing.v_ref_mps + 5.0
@@ -43,7 +43,7 @@ def test_baseline_parks_a_handful_of_vehicles_in_free_spots(setup) -> None:
     cfg, lot, net = setup
     seed = 11
     arrivals = [Arrival(f"b{i}", round(0.5 + 1.5 * i, 1), lane)
-                for i, lane in enumerate([LaneId.INNER, LaneId.OUTER, LaneId.INNER, LaneId.INNER, LaneId.OUTER])]
+                for i, lane in enumerate([LaneId.LEFT, LaneId.RIGHT, LaneId.LEFT, LaneId.LEFT, LaneId.RIGHT])]
     res = run_sumo_parking(cfg, lot, net, arrivals, seed)
     df = res["vehicles"]
     occupied = initial_occupancy(lot, cfg.lot.initially_free, run_streams(seed)["occupancy"])
@@ -62,7 +62,7 @@ def test_baseline_parks_a_handful_of_vehicles_in_free_spots(setup) -> None:
 
 def test_baseline_rejects_more_vehicles_than_free_spots(setup) -> None:
     cfg, lot, net = setup
-    arrivals = [Arrival(f"x{i}", 0.1 * (i + 1), LaneId.INNER) for i in range(3)]
+    arrivals = [Arrival(f"x{i}", 0.1 * (i + 1), LaneId.LEFT) for i in range(3)]
     occupied = frozenset(s.spot_id for s in lot.spots[2:])
     with pytest.raises(BaselineError, match="3 vehicles but only 2 free spots"):
         run_sumo_parking(cfg, lot, net, arrivals, seed=0, occupied=occupied)

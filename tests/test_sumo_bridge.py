@@ -10,7 +10,7 @@ import pytest
 from fleetpark_cosim.config import ConfigError, load_config
 from fleetpark_cosim.controller import queue_reference_offset
 from fleetpark_cosim.geometry import Pose2D
-from fleetpark_cosim.layout import LaneId, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.bridge import Arrival, SumoBridge, check_sumo_settings
 from fleetpark_cosim.sumo.network import ensure_network
@@ -54,7 +54,7 @@ def _hold_first_and_queue(cfg, lot, net, arrivals, steps):
 
 def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
     cfg, lot, net = setup
-    lanes = [LaneId.INNER, LaneId.INNER, LaneId.OUTER, LaneId.INNER, LaneId.OUTER, LaneId.INNER]
+    lanes = [LaneId.LEFT, LaneId.LEFT, LaneId.RIGHT, LaneId.LEFT, LaneId.RIGHT, LaneId.LEFT]
     arrivals = [Arrival(f"q{i}", round(0.1 + 0.5 * i, 1), lane) for i, lane in enumerate(lanes)]
     bridge, held = _hold_first_and_queue(cfg, lot, net, arrivals, steps=400)
     try:
@@ -64,15 +64,15 @@ def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
         assert set(by_id) == {a.vehicle_id for a in arrivals[1:]}
         # everyone stays in the lane it arrived in (SUMO lane 1 = inner, 0 = outer)
         for a in arrivals[1:]:
-            assert libsumo.vehicle.getLaneIndex(a.vehicle_id) == (1 if a.lane is LaneId.INNER else 0)
+            assert libsumo.vehicle.getLaneIndex(a.vehicle_id) == (1 if a.lane is LaneId.LEFT else 0)
             v = by_id[a.vehicle_id]
             assert _same_pose(v.pose, bridge.pose_of(a.vehicle_id))  # what SUMO itself reports
             if v.front_to_gate_m > 0:  # on the approach: on the lane's centre line, heading +x
-                assert v.pose.y == pytest.approx(1.5 if a.lane is LaneId.INNER else -1.5, abs=1e-6)
+                assert v.pose.y == pytest.approx(1.5 if a.lane is LaneId.LEFT else -1.5, abs=1e-6)
                 assert v.pose.heading == pytest.approx(0.0, abs=1e-9)
                 assert v.pose.x + cfg.vehicle.shape.front_m + v.front_to_gate_m == pytest.approx(cfg.lot.x_start_m)
-        inner = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.INNER]
-        outer = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.OUTER]
+        inner = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.LEFT]
+        outer = [by_id[a.vehicle_id] for a in arrivals[1:] if a.lane is LaneId.RIGHT]
         # the inner queue stands behind the held vehicle, in arrival order, at least minGap apart
         fronts = [held["q0"].x + cfg.vehicle.shape.front_m] + [v.pose.x + cfg.vehicle.shape.front_m for v in inner]
         gaps = [fronts[i] - cfg.vehicle.length_m - fronts[i + 1] for i in range(len(fronts) - 1)]
@@ -88,7 +88,7 @@ def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
 
 def test_first_arrival_is_inserted_at_the_gate(setup) -> None:
     cfg, lot, net = setup
-    bridge = SumoBridge(cfg, lot, net, [Arrival("g0", 0.5, LaneId.OUTER)], seed=1)
+    bridge = SumoBridge(cfg, lot, net, [Arrival("g0", 0.5, LaneId.RIGHT)], seed=1)
     try:
         seen = []
         for _ in range(6):
@@ -106,9 +106,9 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
     """Two vehicles driven along the inner lane 0.5 m apart (far below minGap) through the U-turn,
     then one maneuvers off the road into a spot beside the lane while the other passes it."""
     cfg, lot, net = setup
-    arrivals = [Arrival("a", 0.1, LaneId.INNER), Arrival("b", 0.2, LaneId.INNER)]
+    arrivals = [Arrival("a", 0.1, LaneId.LEFT), Arrival("b", 0.2, LaneId.LEFT)]
     bridge = SumoBridge(cfg, lot, net, arrivals, seed=5)
-    path = lot.lane(LaneId.INNER)
+    path = lot.lane(LaneId.LEFT)
     shape = cfg.vehicle.shape
     gap = 0.5
     try:
@@ -135,7 +135,7 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
             s_a += ds
         assert mismatches == []
         # a leaves the lane: a straight-line sweep from its lane pose into the far-section spot beside it
-        spot = min((sp for sp in lot.spots if sp.section is SectionId.FAR and sp.Y == 0),
+        spot = min((sp for sp in lot.spots if sp.section == "far" and sp.Y == 0),
                    key=lambda sp: abs(sp.x_center - float(path.pose_at(s_a)[0][0]) + 3.0))
         x0, y0, h0 = (float(v[0]) for v in path.pose_at(s_a))
         goal = Pose2D(spot.x_center, spot.y_center + shape.center_offset_m, -math.pi / 2)  # forward in
@@ -210,8 +210,8 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
 def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:
     """The collision check stays on: bodies placed 1 m into each other are a collision."""
     cfg, lot, net = setup
-    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.OUTER), Arrival("b", 0.2, LaneId.OUTER)], seed=5)
-    path = lot.lane(LaneId.OUTER)
+    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.RIGHT), Arrival("b", 0.2, LaneId.RIGHT)], seed=5)
+    path = lot.lane(LaneId.RIGHT)
     try:
         for _ in range(3):
             bridge.step()

@@ -60,8 +60,8 @@ def test_vectorised_front_and_rear_axle_are_inverse() -> None:
 
 
 def test_lane_indices_count_from_the_right() -> None:
-    assert sumo_lane_index(LaneId.OUTER) == 0
-    assert sumo_lane_index(LaneId.INNER) == 1
+    assert sumo_lane_index(LaneId.RIGHT) == 0
+    assert sumo_lane_index(LaneId.LEFT) == 1
     for lane in LaneId:
         assert lane_from_sumo_index(sumo_lane_index(lane)) is lane
     with pytest.raises(ValueError, match="2"):

@@ -36,7 +36,7 @@ def test_a_real_warning_reaches_stderr_and_the_expected_one_does_not(capfd) -> N
     cfg = load_config(DEFAULT_CONFIG)
     lot = build_lot(cfg.lot)
     net = ensure_network(cfg, lot)
-    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.INNER), Arrival("b", 0.2, LaneId.INNER)], seed=1)
+    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT), Arrival("b", 0.2, LaneId.LEFT)], seed=1)
     try:
         for _ in range(3):
             bridge.step()
@@ -64,5 +64,5 @@ def test_a_sumo_that_cannot_start_leaves_no_log_behind(tmp_path, monkeypatch) ->
     lot = build_lot(cfg.lot)
     net = dataclasses.replace(ensure_network(cfg, lot), net=tmp_path / "missing.net.xml")
     with pytest.raises(Exception):
-        SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.INNER)], seed=1)
+        SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT)], seed=1)
     assert list(tmp_path.glob("fleetpark-sumo-*.log")) == []

@@ -13,8 +13,8 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.convert import sumo_lane_index, sumo_to_center
-from fleetpark_cosim.sumo.network import (EdgeId, NetworkError, build_network, ensure_network, input_hash,
-                                          parking_area_id)
+from fleetpark_cosim.sumo.network import (NetworkError, build_network, ensure_network, input_hash,
+                                          parking_area_id, route_edges, turn_edge)
 
 TOL_M = 0.01
 
@@ -52,18 +52,18 @@ def test_lane_shapes_follow_the_lane_paths(built) -> None:
             x, y, _ = path.pose_at(s)
             exact = np.stack([x, y], axis=1)
             k = sumo_lane_index(lane)
-            lanes = [f"{e.value}_{k}" for e in EdgeId]  # the network has no internal lanes
+            lanes = [f"{e}_{k}" for e in route_edges(lot)]  # the network has no internal lanes
             assert not [i for i in libsumo.lane.getIDList() if i.startswith(":")]
             for lane_id in lanes:
                 # every vertex SUMO uses lies on our centre line ...
                 assert _dist_to_polyline(_lane_shape(lane_id), exact).max() < TOL_M, lane_id
             # ... and our centre line is covered by SUMO's lane shapes, without gaps
             probe = exact[::50]
-            d = np.min([_dist_to_polyline(probe, _lane_shape(f"{e.value}_{k}")) for e in EdgeId], axis=0)
+            d = np.min([_dist_to_polyline(probe, _lane_shape(lane_id)) for lane_id in lanes], axis=0)
             assert d.max() < TOL_M, lane
             # the U-turn lanes: inner radius 4 m and outer 7 m around (33, 5.5) / (33, 10.5)
-            turn = _lane_shape(f"{EdgeId.LOT_UTURN.value}_{k}")
-            radius = cfg.lot.inner_turn_radius_m if lane is LaneId.INNER else cfg.lot.outer_turn_radius_m
+            turn = _lane_shape(f"{turn_edge(0)}_{k}")
+            radius = cfg.lot.turns[0].inner_radius_m if lane is LaneId.LEFT else cfg.lot.turns[0].outer_radius_m
             low = turn[turn[:, 1] <= 5.5]
             np.testing.assert_allclose(np.hypot(low[:, 0] - 33.0, low[:, 1] - 5.5), radius, atol=TOL_M)
     finally:
@@ -110,6 +110,7 @@ def test_committed_paper_network_is_current() -> None:
 
 
 def test_unrepresentable_uturn_is_a_clear_error(tmp_path) -> None:
-    cfg = load_config(DEFAULT_CONFIG).with_overrides(lot={"outer_turn_radius_m": 7.5})
-    with pytest.raises(NetworkError, match="outer_turn_radius_m: 7.5"):
+    cfg = load_config(DEFAULT_CONFIG).with_overrides(
+        lot={"turns": [{"inner_radius_m": 4.0, "outer_radius_m": 7.5, "area_width_m": 9.0}]})
+    with pytest.raises(NetworkError, match=r"lot.turns\[0\].outer_radius_m: 7.5"):
         build_network(cfg, build_lot(cfg.lot), tmp_path)

@@ -15,11 +15,11 @@ on the outer lane (Y_0 = 1):
 >>> rng = np.random.default_rng(0)
 >>> policy = make_policy(PolicyConfig(name="is", dp=4), lot, rng)
 >>> state = LotState(lot, frozenset())
->>> lanes = [LaneId.INNER, LaneId.INNER, LaneId.INNER, LaneId.OUTER]
+>>> lanes = [LaneId.LEFT, LaneId.LEFT, LaneId.LEFT, LaneId.RIGHT]
 >>> for i, lane in enumerate(lanes):
 ...     spot = policy.assign(AssignmentRequest(f"v{i}", i, lane), state)
 ...     state.assign(f"v{i}", spot)
-...     print(spot.section.value, spot.X, spot.Y)
+...     print(spot.section, spot.X, spot.Y)
 far 0 0
 far 5 0
 far 10 0

@@ -47,10 +47,11 @@ def search_sections(view: LotView, dp: int, x0: int, y0: int) -> Spot | None:
     """
     lot = view.lot
     for section in lot.search_order:
+        # a row the aisle does not have counts as taken
         def taken(X: int, Y: int, section=section) -> bool:
-            return view.is_taken(lot.spot_at(section, X, Y).spot_id)
+            return not lot.has_spot(section, X, Y) or view.is_taken(lot.spot_at(section, X, Y).spot_id)
 
-        found = spot_search(dp, x0, y0, lot.columns, taken)
+        found = spot_search(dp, x0, y0, lot.section_columns(section), taken)
         if found is not None:
             return lot.spot_at(section, *found)
     return None

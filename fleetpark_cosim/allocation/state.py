@@ -63,7 +63,7 @@ class LotState:
             raise AllocationError(f"assign: {spot!r} is not a spot of this lot")
         if spot.spot_id in self._taken:
             owner = self.assigned_to.get(spot.spot_id, "initially occupied")
-            raise AllocationError(f"assign: spot {spot.spot_id} ({spot.section.value} X={spot.X} Y={spot.Y}) "
+            raise AllocationError(f"assign: spot {spot.spot_id} ({spot.section} X={spot.X} Y={spot.Y}) "
                                   f"for vehicle {vehicle_id!r} is already taken ({owner})")
         if vehicle_id in self._vehicles:
             raise AllocationError(f"assign: vehicle {vehicle_id!r} already has a spot")

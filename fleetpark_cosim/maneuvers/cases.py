@@ -44,7 +44,7 @@ class ManeuverCase:
     @property
     def row_sign(self) -> int:
         """+1 if the target row is left of the driving direction (y > 0), -1 if right."""
-        lane_sign = 1 if self.lane is LaneId.INNER else -1
+        lane_sign = 1 if self.lane is LaneId.LEFT else -1
         return lane_sign if self.row is RowSide.OWN else -lane_sign
 
 
@@ -104,7 +104,7 @@ class FrameGeometry:
                                 f"contain the start pose ({self.start_offset + s.rear_m} m behind the spot)")
 
     def lane_y(self, lane: LaneId) -> float:
-        return self.lane_width / 2.0 if lane is LaneId.INNER else -self.lane_width / 2.0
+        return self.lane_width / 2.0 if lane is LaneId.LEFT else -self.lane_width / 2.0
 
     def start_pose(self, case: ManeuverCase) -> Pose2D:
         """On the lane centre line, start_offset before the spot centre, heading along the lane."""

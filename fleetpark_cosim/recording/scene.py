@@ -58,7 +58,7 @@ def log_scene(rec: rr.RecordingStream, lot: Lot, vehicle: VehicleConfig, spots: 
         s = np.linspace(0.0, path.length, max(2, int(path.length / LANE_SAMPLE_M) + 1))
         x, y, _ = path.pose_at(s)
         lanes.append(np.stack([x, y], axis=1))
-        names.append(f"{path.lane.value} lane")
+        names.append(f"{lot.lane_name(path.lane)} lane")
     rec.log(style.LANES, rr.LineStrips2D(lanes, radii=0.05, colors=style.LANE_RGB, labels=names,
                                          show_labels=False, draw_order=style.ORDER_LOT), static=True)
     rec.log(style.WALLS, rr.LineStrips2D([list(w) for w in lot.walls], radii=0.15, colors=style.WALL_RGB,

@@ -20,7 +20,7 @@ import pandas as pd
 from ..config import ScenarioConfig, to_dict
 from ..controller import RESOLUTIONS
 from ..frames import Event, EventKind, Mode, Rule, StepFrame, VehicleFrame
-from ..layout import LaneId, Lot, SectionId
+from ..layout import LaneId, Lot
 from .from_run import GridSpec, PlanCall
 
 GAP_M = 7.0             # centre-to-centre gap kept to the vehicle ahead on the same lane
@@ -77,9 +77,9 @@ def synthetic_run(cfg: ScenarioConfig, lot: Lot, n_vehicles: int, n_steps: int, 
     dt, v_ref = cfg.timing.dt_s, cfg.timing.v_ref_mps
     g = grid_spec(lot, cfg.grid.cell_m)
     half_len, half_w = cfg.vehicle.length_m / 2, cfg.vehicle.width_m / 2
-    near = [s for s in lot.spots if s.section is SectionId.NEAR]
+    near = [s for s in lot.spots if s.section == lot.aisles[0].section]
     free_pool = {Y: sorted((s for s in near if s.Y == Y), key=lambda s: -s.x_center) for Y in (0, 1)}
-    spots_df = pd.DataFrame([{"spot_id": s.spot_id, "section": s.section.value, "X": s.X, "Y": s.Y,
+    spots_df = pd.DataFrame([{"spot_id": s.spot_id, "section": s.section, "X": s.X, "Y": s.Y,
                               "x_center": s.x_center, "y_center": s.y_center, "width": s.width,
                               "depth": s.depth, "initially_occupied": False, "assigned_to": ""}
                              for s in lot.spots])
@@ -90,7 +90,7 @@ def synthetic_run(cfg: ScenarioConfig, lot: Lot, n_vehicles: int, n_steps: int, 
         Y = i % 2
         pool = free_pool[Y]
         spot = pool[(2 * (i // 2)) % len(pool)]
-        plan.append((f"v{i}", LaneId.INNER if Y == 0 else LaneId.OUTER, spot, float(i * headway_s)))
+        plan.append((f"v{i}", LaneId.LEFT if Y == 0 else LaneId.RIGHT, spot, float(i * headway_s)))
     assigned = {p[2].spot_id for p in plan}
     others = [s.spot_id for s in lot.spots if s.spot_id not in assigned]
     occupied = set(rng.choice(others, size=min(len(others), 40), replace=False).tolist())
@@ -113,7 +113,7 @@ def synthetic_run(cfg: ScenarioConfig, lot: Lot, n_vehicles: int, n_steps: int, 
         events: list[Event] = []
         vehicles: list[VehicleFrame] = []
         bodies, reach, reserved = [], [], []
-        ahead: dict[LaneId, tuple[str, float] | None] = {LaneId.INNER: None, LaneId.OUTER: None}
+        ahead: dict[LaneId, tuple[str, float] | None] = {LaneId.LEFT: None, LaneId.RIGHT: None}
         for vid, lane, spot, t0 in plan:
             st = state[vid]
             if t + 1e-9 < t0:
@@ -135,7 +135,7 @@ def synthetic_run(cfg: ScenarioConfig, lot: Lot, n_vehicles: int, n_steps: int, 
                     st["mode"] = Mode.QUEUING
                     times[vid]["enter_lot_s"] = t
                     events.append(Event(t, vid, EventKind.ASSIGNED,
-                                        f"spot={spot.spot_id} lane={lane.value} pose=forward"))
+                                        f"spot={spot.spot_id} lane={lot.lane_name(lane)} pose=forward"))
                     s_path = np.arange(st["s"], s_start, v_ref * dt)
                     lx, ly, _ = lot.lane(lane).pose_at(s_path)
                     plans.append(PlanCall(t, vid, np.vstack([np.column_stack([lx, ly]), traj[:, :2]])))
@@ -174,7 +174,7 @@ def synthetic_run(cfg: ScenarioConfig, lot: Lot, n_vehicles: int, n_steps: int, 
         wait = (tt["enter_lot_s"] - tt["arrival_s"]) if "enter_lot_s" in tt else None
         vrows.append({"vehicle_id": vid, "arrival_s": tt.get("arrival_s"), "enter_lot_s": tt.get("enter_lot_s"),
                       "maneuver_start_s": tt.get("maneuver_start_s"), "parked_s": tt.get("parked_s"),
-                      "lane": lane.value, "section": spot.section.value, "X": spot.X, "Y": spot.Y,
+                      "lane": lot.lane_name(lane), "section": spot.section, "X": spot.X, "Y": spot.Y,
                       "spot_id": spot.spot_id, "pose": "forward", "wait_s": wait})
     return SyntheticRun(g, spots_df, frames, plans, pd.DataFrame(vrows), seed)
 

@@ -34,10 +34,10 @@ import pandas as pd
 from ..allocation import initial_occupancy
 from ..arrivals import run_streams
 from ..config import ScenarioConfig
-from ..layout import LaneId, Lot, SectionId
+from ..layout import LaneId, Lot
 from .bridge import (ArrivalLike, check_sumo_settings, open_sumo, sumo_command)
 from .convert import sumo_lane_index, sumo_to_center
-from .network import (LOT_EDGES, ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId, parking_area_id,
+from .network import (APPROACH_EDGE, ROUTE_ID, NetworkFiles, route_edges, VehicleTypeId, parking_area_id,
                       parking_xml)
 
 PARK_FOREVER_S = 1.0e7   # stop duration: parked vehicles stay for the rest of the run
@@ -49,7 +49,7 @@ class BaselineError(ValueError):
 
 def rerouter_xml(lot: Lot, areas: Sequence[str]) -> str:
     """A rerouter on the approach and the lot edges offering every parkingArea as an alternative."""
-    edges = " ".join(e.value for e in (EdgeId.APPROACH, *LOT_EDGES))
+    edges = " ".join(route_edges(lot)[:-1])  # the approach and the lot's edges
     lines = ['<additional>', f'    <rerouter id="lot_parking_choice" edges="{edges}">',
              '        <interval begin="0" end="1e9">']
     lines += [f'            <parkingAreaReroute id="{a}"/>' for a in areas]
@@ -71,8 +71,8 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
     free = {s.spot_id for s in lot.spots} - set(occupied)
     if len(arrivals) > len(free):
         raise BaselineError(f"arrivals.vehicles: {len(arrivals)} vehicles but only {len(free)} free spots")
-    areas = [parking_area_id(sec, Y) for sec in (SectionId.NEAR, SectionId.FAR) for Y in (0, 1)
-             if any(lot.spots[i].section is sec and lot.spots[i].Y == Y for i in free)]
+    areas = [parking_area_id(a.section, Y) for a in lot.aisles for Y in a.rows
+             if any(lot.spots[i].section == a.section and lot.spots[i].Y == Y for i in free)]
     dt = cfg.timing.dt_s
     with tempfile.TemporaryDirectory(prefix="fleetpark-baseline-") as tmp:
         parking = Path(tmp) / "free.parking.add.xml"
@@ -85,15 +85,15 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         api = open_sumo(cmd, gui=False)
     try:
         veh = api.vehicle
-        first_area = {LaneId.INNER: parking_area_id(SectionId.NEAR, 0),
-                      LaneId.OUTER: parking_area_id(SectionId.NEAR, 1)}
+        entry = lot.aisles[0].section
+        first_area = {LaneId.LEFT: parking_area_id(entry, 0), LaneId.RIGHT: parking_area_id(entry, 1)}
         for a in arrivals:
             veh.add(a.vehicle_id, ROUTE_ID, typeID=VehicleTypeId.DRIVEN.value, depart=repr(float(a.t_s)),
                     departLane=str(sumo_lane_index(a.lane)), departPos="last",
                     departSpeed=repr(cfg.sumo.depart_speed_mps))
             target = first_area[a.lane] if first_area[a.lane] in areas else areas[0]
             veh.setParkingAreaStop(a.vehicle_id, target, duration=PARK_FOREVER_S)
-        records = {a.vehicle_id: {"vehicle_id": a.vehicle_id, "lane": a.lane.value, "arrival_s": float(a.t_s),
+        records = {a.vehicle_id: {"vehicle_id": a.vehicle_id, "lane": lot.lane_name(a.lane), "arrival_s": float(a.t_s),
                                   "depart_s": math.nan, "enter_lot_s": math.nan, "parked_s": math.nan,
                                   "parking_area": "", "spot_id": -1} for a in arrivals}
         arrival_times = np.array(sorted(float(a.t_s) for a in arrivals))
@@ -115,7 +115,7 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
                 records[vid]["depart_s"] = t
                 on_approach.add(vid)
             for vid in list(on_approach):
-                if veh.getRoadID(vid) != EdgeId.APPROACH.value:
+                if veh.getRoadID(vid) != APPROACH_EDGE:
                     on_approach.discard(vid)
                     records[vid]["enter_lot_s"] = t
                     n_entered += 1

@@ -31,11 +31,11 @@ import numpy as np
 
 from ..config import ConfigError, ScenarioConfig
 from ..geometry import Pose2D
-from ..layout import LaneId, Lot, SectionId
+from ..layout import LaneId, Lot
 from .binaries import sumo_binary
 from .convert import pose_to_sumo, poses_to_sumo, sumo_lane_index, sumo_to_pose
 from .messages import SumoWarnings
-from .network import ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId
+from .network import APPROACH_EDGE, EXIT_EDGE, ROUTE_ID, NetworkFiles, VehicleTypeId, aisle_edge
 
 # moveToXY keepRoute bits: 1 = stay on the route's edges, 2 = exact position, off-road allowed.
 KEEP_ROUTE_ON_LANE = 3   # on the route's lanes, at the exact position (the front leaves the centre line in curves)
@@ -144,52 +144,49 @@ class StraightLanes:
     """
 
     def __init__(self, lot: Lot, approach_length_m: float, exit_length_m: float, body_length_m: float) -> None:
-        c = lot.config
-        self._near = lot.aisle(SectionId.NEAR)
-        self._far = lot.aisle(SectionId.FAR)
-        self._x0 = c.x_start_m
-        self._x1 = c.x_start_m + c.columns * c.spot_width_m
-        self._half = c.lane_width_m / 2.0
+        self._aisles = lot.aisles
+        self._half = lot.config.lane_width_m / 2.0
         self._approach = approach_length_m
-        self._exit = exit_length_m
         # SUMO turns an on-lane body by the lanes under its front and back: while the back is
-        # still in the U-turn it would show the body turned, so the far aisle counts only from there.
+        # still in a U-turn it would show the body turned, so an aisle after a turn counts only from there.
         self._body = body_length_m
-        aisle_m = self._x1 - self._x0
+        # Per aisle: its edge, local start and end x along its driving direction (aisles are straight).
+        self._spans = [(aisle_edge(a.section), a.direction * a.x_start, a.direction * a.x_end)
+                       for a in lot.aisles]
         # The largest front position `locate` maps to each straight lane (the exit has no end there).
-        ends = {EdgeId.APPROACH: approach_length_m, EdgeId.LOT_NEAR: aisle_m, EdgeId.LOT_FAR: aisle_m,
-                EdgeId.EXIT: math.inf}
-        self.piece_end = {f"{edge.value}_{index}": end for edge, end in ends.items() for index in (0, 1)}
+        ends = {APPROACH_EDGE: approach_length_m, EXIT_EDGE: math.inf}
+        ends.update({edge: end - start for edge, start, end in self._spans})
+        self.piece_end = {f"{edge}_{index}": end for edge, end in ends.items() for index in (0, 1)}
 
     def locate(self, x_front: float, y_front: float, heading: float) -> tuple[str, float] | None:
         """(SUMO lane id, lane position of the front) if the body lies on a straight lane piece, else None."""
         if abs(math.sin(heading)) > 1e-9:
             return None
-        aisle = self._near if math.cos(heading) > 0 else self._far
-        # Aisle.to_local in plain math (numpy scalars cost microseconds here)
-        lx, ly = aisle.direction * x_front, aisle.direction * (y_front - aisle.center_y)
-        if abs(abs(ly) - self._half) > 1e-6:
-            return None
-        index = 1 if ly > 0 else 0  # inner lane at local +y is SUMO lane 1
-        if aisle is self._near:
-            if lx <= self._x0:
-                edge, pos = EdgeId.APPROACH, self._approach + (lx - self._x0)
-            elif lx <= self._x1:
-                edge, pos = EdgeId.LOT_NEAR, lx - self._x0
-            else:
-                return None  # the front is in the U-turn
-        else:
-            if -self._x1 <= lx <= -self._x0:
-                edge, pos = EdgeId.LOT_FAR, lx + self._x1
-                if pos < self._body:
+        direction = 1 if math.cos(heading) > 0 else -1
+        last = len(self._aisles) - 1
+        for i, aisle in enumerate(self._aisles):
+            if aisle.direction != direction:
+                continue
+            # Aisle.to_local in plain math (numpy scalars cost microseconds here)
+            lx, ly = direction * x_front, direction * (y_front - aisle.center_y)
+            if abs(abs(ly) - self._half) > 1e-6:
+                continue
+            index = 1 if ly > 0 else 0  # the left lane at local +y is SUMO lane 1
+            edge, start, end = self._spans[i]
+            if i == 0 and lx <= start:
+                edge, pos = APPROACH_EDGE, self._approach + (lx - start)
+            elif start <= lx <= end:
+                pos = lx - start
+                if i > 0 and pos < self._body:
                     return None  # the back is in the U-turn
-            elif lx > -self._x0:
-                edge, pos = EdgeId.EXIT, lx + self._x0
+            elif lx > end and i == last:
+                edge, pos = EXIT_EDGE, lx - end
             else:
+                return None  # the front is in a U-turn
+            if pos < 0.0:
                 return None
-        if pos < 0.0:
-            return None
-        return f"{edge.value}_{index}", pos
+            return f"{edge}_{index}", pos
+        return None
 
 
 class SumoBridge:
@@ -283,7 +280,7 @@ class SumoBridge:
     def _entry_position(self, lane: int) -> float:
         """Front-bumper lane position for a new arrival on approach lane `lane` (m)."""
         pos = self._entry_pos_m
-        for vid in self._lane_ids(f"{EdgeId.APPROACH.value}_{lane}"):
+        for vid in self._lane_ids(f"{APPROACH_EDGE}_{lane}"):
             pos = min(pos, self._api.vehicle.getLanePosition(vid) - self._spacing_m)
         for planned in self._not_inserted[lane].values():
             pos = min(pos, planned - self._spacing_m)

@@ -68,7 +68,7 @@ def sumo_to_center(x: float, y: float, angle_deg: float, shape: VehicleShape) ->
     return float(cx), float(cy), p.heading
 
 
-_LANE_INDEX = {LaneId.OUTER: 0, LaneId.INNER: 1}  # SUMO counts lanes from the right: outer first
+_LANE_INDEX = {LaneId.RIGHT: 0, LaneId.LEFT: 1}  # SUMO counts lanes from the right: outer first
 
 
 def sumo_lane_index(lane: LaneId) -> int:

@@ -2,21 +2,21 @@
 
 Pieces (ids are stable; a wider network can connect to `approach` and `exit`):
 
-    edge        from node        to node       what
-    approach    approach_start   entrance      the road before the entrance gate (outside queue)
-    lot_near    entrance         near_end      the near aisle, driving +x
-    lot_uturn   near_end         far_start     the U-turn
-    lot_far     far_start        outlet        the far aisle, driving -x
-    exit        outlet           exit_end      the road after the outlet gate
+    edge              from node        to node         what
+    approach          approach_start   entrance        the road before the entrance gate (outside queue)
+    lot_<section>     ...              ...             each aisle, in driving order
+    lot_turn_<i>      <section>_end    <next>_start    the U-turn after the i-th aisle
+    exit              outlet           exit_end        the road after the outlet gate
 
-Every edge has two lanes, spread around the edge's shape (the aisle centre line): SUMO lane 0
-is the right-hand one, which is the outer lane (LaneId.OUTER), lane 1 the inner one. With a
-U-turn centre line of radius (R_inner + R_outer) / 2 the two lane centre lines are exactly the
-lot's LanePath centre lines (radius R_inner and R_outer). Each junction has a custom shape: a
-straight line across the road at the node, so netconvert neither cuts the lanes back nor bends
-them; the network has no internal lanes (vehicles pass from one edge's lane to the next directly).
+The first aisle starts at node `entrance`, the last one ends at node `outlet`. Every edge has
+two lanes, spread around the edge's shape (the aisle centre line): SUMO lane 0 is the right
+lane (LaneId.RIGHT), lane 1 the left one. With a U-turn centre line of radius (R_inner +
+R_outer) / 2 the two lane centre lines are exactly the lot's LanePath centre lines. Each
+junction has a custom shape: a straight line across the road at the node, so netconvert
+neither cuts the lanes back nor bends them; the network has no internal lanes (vehicles pass
+from one edge's lane to the next directly).
 
-Further files: the 88 spots as parkingArea spaces (one parkingArea per row of a section), the
+Further files: the spots as parkingArea spaces (one parkingArea per row of a section), the
 vehicle types and the route (see `VehicleTypeId`), and a .sumocfg that opens in sumo-gui.
 `ensure_network` rebuilds only when the stamp file's hash of the inputs differs.
 """
@@ -24,6 +24,7 @@ vehicle types and the route (see `VehicleTypeId`), and a .sumocfg that opens in 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import fcntl
 import json
 import math
@@ -37,7 +38,7 @@ from typing import Iterator
 from xml.sax.saxutils import quoteattr
 
 from ..config import ScenarioConfig
-from ..layout import LaneId, Lot, SectionId, Spot, geometry_hash
+from ..layout import LaneId, Lot, Spot, geometry_hash
 from .binaries import sumo_binary
 from .convert import heading_to_sumo_angle, sumo_lane_index
 
@@ -56,21 +57,26 @@ class NetworkError(ValueError):
     """A lot that the SUMO network cannot represent, or a netconvert failure."""
 
 
-class EdgeId(str, Enum):
-    APPROACH = "approach"
-    LOT_NEAR = "lot_near"
-    LOT_UTURN = "lot_uturn"
-    LOT_FAR = "lot_far"
-    EXIT = "exit"
+APPROACH_EDGE = "approach"   # where the outside queue forms; ends at the entrance gate
+EXIT_EDGE = "exit"           # begins at the outlet gate
 
 
-class NodeId(str, Enum):
-    APPROACH_START = "approach_start"
-    ENTRANCE = "entrance"
-    NEAR_END = "near_end"
-    FAR_START = "far_start"
-    OUTLET = "outlet"
-    EXIT_END = "exit_end"
+def aisle_edge(section: str) -> str:
+    return f"lot_{section}"
+
+
+def turn_edge(index: int) -> str:
+    return f"lot_turn_{index}"
+
+
+@dataclass(frozen=True)
+class EdgeSpec:
+    """One edge of the lot's network: its id, its end nodes and its shape (centre line points)."""
+
+    edge_id: str
+    from_node: str
+    to_node: str
+    shape: tuple[tuple[float, float], ...]
 
 
 class VehicleTypeId(str, Enum):
@@ -79,9 +85,6 @@ class VehicleTypeId(str, Enum):
 
 
 ROUTE_ID = "fleet_through"
-ROUTE_EDGES: tuple[EdgeId, ...] = (EdgeId.APPROACH, EdgeId.LOT_NEAR, EdgeId.LOT_UTURN, EdgeId.LOT_FAR,
-                                   EdgeId.EXIT)
-LOT_EDGES: tuple[EdgeId, ...] = (EdgeId.LOT_NEAR, EdgeId.LOT_UTURN, EdgeId.LOT_FAR)
 # Limits of the placed type: SUMO must neither warn about nor limit what moveToXY does.
 PLACED_MAX_SPEED_MPS = 1000.0
 # Edge speed limit: above every vehicle's maxSpeed, so that the vehicle types alone set the speeds
@@ -114,9 +117,8 @@ def unreachable_past_gate_m(cfg: ScenarioConfig) -> float:
 
 
 # The lot settings the files depend on (not e.g. the takeover line or the initial occupancy).
-NETWORK_LOT_FIELDS = ("x_start_m", "columns", "spot_width_m", "spot_depth_m", "lane_width_m", "near_center_y_m",
-                      "far_center_y_m", "inner_turn_radius_m", "outer_turn_radius_m", "approach_length_m",
-                      "exit_length_m")
+NETWORK_LOT_FIELDS = ("x_start_m", "aisles", "turns", "spot_width_m", "spot_depth_m", "lane_width_m",
+                      "approach_length_m", "exit_length_m")
 
 
 @dataclass(frozen=True)
@@ -142,13 +144,22 @@ def input_hash(cfg: ScenarioConfig) -> str:
     """Hash of everything the files depend on: lot and body geometry, vehicle-type values, step."""
     payload = {
         "builder": BUILDER_VERSION,
-        "lot": {k: getattr(cfg.lot, k) for k in NETWORK_LOT_FIELDS},
+        "lot": {k: _plain(getattr(cfg.lot, k)) for k in NETWORK_LOT_FIELDS},
         "body": [cfg.vehicle.length_m, cfg.vehicle.width_m],
         "v_ref_mps": cfg.timing.v_ref_mps,
         "dt_s": cfg.timing.dt_s,
         "sumo": [cfg.sumo.min_gap_m, cfg.sumo.accel_mps2, cfg.sumo.decel_mps2, cfg.sumo.sigma],
     }
     return geometry_hash(payload)
+
+
+def _plain(value: object) -> object:
+    """Config values as JSON-able data (aisles and turns are dataclasses)."""
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    if dataclasses.is_dataclass(value):
+        return dataclasses.asdict(value)
+    return value
 
 
 def ensure_network(cfg: ScenarioConfig, lot: Lot) -> NetworkFiles:
@@ -178,7 +189,7 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
     plain = {"nod": directory / "lot.nod.xml", "edg": directory / "lot.edg.xml", "con": directory / "lot.con.xml"}
     _write(plain["nod"], nodes_xml(lot, cfg))
     _write(plain["edg"], edges_xml(lot, cfg))
-    _write(plain["con"], connections_xml())
+    _write(plain["con"], connections_xml(lot))
     # A fixed name for netconvert's output keeps the net's header stable (ensure_network holds the lock).
     out = directory / "lot.net.xml.new"
     # Relative file names (run in the network folder): the net's header records them.
@@ -198,7 +209,7 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
         raise NetworkError(f"netconvert failed ({result.returncode}): {result.stderr.strip()[:500]}")
     os.replace(out, files.net)
     _write(files.parking, parking_xml(lot, cfg.vehicle.length_m))
-    _write(files.fleet, fleet_xml(cfg))
+    _write(files.fleet, fleet_xml(cfg, lot))
     _write(files.sumocfg, sumocfg_xml(cfg, files))
     _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
     return files
@@ -207,46 +218,37 @@ def build_network(cfg: ScenarioConfig, lot: Lot, directory: Path) -> NetworkFile
 def check_representable(lot: Lot) -> None:
     """A two-lane edge needs both lanes' U-turn arcs to share their centres (R_outer - R_inner = lane width)."""
     c = lot.config
-    if not math.isclose(c.outer_turn_radius_m - c.inner_turn_radius_m, c.lane_width_m, abs_tol=1e-9):
-        raise NetworkError(f"lot.outer_turn_radius_m: {c.outer_turn_radius_m} m; the SUMO network needs "
-                           f"outer - inner turn radius = lane width ({c.inner_turn_radius_m} + "
-                           f"{c.lane_width_m} m)")
+    for i, turn in enumerate(c.turns):
+        if not math.isclose(turn.outer_radius_m - turn.inner_radius_m, c.lane_width_m, abs_tol=1e-9):
+            raise NetworkError(f"lot.turns[{i}].outer_radius_m: {turn.outer_radius_m} m; the SUMO network needs "
+                               f"outer - inner turn radius = lane width ({turn.inner_radius_m} + "
+                               f"{c.lane_width_m} m)")
 
 
 # --------------------------------------------------------------------------- geometry
 
-@dataclass(frozen=True)
-class _Frame:
-    """Key coordinates of the lot's driving corridor."""
-
-    x_gate: float      # x of the entrance and outlet gates
-    x_turn: float      # x where the aisles end and the U-turn begins
-    y_near: float      # near aisle centre line
-    y_far: float       # far aisle centre line
-    radius: float      # U-turn radius of the centre line
-    half_road: float   # from the centre line to a road edge
-
-
-def _frame(lot: Lot) -> _Frame:
-    c = lot.config
-    near, far = lot.aisle(SectionId.NEAR), lot.aisle(SectionId.FAR)
-    return _Frame(c.x_start_m, c.x_start_m + c.columns * c.spot_width_m, near.center_y, far.center_y,
-                  (c.inner_turn_radius_m + c.outer_turn_radius_m) / 2.0, c.lane_width_m)
-
-
-def uturn_centre_line(lot: Lot) -> list[tuple[float, float]]:
-    """The U-turn's centre line as a polyline: quarter circle, straight piece, quarter circle."""
-    f = _frame(lot)
-    c_low, c_high = f.y_near + f.radius, f.y_far - f.radius
+def uturn_centre_line(lot: Lot, index: int = 0) -> list[tuple[float, float]]:
+    """The centre line of the U-turn after aisle `index` as a polyline: quarter circle, straight
+    piece, quarter circle (the mean of its two lanes' paths)."""
+    a, b = lot.aisles[index], lot.aisles[index + 1]
+    turn = lot.config.turns[index]
+    radius = (turn.inner_radius_m + turn.outer_radius_m) / 2.0
+    d = a.direction
+    up = 1.0 if b.center_y > a.center_y else -1.0
+    sign = d * up  # +1: counter-clockwise
+    x_turn = a.x_end
+    c_first, c_second = a.center_y + up * radius, b.center_y - up * radius
     n = max(2, math.ceil((math.pi / 2) / ARC_STEP_RAD))
-    pts = [(f.x_turn + f.radius * math.cos(-math.pi / 2 + (math.pi / 2) * i / n),
-            c_low + f.radius * math.sin(-math.pi / 2 + (math.pi / 2) * i / n)) for i in range(n + 1)]
-    pts += [(f.x_turn + f.radius * math.cos((math.pi / 2) * i / n),
-             c_high + f.radius * math.sin((math.pi / 2) * i / n)) for i in range(n + 1)]
-    if c_high - c_low < 1e-9:  # no straight piece: drop the duplicated joint
+    start1 = -up * math.pi / 2
+    start2 = 0.0 if d > 0 else math.pi
+    pts = [(x_turn + radius * math.cos(start1 + sign * (math.pi / 2) * i / n),
+            c_first + radius * math.sin(start1 + sign * (math.pi / 2) * i / n)) for i in range(n + 1)]
+    pts += [(x_turn + radius * math.cos(start2 + sign * (math.pi / 2) * i / n),
+             c_second + radius * math.sin(start2 + sign * (math.pi / 2) * i / n)) for i in range(n + 1)]
+    if abs(c_second - c_first) < 1e-9:  # no straight piece: drop the duplicated joint
         pts.pop(n + 1)
-    pts[0] = (f.x_turn, f.y_near)
-    pts[-1] = (f.x_turn, f.y_far)
+    pts[0] = (x_turn, a.center_y)
+    pts[-1] = (x_turn, b.center_y)
     return pts
 
 
@@ -255,38 +257,49 @@ def _fmt(v: float) -> str:
     return "0" if s in ("-0", "") else s
 
 
-def _shape(points: list[tuple[float, float]]) -> str:
+def _shape(points: list[tuple[float, float]] | tuple[tuple[float, float], ...]) -> str:
     return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in points)
 
 
-def node_positions(lot: Lot) -> dict[NodeId, tuple[float, float]]:
-    f, c = _frame(lot), lot.config
-    return {
-        NodeId.APPROACH_START: (f.x_gate - c.approach_length_m, f.y_near),
-        NodeId.ENTRANCE: (f.x_gate, f.y_near),
-        NodeId.NEAR_END: (f.x_turn, f.y_near),
-        NodeId.FAR_START: (f.x_turn, f.y_far),
-        NodeId.OUTLET: (f.x_gate, f.y_far),
-        NodeId.EXIT_END: (f.x_gate - c.exit_length_m, f.y_far),
-    }
+def lot_edges(lot: Lot) -> list[EdgeSpec]:
+    """The route's edges in driving order: approach, aisles and turns, exit."""
+    c = lot.config
+    first, last = lot.aisles[0], lot.aisles[-1]
+    edges = [EdgeSpec(APPROACH_EDGE, "approach_start", "entrance",
+                      ((first.x_start - c.approach_length_m, first.center_y), (first.x_start, first.center_y)))]
+    n = len(lot.aisles)
+    for i, aisle in enumerate(lot.aisles):
+        start = "entrance" if i == 0 else f"{aisle.section}_start"
+        end = "outlet" if i == n - 1 else f"{aisle.section}_end"
+        edges.append(EdgeSpec(aisle_edge(aisle.section), start, end,
+                              ((aisle.x_start, aisle.center_y), (aisle.x_end, aisle.center_y))))
+        if i < n - 1:
+            edges.append(EdgeSpec(turn_edge(i), end, f"{lot.aisles[i + 1].section}_start",
+                                  tuple(uturn_centre_line(lot, i))))
+    x_exit = last.x_end + last.direction * c.exit_length_m
+    edges.append(EdgeSpec(EXIT_EDGE, "outlet", "exit_end", ((last.x_end, last.center_y), (x_exit, last.center_y))))
+    return edges
 
 
-_EDGE_NODES: dict[EdgeId, tuple[NodeId, NodeId]] = {
-    EdgeId.APPROACH: (NodeId.APPROACH_START, NodeId.ENTRANCE),
-    EdgeId.LOT_NEAR: (NodeId.ENTRANCE, NodeId.NEAR_END),
-    EdgeId.LOT_UTURN: (NodeId.NEAR_END, NodeId.FAR_START),
-    EdgeId.LOT_FAR: (NodeId.FAR_START, NodeId.OUTLET),
-    EdgeId.EXIT: (NodeId.OUTLET, NodeId.EXIT_END),
-}
+def route_edges(lot: Lot) -> list[str]:
+    return [e.edge_id for e in lot_edges(lot)]
+
+
+def node_positions(lot: Lot) -> dict[str, tuple[float, float]]:
+    nodes: dict[str, tuple[float, float]] = {}
+    for e in lot_edges(lot):
+        nodes.setdefault(e.from_node, e.shape[0])
+        nodes.setdefault(e.to_node, e.shape[-1])
+    return nodes
 
 
 def nodes_xml(lot: Lot, cfg: ScenarioConfig) -> str:
-    half = _frame(lot).half_road
+    half = lot.config.lane_width_m
     lines = ['<nodes>']
     for node, (x, y) in node_positions(lot).items():
         # A custom shape across the road: netconvert keeps the lanes as drawn, internal lanes have length 0.
         shape = _shape([(x, y + half), (x, y - half)])
-        lines.append(f'    <node id="{node.value}" x="{_fmt(x)}" y="{_fmt(y)}" type="priority" '
+        lines.append(f'    <node id="{node}" x="{_fmt(x)}" y="{_fmt(y)}" type="priority" '
                      f'radius="0" shape="{shape}"/>')
     lines.append('</nodes>')
     return "\n".join(lines) + "\n"
@@ -294,41 +307,36 @@ def nodes_xml(lot: Lot, cfg: ScenarioConfig) -> str:
 
 def edges_xml(lot: Lot, cfg: ScenarioConfig) -> str:
     c = lot.config
-    pos = node_positions(lot)
     lines = ['<edges>']
-    for edge, (a, b) in _EDGE_NODES.items():
-        shape = ""
-        if edge is EdgeId.LOT_UTURN:
-            shape = f' shape="{_shape(uturn_centre_line(lot))}"'
-        else:
-            shape = f' shape="{_shape([pos[a], pos[b]])}"'
-        lines.append(f'    <edge id="{edge.value}" from="{a.value}" to="{b.value}" numLanes="2" '
+    for e in lot_edges(lot):
+        lines.append(f'    <edge id="{e.edge_id}" from="{e.from_node}" to="{e.to_node}" numLanes="2" '
                      f'width="{_fmt(c.lane_width_m)}" speed="{_fmt(EDGE_SPEED_MPS)}" '
-                     f'spreadType="center"{shape}/>')
+                     f'spreadType="center" shape="{_shape(e.shape)}"/>')
     lines.append('</edges>')
     return "\n".join(lines) + "\n"
 
 
-def connections_xml() -> str:
+def connections_xml(lot: Lot) -> str:
     lines = ['<connections>']
-    for e1, e2 in zip(ROUTE_EDGES, ROUTE_EDGES[1:]):
+    edges = route_edges(lot)
+    for e1, e2 in zip(edges, edges[1:]):
         for lane in (0, 1):
-            lines.append(f'    <connection from="{e1.value}" to="{e2.value}" fromLane="{lane}" toLane="{lane}"/>')
+            lines.append(f'    <connection from="{e1}" to="{e2}" fromLane="{lane}" toLane="{lane}"/>')
     lines.append('</connections>')
     return "\n".join(lines) + "\n"
 
 
 def row_lane(spot: Spot) -> LaneId:
-    """The lane a spot's row lies next to: row Y = 0 is next to the inner lane."""
-    return LaneId.INNER if spot.Y == 0 else LaneId.OUTER
+    """The lane a spot's row lies next to: row Y = 0 (left) is next to the left lane."""
+    return LaneId.LEFT if spot.Y == 0 else LaneId.RIGHT
 
 
-def row_edge(spot: Spot) -> EdgeId:
-    return EdgeId.LOT_NEAR if spot.section is SectionId.NEAR else EdgeId.LOT_FAR
+def row_edge(spot: Spot) -> str:
+    return aisle_edge(spot.section)
 
 
-def parking_area_id(section: SectionId, Y: int) -> str:
-    return f"pa_{section.value}_{Y}"
+def parking_area_id(section: str, Y: int) -> str:
+    return f"pa_{section}_{Y}"
 
 
 def space_xml(spot: Spot, lot: Lot, vehicle_length_m: float, angle_offset_deg: float) -> str:
@@ -352,14 +360,15 @@ def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = N
     spot_ids: only these spots get a space (the baseline leaves out occupied ones); None: all.
     """
     lines = ['<additional>']
-    aisle_len = lot.config.columns * lot.config.spot_width_m
-    for section in (SectionId.NEAR, SectionId.FAR):
-        for Y in (0, 1):
-            spots = [s for s in lot.spots if s.section is section and s.Y == Y
+    for aisle in lot.aisles:
+        aisle_len = aisle.columns * lot.config.spot_width_m
+        section = aisle.section
+        for Y in aisle.rows:
+            spots = [s for s in lot.spots if s.section == section and s.Y == Y
                      and (spot_ids is None or s.spot_id in spot_ids)]
             if not spots:
                 continue
-            lane = f"{row_edge(spots[0]).value}_{sumo_lane_index(row_lane(spots[0]))}"
+            lane = f"{row_edge(spots[0])}_{sumo_lane_index(row_lane(spots[0]))}"
             lines.append(f'    <parkingArea id="{parking_area_id(section, Y)}" lane="{lane}" startPos="0" '
                          f'endPos="{_fmt(aisle_len)}" roadsideCapacity="0" friendlyPos="true">')
             lines += [space_xml(s, lot, vehicle_length_m, SPACE_ANGLE_OFFSET_DEG) for s in spots]
@@ -368,7 +377,7 @@ def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = N
     return "\n".join(lines) + "\n"
 
 
-def fleet_xml(cfg: ScenarioConfig) -> str:
+def fleet_xml(cfg: ScenarioConfig, lot: Lot) -> str:
     """The two vehicle types (same body) and the route through the lot."""
     veh, sumo = cfg.vehicle, cfg.sumo
     body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
@@ -388,7 +397,7 @@ def fleet_xml(cfg: ScenarioConfig) -> str:
               f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
               f'actionStepLength="{_fmt(placed_action_step_s(cfg.timing.dt_s))}" '
               f'collisionMinGapFactor="0" color="1,0.6,0"/>')
-    route = f'    <route id="{ROUTE_ID}" edges="{" ".join(e.value for e in ROUTE_EDGES)}"/>'
+    route = f'    <route id="{ROUTE_ID}" edges="{" ".join(route_edges(lot))}"/>'
     return "\n".join(['<additional>', driven, placed, route, '</additional>']) + "\n"
 
 

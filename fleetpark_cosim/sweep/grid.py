@@ -71,7 +71,7 @@ class SweepGrid:
     def run_specs(self, base: ScenarioConfig) -> list[RunSpec]:
         """Every run, ordered by run index first so that a partial sweep covers every setting."""
         settings = self.settings()
-        columns = base.lot.columns
+        columns = base.lot.max_columns
         for d in self.dp:
             if d >= columns and any(s.policy.uses_dp for s in settings):
                 raise SweepError(f"dp: {d} is not below the lot's {columns} columns")
