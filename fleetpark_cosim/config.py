@@ -78,7 +78,8 @@ class LotConfig:
     lane_width_m: float = 3.0
     lane_names: tuple[str, ...] = ("left", "right")  # how outputs and policy.one_lane name the left
                                          # and the right lane (the paper's lot: inner, outer)
-    grid_margin_before_gate_m: float = 12.0   # the grid also covers this much of the approach
+    grid_margin_before_gate_m: float = 12.0   # the grid also covers this much of the approach (and of
+                                              # the exit road after the outlet)
     takeover_before_gate_m: float = 7.0       # the controller takes a vehicle over when its front
                                               # bumper is this far before the entrance gate: behind every
                                               # maneuver's footprint (checked when the lot is loaded)
@@ -151,7 +152,10 @@ class PolicyConfig:
 
 @dataclass(frozen=True)
 class ManeuverConfig:
-    library: str = "../maneuver_library/paper.json"  # the offline library (relative to the config file)
+    library: str = "../maneuver_library/paper.json"  # the offline library (relative to the config file),
+                                         # or "auto": the one of cache_dir built for this geometry, built
+                                         # on first use
+    cache_dir: str = "../maneuver_library/cache"  # libraries of library = "auto", one per geometry hash
     start_offset_m: float = 6.0          # maneuver start: rear axle this far before the spot centre
     forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
     safety_distance_m: float = 0.05      # d_min of the optimization
@@ -339,8 +343,8 @@ def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
     if not lot.aisles:
         raise ConfigError("lot.aisles: a lot needs at least one aisle")
     if len(lot.turns) != len(lot.aisles) - 1:
-        raise ConfigError(f"lot.turns: {len(lot.turns)} turns for {len(lot.aisles)} aisles "
-                          f"(a U-turn joins each aisle to the next: need {len(lot.aisles) - 1})")
+        raise ConfigError(f"lot.turns: {len(lot.turns)} turns for {len(lot.aisles)} aisles (a U-turn joins each "
+                          f"aisle to the next: need {len(lot.aisles) - 1}; the default is the paper's one turn)")
     names = [a.name for a in lot.aisles]
     w, depth = lot.lane_width_m, lot.spot_depth_m
     for i, a in enumerate(lot.aisles):

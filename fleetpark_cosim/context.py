@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .controller import Replanned, queue_shape
+from .controller import Replanned, maneuver_start_s, queue_reference_offset, queue_shape
 from .config import ArrivalConfig, ConfigError, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
 from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
@@ -90,10 +90,31 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
     paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m, lot.lane(lane).length,
                                   cfg.grid.footprint_ds_m)
              for lane in LaneId}
+    check_reachable_spots(cfg, lot)
     library = ManeuverLibrary.load(cfg)
     maneuvers = LibraryManeuvers(cfg, lot, grid, library)
     check_takeover_line(cfg, lot, grid, maneuvers)
     return LotContext(lot, grid, paths, maneuvers)
+
+
+def check_reachable_spots(cfg: ScenarioConfig, lot: Lot) -> None:
+    """Every spot that may be free must be reachable: its maneuver, from either lane, starts on
+    the straight part of its aisle. Right after a U-turn the start would lie in the turn, where
+    the library's start pose (on the lane, heading along the aisle) is not the queuing pose; the
+    paper keeps such spots occupied, and a config must list them in lot.always_occupied."""
+    ref = queue_reference_offset(cfg)
+    bad = []
+    for spot in lot.spots:
+        if spot.spot_id in lot.always_occupied or spot.section == lot.aisles[0].section:
+            continue  # before the first aisle lies the straight approach
+        for lane in LaneId:
+            s0, _ = lot.lane(lane).aisle_span(spot.section)
+            if maneuver_start_s(lot, lane, spot, cfg.maneuvers.start_offset_m, ref) < s0 - 1e-9:
+                bad.append(f"{{ section = \"{spot.section}\", X = {spot.X}, Y = {spot.Y} }}")
+                break
+    if bad:
+        raise ConfigError(f"lot.always_occupied: {len(bad)} spots cannot be reached (their maneuvers would start "
+                          f"in a U-turn); list them there: {', '.join(bad)}")
 
 
 def check_takeover_line(cfg: ScenarioConfig, lot: Lot, grid: Grid, maneuvers: LibraryManeuvers) -> None:
@@ -104,13 +125,19 @@ def check_takeover_line(cfg: ScenarioConfig, lot: Lot, grid: Grid, maneuvers: Li
     next to the entrance starts before the gate). Also warms the placed-maneuver cache.
     """
     gate_x = lot.entrance[0][0]
+    # the grid rows of the approach road: only there can a vehicle SUMO drives meet a maneuver
+    (_, y_low), (_, y_high) = lot.entrance
+    rows = slice(max(0, math.floor((y_low - grid.origin_y) / grid.cell_m)),
+                 math.ceil((y_high - grid.origin_y) / grid.cell_m))
     leftmost = math.inf
     worst = None
     for spot in lot.spots:
         for lane in LaneId:
             for pose in ParkPose:
                 _, fps = maneuvers.placed(spot, lane, pose)
-                cols = np.nonzero(grid.to_mask(fps.remaining[0]).any(axis=0))[0]
+                cols = np.nonzero(grid.to_mask(fps.remaining[0])[rows].any(axis=0))[0]
+                if not len(cols):
+                    continue
                 edge = grid.origin_x + cols.min() * grid.cell_m
                 if edge < leftmost:
                     leftmost, worst = edge, spot

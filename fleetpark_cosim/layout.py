@@ -363,7 +363,9 @@ def build_lot(cfg: LotConfig) -> Lot:
     first, last = aisles[0], aisles[-1]
     entrance = ((first.x_start, first.center_y - w), (first.x_start, first.center_y + w))
     outlet = ((last.x_end, last.center_y - w), (last.x_end, last.center_y + w))
-    xs = [p[0] for wall in walls for p in wall] + [first.x_start - cfg.grid_margin_before_gate_m]
+    # the grid also covers the road before the entrance and after the outlet
+    margin = cfg.grid_margin_before_gate_m
+    xs = [p[0] for wall in walls for p in wall] + [first.x_start - margin, last.x_end + last.direction * margin]
     ys = [p[1] for wall in walls for p in wall]
     for aisle in aisles:
         xs += [aisle.x_low, aisle.x_high]

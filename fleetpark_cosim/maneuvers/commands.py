@@ -10,7 +10,7 @@ from pathlib import Path
 from ..config import load_config
 from ..paths import DEFAULT_CONFIG
 from .export import export_csv
-from .library import LibraryError, ManeuverLibrary, check_maneuver
+from .library import LibraryError, ManeuverLibrary, check_maneuver, library_path
 
 _HEADER = f"{'case':<24}{'samples':>8}{'duration_s':>11}{'path_m':>8}{'gears':>6}{'clearance_m':>12}  status"
 
@@ -33,7 +33,7 @@ def build_handler(args: argparse.Namespace) -> int:
     if failed:
         raise LibraryError(f"maneuver build failed its checks for {', '.join(c.name for c in failed)}; "
                            f"library not written")
-    path = cfg.resolve_path(cfg.maneuvers.library)
+    path = library_path(cfg)
     lib.save(path)
     print(f"wrote {path} (library {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
     return 0

@@ -8,6 +8,8 @@ the last one applied and its accel is 0 (the vehicle stands).
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import os
@@ -18,6 +20,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from multiprocessing import get_context
 from pathlib import Path
+from typing import Iterator
 
 import casadi as ca
 import numpy as np
@@ -249,8 +252,23 @@ class ManeuverLibrary:
 
     @classmethod
     def load(cls, cfg: ScenarioConfig) -> "ManeuverLibrary":
-        """The library named by cfg.maneuvers.library, refused unless it was built for cfg's geometry."""
-        path = cfg.resolve_path(cfg.maneuvers.library)
+        """The library named by cfg.maneuvers.library, refused unless it was built for cfg's geometry.
+
+        With library = "auto" it is the cache's library of this geometry, built and stored first if
+        there is none yet (under a lock, so that concurrent runs build it once).
+        """
+        path = library_path(cfg)
+        if cfg.maneuvers.library == AUTO and not path.is_file():
+            with _build_lock(path):
+                if not path.is_file():
+                    print(f"building the maneuver library for geometry {library_geometry_hash(cfg)} "
+                          f"into {path}", file=sys.stderr)
+                    built = cls.build(cfg)
+                    failed = built.failed_cases()
+                    if failed:
+                        raise LibraryError(f"maneuver build failed its checks for "
+                                           f"{', '.join(c.name for c in failed)}; library not written")
+                    built.save(path)
         lib = cls.read(path)
         expected = library_geometry_hash(cfg)
         if lib.geometry_hash != expected:
@@ -260,6 +278,27 @@ class ManeuverLibrary:
         if missing:
             raise LibraryError(f"{path}: missing cases {', '.join(missing)}; run `fleetpark maneuvers build`")
         return lib
+
+
+AUTO = "auto"   # maneuvers.library: the cache's library of the config's geometry
+
+
+def library_path(cfg: ScenarioConfig) -> Path:
+    """The library file a config uses: maneuvers.library, or with "auto" the cache's file of its geometry."""
+    if cfg.maneuvers.library == AUTO:
+        return cfg.resolve_path(cfg.maneuvers.cache_dir) / f"{library_geometry_hash(cfg)}.json"
+    return cfg.resolve_path(cfg.maneuvers.library)
+
+
+@contextlib.contextmanager
+def _build_lock(path: Path) -> Iterator[None]:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
 
 
 def ipopt_version() -> str:
