@@ -370,7 +370,8 @@ def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
             raise ConfigError(f"lot.aisles[{i + 1}].center_y_m: {b.center_y_m} m puts aisle {b.name!r} "
                               f"{gap:g} m from aisle {a.name!r}: their lanes and rows overlap (need {need:g} m)")
         if turn.outer_radius_m - turn.inner_radius_m < w - 1e-9:
-            raise ConfigError(f"{key}.outer_radius_m: lanes in the turn closer than the lane width")
+            raise ConfigError(f"{key}.outer_radius_m: {turn.outer_radius_m} m puts the turn's lanes closer than "
+                              f"the lane width (inner radius {turn.inner_radius_m} m + {w} m)")
         if 2 * turn.inner_radius_m > gap - w + 1e-9 or 2 * turn.outer_radius_m > gap + w + 1e-9:
             raise ConfigError(f"{key}: radii {turn.inner_radius_m} / {turn.outer_radius_m} m cannot join "
                               f"aisles {a.name!r} and {b.name!r}, {gap:g} m apart")
@@ -402,6 +403,8 @@ def validate(cfg: ScenarioConfig) -> None:
                           f"{veh.width_m} m vehicle")
     validate_aisles(lot, veh)
     n_spots = lot.n_spots
+    if n_spots == 0:
+        raise ConfigError("lot.aisles: no aisle has a row of spots (rows = []): the entrance leads to no spot")
     if not 0 < lot.initially_free <= n_spots - len(lot.always_occupied):
         raise ConfigError(f"lot.initially_free: {lot.initially_free} is not in "
                           f"[1, {n_spots - len(lot.always_occupied)}]")

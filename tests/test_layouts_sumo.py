@@ -1,0 +1,41 @@
+"""The committed lots other than the paper's, co-simulated end to end with the real SUMO."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import DEFAULT_CONFIG
+from test_cosim_sumo import assert_no_two_bodies_overlap
+
+pytestmark = pytest.mark.sumo
+CONFIGS = DEFAULT_CONFIG.parent
+
+
+def _run(name: str, out, **overrides) -> tuple[dict, pd.DataFrame]:
+    cfg = load_config(CONFIGS / name).with_overrides(**overrides)
+    summary = run_scenario(cfg, out)
+    return summary, pd.read_csv(out / "vehicles.csv")
+
+
+@pytest.mark.slow
+def test_the_serpentine_parks_every_vehicle_in_all_three_aisles_without_overlaps(tmp_path) -> None:
+    summary, vehicles = _run("serpentine.toml", tmp_path / "run", arrivals={"vehicles": 30},
+                             policy={"name": "rs", "lanes": 2}, run={"seed": 3})
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == 30
+    assert set(vehicles["section"]) == {"south", "middle", "north"}
+    assert set(vehicles["lane"]) == {"left", "right"}
+    assert r["sumo_collisions"] == 0 and r["sumo_teleports"] == 0
+    assert_no_two_bodies_overlap(tmp_path / "run")
+
+
+@pytest.mark.parametrize("name", ["single_aisle.toml", "paper_30.toml"])
+def test_the_other_lots_park_every_vehicle(tmp_path, name) -> None:
+    summary, vehicles = _run(name, tmp_path / "run", policy={"lanes": 2}, run={"seed": 5})
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == len(vehicles)
+    assert (vehicles["parked_s"] > vehicles["maneuver_start_s"]).all()
+    assert r["sumo_collisions"] == 0 and r["sumo_teleports"] == 0
