@@ -20,7 +20,7 @@ import numpy as np
 from .frames import Event, Mode, StepFrame
 from .geometry import Pose2D, VehicleShape, wrap_angle
 from .grid import Grid
-from .layout import LaneId, LanePath
+from .layout import LaneId, LanePath, point_ahead
 
 LayerBits = tuple[int, int, int]   # bitsets of B, D (and D_M), B_M on the grid
 LAYERS = ("bodies", "reach", "reserved")
@@ -180,8 +180,8 @@ class StepCapture:
             if len(on):
                 x[on], y[on], h[on] = path.pose_at(arc[on])
                 shift[on] = self._center_offset - self._reference_m
-        return VehicleRows(np.asarray(t, dtype=float), _objects(vid), x + shift * np.cos(h),
-                           y + shift * np.sin(h), wrap_angle(h), _objects(mode),
+        cx, cy, h = point_ahead(x, y, h, shift)
+        return VehicleRows(np.asarray(t, dtype=float), _objects(vid), cx, cy, wrap_angle(h), _objects(mode),
                            np.asarray(self.yielding, dtype=bool))
 
     def _layers(self) -> np.ndarray:

@@ -28,15 +28,18 @@ from typing import Protocol
 import numpy as np
 
 from .allocation import AssignmentRequest, LotState, SpotPolicy
+from .commands import CommandKind, VehicleCommand
 from .config import ScenarioConfig
 from .frames import Event, EventKind, Mode, Rule
 from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
-from .layout import LaneId, LanePath, Lot, ParkPose, Spot
+from .layout import LaneId, LanePath, Lot, ParkPose, Spot, point_ahead
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
 # Plain values of the hot loop (an Enum's .value is a descriptor call).
 _QUEUING, _MANEUVERING, _PARKED = Mode.QUEUING, Mode.MANEUVERING, Mode.PARKED
+_ON_LANE, _AT_POSE, _PARKED_CMD = CommandKind.ON_LANE, CommandKind.AT_POSE, CommandKind.PARKED
+_new_tuple = tuple.__new__
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
 RESOLUTIONS = ("proceed", "alternative", "replan")  # the values deadlock.resolve may list
@@ -88,9 +91,48 @@ class ManeuverPlan:
         return self.k >= len(self.poses) - 1
 
 
+@dataclass(frozen=True, slots=True)
+class LaneLeg:
+    """Drive along a lane path from s_from to s_to (eq. 1; arc lengths of the reference point)."""
+
+    path: LanePath
+    footprints: PathFootprints
+    s_from: float
+    s_to: float
+
+
+@dataclass(frozen=True, slots=True)
+class ManeuverLeg:
+    """Replay a library maneuver into `spot` from its lane (the agent's pose choice, which a
+    deadlock resolution may change)."""
+
+    spot: Spot
+
+
+@dataclass(frozen=True, slots=True)
+class StandLeg:
+    """Stand in `spot`: parked."""
+
+    spot: Spot
+
+
+Leg = LaneLeg | ManeuverLeg | StandLeg
+
+
+def parking_legs(lane_path: LanePath, footprints: PathFootprints, s0: float, s_start: float,
+                 spot: Spot) -> tuple[Leg, ...]:
+    """An arriving vehicle's life in the lot: along its lane to the maneuver start, the maneuver, parked."""
+    return (LaneLeg(lane_path, footprints, s0, s_start), ManeuverLeg(spot), StandLeg(spot))
+
+
 @dataclass(slots=True)
 class Agent:
-    """A vehicle in the lot (the set A(k) of the paper)."""
+    """A vehicle in the lot (the set A(k) of the paper).
+
+    Its life is a sequence of legs (`legs`, the current one `leg_index`); the fields below them
+    hold the current leg's state for the per-step rules: on a lane leg its path, footprints, arc
+    length s and the leg's end s_start; on a maneuver leg its plan.
+    """
 
     vehicle_id: str
     index: int                   # arrival order (the priority, see `priority`)
@@ -112,6 +154,8 @@ class Agent:
     maneuver_start_s: float | None = None
     priority: float = 0.0        # lower goes first: the arrival index, unless a deadlock resolution raised it
     moved_m: float = 0.0         # how far it moved along its lane in the last step (0 while yielding)
+    legs: tuple[Leg, ...] = ()
+    leg_index: int = 0
     _pose_cache: tuple[float, Pose2D] | None = None
     # (s, B, D) of the queuing body at s: a vehicle that yields keeps its cells for many steps
     _cells_cache: tuple[float, int, int] | None = None
@@ -141,10 +185,21 @@ class Agent:
             return self.plan.pose()
         if self._pose_cache is not None and self._pose_cache[0] == self.s:
             return self._pose_cache[1]
-        x, y, h = self.lane_path.pose_at_scalar(self.s)
-        pose = Pose2D(x - self.ref_offset * math.cos(h), y - self.ref_offset * math.sin(h), h)
+        pose = Pose2D(*self.lane_path.pose_ahead_scalar(self.s, -self.ref_offset))
         self._pose_cache = (self.s, pose)
         return pose
+
+    def command(self) -> VehicleCommand:
+        """What the simulator must do with this vehicle after the step."""
+        # tuple.__new__ with every field: a NamedTuple's own __new__ costs twice as much, and this
+        # runs for every vehicle in every step
+        if self.mode is _QUEUING:
+            return _new_tuple(VehicleCommand, (self.vehicle_id, _ON_LANE, self.lane_path, self.s, -self.ref_offset,
+                                               self.moved_m, None, 0))
+        plan = self.plan
+        assert plan is not None
+        return _new_tuple(VehicleCommand, (self.vehicle_id, _AT_POSE if self.mode is _MANEUVERING else _PARKED_CMD,
+                                           None, 0.0, 0.0, 0.0, plan.poses, plan.k))
 
 
 @dataclass(slots=True)
@@ -153,6 +208,8 @@ class StepOutcome:
 
     events: list[Event] = field(default_factory=list)
     parked: list[Agent] = field(default_factory=list)
+    # one per vehicle in the lot: those still active in priority order, then those that parked
+    commands: list[VehicleCommand] = field(default_factory=list)
     deadlock: bool = False
     stalled: bool = False        # an unresolved deadlock: the run cannot progress
     reach_bits: int = 0          # union of D / D_M of the vehicles checked this step (for the recorder)
@@ -199,7 +256,9 @@ class Controller:
         if s0 > s_start + 1e-6:
             raise ValueError(f"vehicle {vehicle_id} taken over at s={s0:.2f} m, past its maneuver start "
                              f"s={s_start:.2f} m (spot {spot.spot_id}); raise lot.takeover_before_gate_m")
-        agent = Agent(vehicle_id, index, lane, pose, spot, self.lot.lane(lane), path, s0, s_start, self.ref_offset)
+        lane_path = self.lot.lane(lane)
+        agent = Agent(vehicle_id, index, lane, pose, spot, lane_path, path, s0, s_start, self.ref_offset,
+                      legs=parking_legs(lane_path, path, s0, s_start, spot))
         agent.priority = float(index)
         self.agents.append(agent)
         self.agents.sort(key=_by_priority)
@@ -276,6 +335,7 @@ class Controller:
         if not any(go):
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
+            out.commands = [a.command() for a in agents]
             return out
         if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
             self._end_deadlock()
@@ -293,6 +353,10 @@ class Controller:
                 self._advance(a, t_s, out)
         for a in out.parked:
             agents.remove(a)
+        commands = [a.command() for a in agents]
+        if out.parked:
+            commands += [a.command() for a in out.parked]
+        out.commands = commands
         return out
 
     def _reach(self, a: Agent) -> int:
@@ -307,15 +371,27 @@ class Controller:
             a.s = min(a.s + self.step_m, a.s_start)
             a.moved_m = a.s - before
             if a.s >= a.s_start - 1e-9:
-                self._start_maneuver(a, t_next, out)
+                self._next_leg(a, t_next, out)
             return
         assert a.plan is not None
         a.plan.k += 1
         if a.plan.finished:
+            self._next_leg(a, t_next, out)
+
+    def _next_leg(self, a: Agent, t_s: float, out: StepOutcome) -> None:
+        """The current leg is done at t_s: begin the next one."""
+        a.leg_index += 1
+        leg = a.legs[a.leg_index]
+        if isinstance(leg, LaneLeg):
+            a.mode = Mode.QUEUING
+            a.lane_path, a.path, a.s, a.s_start = leg.path, leg.footprints, leg.s_from, leg.s_to
+            a.plan = None
+        elif isinstance(leg, ManeuverLeg):
+            self._start_maneuver(a, t_s, out)
+        else:
             a.mode = Mode.PARKED
             out.parked.append(a)
-            out.events.append(Event(round(t_next, 9), a.vehicle_id, EventKind.PARKED,
-                                    f"spot={a.spot.spot_id}"))
+            out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.PARKED, f"spot={leg.spot.spot_id}"))
 
     def _start_maneuver(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
@@ -452,8 +528,7 @@ class Controller:
         end = min(a.s + self.preview_m, a.s_start)
         samples = np.append(np.arange(a.s, end, PROCEED_CHECK_DS_M), end)
         x, y, h = a.lane_path.pose_at(samples)
-        d = a.ref_offset
-        swept = body_corners(x - d * np.cos(h), y - d * np.sin(h), h, self.cfg.vehicle.shape)
+        swept = body_corners(*point_ahead(x, y, h, -a.ref_offset), self.cfg.vehicle.shape)
         reach_m = self.preview_m + 2.0 * self.cfg.vehicle.length_m
         near = [pb for pb in (b.pose() for b in self.agents if b is not a)
                 if math.hypot(pb.x - x[0], pb.y - y[0]) <= reach_m]

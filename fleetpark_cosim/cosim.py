@@ -23,6 +23,7 @@ from .arrivals import Arrival, make_arrivals, run_streams
 from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
+from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
 from .geometry import rear_axle_to_center
@@ -34,6 +35,7 @@ from .sumo.network import ensure_network, unreachable_past_gate_m
 
 
 _OUTSIDE, _QUEUING = Mode.OUTSIDE, Mode.QUEUING  # plain values for the per-step loops
+_ON_LANE, _PARKED = CommandKind.ON_LANE, CommandKind.PARKED
 CAPTURE_BATCH_STEPS = 1000  # steps captured before they go to the run folder's buffers and the recorder
 
 
@@ -147,42 +149,52 @@ class CoSimulation:
                     agent = next(a for a in self.controller.agents if a.vehicle_id == e.vehicle_id)
                     if agent.mode is Mode.MANEUVERING:
                         self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
-        keeps_cruising = bridge.keeps_cruising
-        placements = self._placements
-        released = self._released
-        for agent in self.controller.agents:
-            vid = agent.vehicle_id
-            if not self._mirror_lot and (vid in released or self._release(agent)):
-                continue
-            if agent.mode is _QUEUING:
-                if not keeps_cruising(vid, agent.moved_m):
-                    bridge.place(vid, agent.pose(), on_lane=True)
-                continue
-            plan = agent.plan
-            cached = placements.get(vid)
-            if cached is None or cached[0] is not plan:  # a new maneuver: its SUMO placements at once
-                cached = placements[vid] = (plan, bridge.exact_placements(plan.poses))
-            bridge.place_exact(vid, cached[1][plan.k])
+        self._forward_to_sumo(outcome.commands)
         for agent in outcome.parked:
-            placements.pop(agent.vehicle_id, None)
-            if agent.vehicle_id in released:
-                released.discard(agent.vehicle_id)
-            else:
-                bridge.remove(agent.vehicle_id)
             self._record_parked(agent)
         if self.capture is not None:
             self._log_step(t, in_lot, outcome, events)
         return outcome.stalled
 
-    def _release(self, agent: Agent) -> bool:
-        """sumo.mirror_lot = false: take `agent` out of SUMO if no vehicle SUMO drives can meet it
+    def _forward_to_sumo(self, commands: list[VehicleCommand]) -> None:
+        """The controller's commands of the step to SUMO: a vehicle on its lane is placed there
+        (nothing is sent while SUMO's own step takes it where it must be), a maneuvering one at
+        its plan's sample (the plan converted to SUMO's placements once), a parked one removed."""
+        bridge = self.bridge
+        keeps_cruising = bridge.keeps_cruising
+        placements = self._placements
+        released = self._released
+        for cmd in commands:
+            vid = cmd.vehicle_id
+            kind = cmd.kind
+            if kind is _PARKED:
+                placements.pop(vid, None)
+                if vid in released:
+                    released.discard(vid)
+                else:
+                    bridge.remove(vid)
+                continue
+            if not self._mirror_lot and (vid in released or self._release(cmd)):
+                continue
+            if kind is _ON_LANE:
+                if not keeps_cruising(vid, cmd.moved_m):
+                    bridge.place(vid, cmd.pose(), on_lane=True)
+                continue
+            poses = cmd.poses
+            cached = placements.get(vid)
+            if cached is None or cached[0] is not poses:  # a new maneuver: its SUMO placements at once
+                cached = placements[vid] = (poses, bridge.exact_placements(poses))
+            bridge.place_exact(vid, cached[1][cmd.k])
+
+    def _release(self, cmd: VehicleCommand) -> bool:
+        """sumo.mirror_lot = false: take a vehicle out of SUMO if no vehicle SUMO drives can meet it
         any more, and say so. A maneuvering vehicle goes once SUMO has it off the road (from the
         step after its first placement: until then it may still be a leader on its lane); a
         queuing one once its rear is out of reach past the gate (`unreachable_past_gate_m`).
         Either way the vehicles SUMO drives see exactly what they would have seen."""
-        vid = agent.vehicle_id
-        if agent.mode is _QUEUING:
-            if agent.s <= self._release_s:
+        vid = cmd.vehicle_id
+        if cmd.kind is _ON_LANE:
+            if cmd.s <= self._release_s:
                 return False
         elif vid not in self._placements or not self.bridge.is_off_road(vid):
             return False
@@ -224,9 +236,7 @@ class CoSimulation:
             poses = agent.plan.poses[agent.plan.k:]
         else:
             s = np.append(np.arange(agent.s, agent.s_start, 0.5), agent.s_start)
-            x, y, h = agent.lane_path.pose_at(s)
-            d = agent.ref_offset
-            lane_poses = np.column_stack([x - d * np.cos(h), y - d * np.sin(h), h])
+            lane_poses = np.column_stack(agent.lane_path.pose_ahead(s, -agent.ref_offset))
             maneuver, _ = self.ctx.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)
             poses = np.vstack([lane_poses, maneuver])
         cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)

@@ -166,6 +166,12 @@ class Arc:
 Piece = Line | Arc
 
 
+def point_ahead(x: np.ndarray, y: np.ndarray, h: np.ndarray,
+                ahead_m: float | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pose of the body point ahead_m ahead of (x, y) along the heading h (vectorised)."""
+    return x + ahead_m * np.cos(h), y + ahead_m * np.sin(h), h
+
+
 @dataclass(frozen=True)
 class LanePath:
     """A lane's centre line as arc length s (metres) -> pose. s = 0 at the entrance gate.
@@ -229,6 +235,21 @@ class LanePath:
         ang = piece.start_angle + sign * u / piece.radius
         return (piece.cx + piece.radius * math.cos(ang), piece.cy + piece.radius * math.sin(ang),
                 ang + sign * math.pi / 2)
+
+    def pose_ahead(self, s: np.ndarray | float, ahead_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pose of the body point `ahead_m` ahead (along the heading) of the vehicle point that
+        follows the centre line at arc length s (vectorised).
+
+        The one conversion from a lane position to a body pose: a queuing vehicle's reference point
+        is on the centre line, so its rear axle is at ahead_m = -reference offset, its body centre
+        at ahead_m = centre offset - reference offset.
+        """
+        return point_ahead(*self.pose_at(s), ahead_m)
+
+    def pose_ahead_scalar(self, s: float, ahead_m: float) -> tuple[float, float, float]:
+        """`pose_ahead` for one s without numpy overhead (the per-step hot path)."""
+        x, y, h = self.pose_at_scalar(s)
+        return x + ahead_m * math.cos(h), y + ahead_m * math.sin(h), h
 
     @cached_property
     def _starts_list(self) -> list[float]:

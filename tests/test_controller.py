@@ -11,7 +11,9 @@ import pytest
 
 from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s, queue_shape
+from fleetpark_cosim.commands import CommandKind
+from fleetpark_cosim.controller import (Controller, LaneLeg, ManeuverLeg, Replanned, StandLeg, maneuver_start_s,
+                                        queue_shape)
 from fleetpark_cosim.frames import EventKind, Mode
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
 from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
@@ -368,3 +370,57 @@ def test_side_by_side_in_the_u_turn_share_grid_cells_and_proceed_resolves_it(res
     if not expect_stall:
         assert ctl.deadlocks_unresolved == 0
         assert ctl.deadlocks_resolved_by["proceed"] == ctl.deadlocks >= 1
+
+
+# --------------------------------------------------------------------------- commands and legs
+
+def test_every_step_commands_each_vehicle_once_by_its_mode(world):
+    _, lot, _, _ = world
+    spots = {"a": near_spot(lot, -22.5), "b": near_spot(lot, -16.5)}
+    ctl, _ = make_controller(world, spots)
+    ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
+    ctl.admit("b", 1, LaneId.LEFT, ParkPose.FORWARD, -12.0, 0.0)
+    kinds_seen = set()
+    parked = []
+    for k in range(400):
+        before = [a.vehicle_id for a in ctl.agents]
+        out = ctl.step(k * 0.1)
+        ids = [c.vehicle_id for c in out.commands]
+        # the active vehicles in priority order, then the ones that parked in this step
+        assert ids == [a.vehicle_id for a in ctl.agents] + [a.vehicle_id for a in out.parked]
+        assert sorted(ids) == sorted(before)
+        for c in out.commands:
+            agent = next(a for a in ctl.agents + out.parked if a.vehicle_id == c.vehicle_id)
+            kind = {Mode.QUEUING: CommandKind.ON_LANE, Mode.MANEUVERING: CommandKind.AT_POSE,
+                    Mode.PARKED: CommandKind.PARKED}[agent.mode]
+            assert c.kind is kind
+            assert c.pose() == agent.pose()  # the pose the command gives is the controller's
+            kinds_seen.add(c.kind)
+        parked += [a.vehicle_id for a in out.parked]
+        if len(parked) == 2:
+            break
+    assert kinds_seen == set(CommandKind) and sorted(parked) == ["a", "b"]
+
+
+def test_an_agents_life_is_its_legs_in_order(world):
+    """A vehicle given an extra lane leg before its maneuver drives both, then maneuvers and parks."""
+    _, lot, _, _ = world
+    spot = near_spot(lot, -22.5)
+    ctl, _ = make_controller(world, {"a": spot})
+    agent, _ = ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
+    lane_leg, maneuver, stand = agent.legs
+    assert (type(lane_leg), type(maneuver), type(stand)) == (LaneLeg, ManeuverLeg, StandLeg)
+    assert (lane_leg.s_from, lane_leg.s_to) == (-5.0, agent.s_start) and stand.spot == spot
+    # the same lane in two legs: to a halfway point, then on to the maneuver start
+    half = (-5.0 + agent.s_start) / 2
+    agent.legs = (LaneLeg(lane_leg.path, lane_leg.footprints, -5.0, half),
+                  LaneLeg(lane_leg.path, lane_leg.footprints, half, lane_leg.s_to), maneuver, stand)
+    agent.s_start = half
+    legs_seen = []
+    for k in range(300):
+        out = ctl.step(k * 0.1)
+        if not legs_seen or legs_seen[-1] != agent.leg_index:
+            legs_seen.append(agent.leg_index)
+        if out.parked:
+            break
+    assert legs_seen == [0, 1, 2, 3] and agent.mode is Mode.PARKED
