@@ -39,3 +39,26 @@ def test_the_other_lots_park_every_vehicle(tmp_path, name) -> None:
     assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == len(vehicles)
     assert (vehicles["parked_s"] > vehicles["maneuver_start_s"]).all()
     assert r["sumo_collisions"] == 0 and r["sumo_teleports"] == 0
+
+
+def test_a_serpentine_run_is_recorded_and_drawn(tmp_path) -> None:
+    """The recording and the snapshot of a lot other than the paper's show its vehicles where they were."""
+    import numpy as np
+
+    from fleetpark_cosim.recording import RecordingTarget, readback
+    from fleetpark_cosim.recording.snapshot import main as snapshot_main
+    from test_recording_rrd import POSE_ATOL
+
+    out = tmp_path / "run"
+    cfg = load_config(CONFIGS / "serpentine.toml").with_overrides(arrivals={"vehicles": 8})
+    summary = run_scenario(cfg, out, record=RecordingTarget(path=out / "recording.rrd"))
+    assert summary["results"]["status"] == "completed"
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    poses = readback.vehicle_poses(out / "recording.rrd")
+    assert set(poses["vehicle_id"]) == set(traj["vehicle_id"])
+    for vid, rows in traj.groupby("vehicle_id"):
+        shown = readback.latest_at(poses, vid, rows["t_s"].to_numpy())
+        np.testing.assert_allclose(shown, rows[["x", "y", "heading"]].to_numpy(float), atol=POSE_ATOL, err_msg=vid)
+    png = tmp_path / "lot.png"
+    snapshot_main([str(out), str(png)])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
