@@ -27,7 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .config import LotConfig, SpotRef, TurnConfig
+from .config import ROW_SIDES, LotConfig, SpotRef, TurnConfig
 from .geometry import Rect
 
 
@@ -354,13 +354,10 @@ def build_aisles(cfg: LotConfig) -> tuple[Aisle, ...]:
     for i, a in enumerate(cfg.aisles):
         d = 1 if i % 2 == 0 else -1
         x_end = x + d * a.columns * cfg.spot_width_m
-        rows = tuple(sorted(ROW_SIDE_Y[side] for side in a.rows))
+        rows = tuple(sorted(ROW_SIDES.index(side) for side in a.rows))
         aisles.append(Aisle(a.name, a.center_y_m, d, cfg.lane_width_m, x, x_end, a.columns, rows))
         x = x_end
     return tuple(aisles)
-
-
-ROW_SIDE_Y = {"left": 0, "right": 1}
 
 
 def build_lot(cfg: LotConfig) -> Lot:
@@ -402,17 +399,17 @@ def _walls(cfg: LotConfig, aisles: tuple[Aisle, ...]) -> tuple[tuple[tuple[float
     aisles at the end where they are not joined."""
     depth = cfg.spot_depth_m
     ext = [a.extent(depth) for a in aisles]
-    turn_x = {}  # aisle index -> the x of its turning area's outer wall, per end
+    lowest, highest = min(e[0] for e in ext), max(e[1] for e in ext)
+    turn_x: dict[int, list[float]] = {}  # aisle index -> the x of the turning areas' walls at its ends
     walls: list[tuple[tuple[float, float], tuple[float, float]]] = []
     turn_walls: list[tuple[tuple[float, float], tuple[float, float]]] = []
     for i, turn in enumerate(cfg.turns):
-        a, b = aisles[i], aisles[i + 1]
+        a = aisles[i]
         x_wall = a.x_end + a.direction * turn.area_width_m
         lo, hi = min(ext[i][0], ext[i + 1][0]), max(ext[i][1], ext[i + 1][1])
-        turn_x.setdefault(i, {})["end"] = x_wall
-        turn_x.setdefault(i + 1, {})["start"] = x_wall
+        turn_x.setdefault(i, []).append(x_wall)
+        turn_x.setdefault(i + 1, []).append(x_wall)
         turn_walls.append(((x_wall, lo), (x_wall, hi)))
-        lowest, highest = min(e[0] for e in ext), max(e[1] for e in ext)
         if lo > lowest + 1e-9:
             turn_walls.append(((a.x_end, lo), (x_wall, lo)))
         if hi < highest - 1e-9:
@@ -421,9 +418,7 @@ def _walls(cfg: LotConfig, aisles: tuple[Aisle, ...]) -> tuple[tuple[tuple[float
     high_i = max(range(len(aisles)), key=lambda i: ext[i][1])
 
     def span(i: int) -> tuple[float, float]:
-        a = aisles[i]
-        ends = turn_x.get(i, {})
-        xs = [a.x_start, a.x_end, *ends.values()]
+        xs = [aisles[i].x_start, aisles[i].x_end, *turn_x.get(i, [])]
         return min(xs), max(xs)
 
     x0, x1 = span(low_i)
@@ -431,10 +426,9 @@ def _walls(cfg: LotConfig, aisles: tuple[Aisle, ...]) -> tuple[tuple[tuple[float
     walls += turn_walls
     x0, x1 = span(high_i)
     walls.append(((x1, ext[high_i][1]), (x0, ext[high_i][1])))
-    for i in range(len(aisles) - 1):
-        a, b = aisles[i], aisles[i + 1]
-        lower, upper = (i, i + 1) if a.center_y < b.center_y else (i + 1, i)
-        walls.append(((a.x_start, ext[lower][1]), (a.x_start, ext[upper][0])))
+    for i in range(len(aisles) - 1):  # at the end where two aisles are not joined
+        lower, upper = (i, i + 1) if aisles[i].center_y < aisles[i + 1].center_y else (i + 1, i)
+        walls.append(((aisles[i].x_start, ext[lower][1]), (aisles[i].x_start, ext[upper][0])))
     return tuple(walls)
 
 
