@@ -72,10 +72,18 @@ class OccupancyBuffer:
         self.packed: list[np.ndarray] = []   # (K, 3, nbytes) per batch
 
     def add(self, batch: StepBatch) -> None:
+        """Keep the loop steps of `batch`; a batch with none (a run that ended on a batch boundary,
+        or only the extra t + dt entry of a vehicle that parked) adds nothing."""
         loop = batch.loop_step
+        if not loop.any():
+            return
         self.t.append(batch.t_s[loop])
         layers = batch.layers[loop]
-        self.packed.append(np.packbits(layers.reshape(len(layers), 3, -1), axis=-1))
+        n_cells = self.meta["nx"] * self.meta["ny"]
+        if layers.shape[1:] != (3, self.meta["ny"], self.meta["nx"]):
+            raise ValueError(f"occupancy: layers of shape {layers.shape[1:]}, the grid has "
+                             f"(3, {self.meta['ny']}, {self.meta['nx']})")
+        self.packed.append(np.packbits(layers.reshape(len(layers), 3, n_cells), axis=-1))
 
     def write(self, path: Path) -> None:
         n_bytes = math.ceil(self.meta["nx"] * self.meta["ny"] / 8)
