@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .config import ConfigError, ScenarioConfig, load_config
+from .outdir import ensure_writable_dir
 from .paths import DEFAULT_CONFIG
 
 EXIT_USAGE = 2
@@ -99,7 +100,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .cosim import run_scenario
 
     cfg = scenario_from_args(args)
-    out = args.out if args.out is not None else default_run_dir(cfg)
+    out = ensure_writable_dir(args.out if args.out is not None else default_run_dir(cfg))
     target = None
     if args.record or args.spawn or args.connect:
         from .recording import RecordingTarget

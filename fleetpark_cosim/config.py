@@ -27,6 +27,11 @@ class ConfigError(ValueError):
     """A bad configuration value; the message names the key."""
 
 
+# Run seeds are integers in [0, MAX_SEED]: numpy's SeedSequence takes no negative seed, and a sweep
+# keeps seeds in int64 columns. SUMO takes fewer (a signed 32-bit int): sumo/seed.py maps them.
+MAX_SEED = 2**63 - 1
+
+
 @dataclass(frozen=True)
 class SpotRef:
     """A spot address: section ("near" / "far"), column X, row Y."""
@@ -178,7 +183,7 @@ class SumoConfig:
 
 @dataclass(frozen=True)
 class RunConfig:
-    seed: int = 0                        # root of every random choice in the run
+    seed: int = 0                        # root of every random choice in the run, in [0, MAX_SEED]
     out_dir: str = "../logs"             # run folders go below this (relative to the config file)
 
 
@@ -359,6 +364,11 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"arrivals.vehicles: {arr.vehicles} vehicles but only "
                           f"{lot.initially_free} free spots (lot.initially_free)")
     _positive("arrivals.mean_headway_s", arr.mean_headway_s)
+    # A mean gap longer than the time limit leaves most runs without a single arrival (and numbers
+    # near the float range overflow the arrival times): such a setting is a mistake, not a scenario.
+    if arr.mean_headway_s > cfg.timing.max_sim_time_s:
+        raise ConfigError(f"arrivals.mean_headway_s: {arr.mean_headway_s:g} s is longer than "
+                          f"timing.max_sim_time_s ({cfg.timing.max_sim_time_s:g} s)")
     for name in ("forward_probability", "inner_lane_probability"):
         p = getattr(arr, name)
         if not 0.0 <= p <= 1.0:
@@ -382,6 +392,8 @@ def validate(cfg: ScenarioConfig) -> None:
             raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan' or 'proceed'")
     if cfg.deadlock.stall_steps < 1:
         raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
+    if not 0 <= cfg.run.seed <= MAX_SEED:
+        raise ConfigError(f"run.seed: {cfg.run.seed} is not in [0, 2**63 - 1]")
     _positive("sumo.accel_mps2", cfg.sumo.accel_mps2)
     _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
     if cfg.sumo.min_gap_m < 0:
@@ -389,7 +401,7 @@ def validate(cfg: ScenarioConfig) -> None:
 
 
 __all__ = [
-    "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "ManeuverConfig",
+    "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "MAX_SEED", "ManeuverConfig",
     "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
     "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

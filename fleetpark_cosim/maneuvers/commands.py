@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ..config import load_config
+from ..outdir import ensure_writable_dir
 from ..paths import DEFAULT_CONFIG
 from .export import export_csv
 from .library import LibraryError, ManeuverLibrary, check_maneuver
@@ -55,9 +56,10 @@ def check_handler(args: argparse.Namespace) -> int:
 
 def export_handler(args: argparse.Namespace) -> int:
     """Write one CSV per maneuver (maneuver frame) into OUT_DIR."""
+    out_dir = ensure_writable_dir(Path(args.out_dir).expanduser().resolve(), "OUT_DIR")
     cfg = load_config(args.config)
     lib = ManeuverLibrary.load(cfg)
-    paths = export_csv(lib, Path(args.out_dir).expanduser().resolve())
+    paths = export_csv(lib, out_dir)
     print(f"wrote {len(paths)} maneuvers to {paths[0].parent}", file=sys.stdout)
     return 0
 

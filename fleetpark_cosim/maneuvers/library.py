@@ -233,6 +233,8 @@ class ManeuverLibrary:
             raise LibraryError(f"maneuver library not found: {path}; {rebuild}")
         try:
             data = json.loads(path.read_text())
+            if not isinstance(data, dict):
+                raise LibraryError(f"{path}: holds {_excerpt(data)}, not a maneuver library; {rebuild}")
             if data.get("format") != FORMAT or data.get("format_version") != FORMAT_VERSION:
                 raise LibraryError(f"{path}: not a maneuver library of format version {FORMAT_VERSION}; {rebuild}")
             mans = [_maneuver_from_json(d) for d in data["maneuvers"]]
@@ -309,3 +311,9 @@ def _maneuver_from_json(d: dict) -> Maneuver:
     info = dict(d["info"])
     info["checks"] = CheckReport.from_dict(info["checks"])
     return Maneuver(case, **arrays, info=ManeuverInfo(**info))
+
+
+def _excerpt(value: object) -> str:
+    """A short JSON form of a value, for messages."""
+    text = json.dumps(value)
+    return text if len(text) <= 40 else text[:37] + "..."

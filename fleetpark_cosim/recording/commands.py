@@ -37,6 +37,10 @@ def has_display() -> bool:
     return sys.platform in ("darwin", "win32") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+# Every .rrd file starts with these bytes ("RRF2" since Rerun 0.21, earlier "RRF0" / "RRF1").
+RRD_MAGIC = b"RRF"
+
+
 def resolve_recording(path: Path) -> Path:
     """The .rrd to show for PATH: the file itself, or a run folder's recording (built if missing)."""
     from .from_run import RECORDING_FILE, record_run_dir
@@ -44,10 +48,17 @@ def resolve_recording(path: Path) -> Path:
 
     if path.is_dir():
         rrd = path / RECORDING_FILE
-        return rrd if rrd.is_file() else record_run_dir(path)
-    if path.suffix == ".rrd" and path.is_file():
-        return path
-    raise RecordingError(f"replay: {path} is neither a run folder nor an .rrd file")
+        if not rrd.is_file():
+            return record_run_dir(path)
+    elif path.suffix == ".rrd" and path.is_file():
+        rrd = path
+    else:
+        raise RecordingError(f"replay: {path} is neither a run folder nor an .rrd file")
+    with rrd.open("rb") as f:
+        head = f.read(len(RRD_MAGIC) + 1)
+    if not head.startswith(RRD_MAGIC):
+        raise RecordingError(f"replay: {rrd} is not a Rerun recording (it does not start with an .rrd header)")
+    return rrd
 
 
 def _replay(args: argparse.Namespace) -> int:

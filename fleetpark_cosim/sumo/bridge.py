@@ -36,6 +36,7 @@ from .binaries import sumo_binary
 from .convert import pose_to_sumo, poses_to_sumo, sumo_lane_index, sumo_to_pose
 from .messages import SumoWarnings
 from .network import ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId
+from .seed import sumo_seed
 
 # moveToXY keepRoute bits: 1 = stay on the route's edges, 2 = exact position, off-road allowed.
 KEEP_ROUTE_ON_LANE = 3   # on the route's lanes, at the exact position (the front leaves the centre line in curves)
@@ -109,7 +110,7 @@ def sumo_command(cfg: ScenarioConfig, net: NetworkFiles, seed: int, gui: bool = 
             "--step-length", repr(cfg.timing.dt_s),
             "--step-method.ballistic", "false",
             "--begin", "0",
-            "--seed", str(seed),
+            "--seed", str(sumo_seed(seed)),  # SUMO takes a 32-bit int; run seeds are larger
             "--collision.action", "warn",   # count collisions, never remove or teleport vehicles
             "--time-to-teleport", "-1",     # a held outside queue is waiting, not a jam to dissolve
             "--no-step-log", "true",

@@ -9,6 +9,8 @@ from typing import Any
 
 from tqdm import tqdm
 
+from ..config import ConfigError
+from ..outdir import ensure_writable_dir
 from .dask_backend import DaskPool
 from .errors import SweepError
 from .manifest import check_or_save
@@ -63,6 +65,8 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
         raise SweepError(f"--workers: must be at least 1, got {workers}")
     base = config.load_base()
     specs = config.grid.run_specs(base)
+    check_settings(specs)
+    ensure_writable_dir(out_dir)
     backend: LocalPool | DaskPool
     if scheduler is not None:
         backend = DaskPool(scheduler, execute_fn)
@@ -97,6 +101,20 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
             store.compact()
         store.consolidate()
     return SweepOutcome(len(specs), skipped, counts["ran"], counts["failed"], counts["stalled"])
+
+
+def check_settings(specs: list[RunSpec]) -> None:
+    """Validate the first run of every setting: a setting the scenario refuses (a headway past
+    timing.max_sim_time_s, say) is one error now, not a failed row for each of its runs."""
+    seen: set[str] = set()
+    for spec in specs:
+        if spec.setting.key in seen:
+            continue
+        seen.add(spec.setting.key)
+        try:
+            spec.config()
+        except ConfigError as exc:
+            raise SweepError(f"setting {spec.setting.key}: {exc}") from None
 
 
 def _name(fn: ExecuteFn) -> str:

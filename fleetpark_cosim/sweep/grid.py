@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
 
-from ..config import ScenarioConfig
+from ..config import MAX_SEED, ScenarioConfig
 from .errors import SweepError
 from .seeds import run_seed
 from .spec import Playback, Policy, RunSpec, Setting
@@ -49,8 +49,8 @@ class SweepGrid:
         for name in ("runs", "rs_runs"):
             if getattr(self, name) < 1:
                 raise SweepError(f"{name}: must be at least 1, got {getattr(self, name)}")
-        if self.seed < 0:
-            raise SweepError(f"seed: must be >= 0, got {self.seed}")
+        if not 0 <= self.seed <= MAX_SEED:
+            raise SweepError(f"seed: {self.seed} is not in [0, 2**63 - 1]")
 
     def settings(self) -> list[Setting]:
         """Every setting of the grid, in a stable order."""

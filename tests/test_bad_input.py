@@ -1,0 +1,137 @@
+"""Every bad input through the real command line: one line on stderr naming the value, exit code 2,
+and nothing simulated or written first."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from fleetpark_cosim import cosim
+from fleetpark_cosim.cli import main
+from fleetpark_cosim.paths import CONFIG_DIR, DEFAULT_CONFIG, PROJECT_ROOT
+
+SWEEP = str(CONFIG_DIR / "paper_sweep.toml")
+
+
+def _error_line(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    """The one stderr line of a command that must exit with code 2."""
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fleetpark: error: "), err
+    return lines[0]
+
+
+@pytest.fixture(autouse=True)
+def no_simulation(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A bad input is refused before any run starts."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("a run started despite the bad input")
+    monkeypatch.setattr(cosim, "run_scenario", refuse)
+
+
+@pytest.fixture
+def a_file(tmp_path: Path) -> Path:
+    path = tmp_path / "notes.txt"
+    path.write_text("not a folder\n")
+    return path
+
+
+@pytest.fixture
+def read_only_dir(tmp_path: Path) -> Path:
+    """A folder no file can be created in: permission bits for a user, a kernel folder for root
+    (whom permission bits do not stop)."""
+    if os.geteuid() != 0:
+        path = tmp_path / "ro"
+        path.mkdir()
+        path.chmod(0o555)
+        yield path
+        path.chmod(0o755)
+        return
+    path = Path("/sys")
+    try:
+        tempfile.NamedTemporaryFile(dir=path).close()
+    except OSError:
+        yield path
+        return
+    pytest.skip("no read-only folder for root on this machine")
+
+
+@pytest.mark.parametrize("seed", ["-1", "9223372036854775808", "99999999999999999999999"])
+def test_a_seed_outside_the_documented_range(seed: str, capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["run", "--seed", seed], capsys)
+    assert f"run.seed: {seed} is not in [0, 2**63 - 1]" in line
+
+
+@pytest.mark.parametrize("headway, shown", [("1e308", "1e+308"), ("1e6", "1e+06"), ("3600.5", "3600.5")])
+def test_a_mean_headway_longer_than_the_time_limit(headway: str, shown: str,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["run", "--headway", headway], capsys)
+    assert f"arrivals.mean_headway_s: {shown} s is longer than timing.max_sim_time_s (3600 s)" in line
+
+
+def test_run_out_naming_a_file(a_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert f"--out: {a_file} is a file, not a folder" in _error_line(["run", "--out", str(a_file)], capsys)
+    line = _error_line(["run", "--out", str(a_file / "run")], capsys)
+    assert f"--out: cannot write to {a_file / 'run'}" in line
+
+
+def test_run_out_in_a_read_only_folder(read_only_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for out in (read_only_dir, read_only_dir / "run"):
+        assert f"--out: cannot write to {out} (" in _error_line(["run", "--out", str(out)], capsys)
+
+
+def test_maneuvers_export_into_a_file_or_a_read_only_folder(a_file: Path, read_only_dir: Path,
+                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["maneuvers", "export", str(a_file)], capsys)
+    assert f"OUT_DIR: {a_file} is a file, not a folder" in line
+    line = _error_line(["maneuvers", "export", str(read_only_dir)], capsys)
+    assert f"OUT_DIR: cannot write to {read_only_dir} (" in line
+
+
+def test_sweep_out_naming_a_file_or_a_read_only_folder(a_file: Path, read_only_dir: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["sweep", "--config", SWEEP, "--out", str(a_file)], capsys)
+    assert f"--out: {a_file} is a file, not a folder" in line
+    line = _error_line(["sweep", "--config", SWEEP, "--out", str(read_only_dir / "s")], capsys)
+    assert f"--out: cannot write to {read_only_dir / 's'} (" in line
+
+
+def test_sweep_seed_and_headway_out_of_range(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "s"
+    line = _error_line(["sweep", "--config", SWEEP, "--out", str(out), "--seed", str(2**63)], capsys)
+    assert f"seed: {2**63} is not in [0, 2**63 - 1]" in line
+    line = _error_line(["sweep", "--config", SWEEP, "--out", str(out), "--headways", "2,1e6"], capsys)
+    assert "arrivals.mean_headway_s: 1e+06 s is longer than timing.max_sim_time_s" in line
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("content", ["[]", "null", "3", '"paper"'])
+def test_a_library_file_that_holds_no_library(content: str, tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    library = tmp_path / "lib.json"
+    library.write_text(content + "\n")
+    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    text = text.replace(f'library = "{PROJECT_ROOT}/maneuver_library/paper.json"', f'library = "{library}"')
+    config = tmp_path / "c.toml"
+    config.write_text(text)
+    for argv in (["maneuvers", "check", "--config", str(config)],
+                 ["maneuvers", "export", str(tmp_path / "out"), "--config", str(config)]):
+        line = _error_line(argv, capsys)
+        assert f"{library}: holds {content}, not a maneuver library" in line
+
+
+def test_replay_of_a_file_that_is_not_a_recording(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    fake = tmp_path / "fake.rrd"
+    fake.write_text("hello\n")
+    line = _error_line(["replay", str(fake)], capsys)
+    assert f"replay: {fake} is not a Rerun recording" in line
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "recording.rrd").write_bytes(b"")
+    line = _error_line(["replay", str(run_dir)], capsys)
+    assert f"replay: {run_dir / 'recording.rrd'} is not a Rerun recording" in line
