@@ -10,7 +10,8 @@ import pytest
 
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.paths import CONFIG_DIR
-from fleetpark_cosim.sweep import Playback, Policy, SweepError, SweepGrid, commands, load_sweep_config, run_seed
+from fleetpark_cosim.sweep import (Playback, Policy, SweepError, SweepGrid, commands, load_sweep_config, read_results,
+                                   run_seed)
 from fleetpark_cosim.sweep.grid import parse_int_list
 
 
@@ -140,3 +141,22 @@ def test_the_sweep_files_scenario_table_changes_the_base_scenario(tmp_path: Path
     f.write_text(base + '[scenario]\nsumo = 3\n')
     with pytest.raises(SweepError, match="scenario.sumo must be a table of settings, got 3"):
         load_sweep_config(f)
+
+
+def test_sweep_without_config_uses_the_paper_sweep(tmp_path: Path) -> None:
+    parser = argparse.ArgumentParser(prog="fleetpark")
+    commands.register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(["sweep", "--out", str(tmp_path / "s")])
+    assert args.config == CONFIG_DIR / "paper_sweep.toml" and args.config.is_file()
+    assert load_sweep_config(args.config).grid == load_sweep_config(CONFIG_DIR / "paper_sweep.toml").grid
+
+
+@pytest.mark.sumo
+def test_sweep_with_flags_alone_runs_the_paper_scenario(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "s"
+    code = cli_main(["sweep", "--out", str(out), "--policies", "is", "--dp", "4", "--headways", "2", "--lanes", "1",
+                     "--runs", "1", "--workers", "1", "--no-progress"])
+    assert code == 0, capsys.readouterr().err
+    df = read_results(out)
+    assert list(df["setting_key"]) == ["is-dp4-1L-h2-per_step"] and list(df["status"]) == ["ok"]
+    assert df["n_parked"].iloc[0] == 48

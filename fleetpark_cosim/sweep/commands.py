@@ -7,10 +7,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..paths import CONFIG_DIR
 from .driver import run_sweep
 from .errors import SweepError
 from .grid import parse_float_list, parse_int_list, parse_playbacks, parse_policies
 from .sweepfile import load_sweep_config
+
+PAPER_SWEEP = CONFIG_DIR / "paper_sweep.toml"   # as `fleetpark run` defaults to configs/paper.toml
 
 
 def register(subparsers: Any) -> None:
@@ -19,7 +22,8 @@ def register(subparsers: Any) -> None:
         "sweep", help="run a grid of settings x seeds (resumable)",
         description="Run every setting of a sweep config (or a sub-grid given by flags) for many seeds. "
                     "Rerun the same command to resume an interrupted sweep.")
-    p.add_argument("--config", required=True, type=Path, help="sweep TOML (e.g. configs/paper_sweep.toml)")
+    p.add_argument("--config", type=Path, default=PAPER_SWEEP,
+                   help="sweep TOML (default: the paper's, configs/paper_sweep.toml)")
     p.add_argument("--out", required=True, type=Path, help="sweep folder; results go to OUT/results")
     p.add_argument("--headways", help="mean inter-arrival times 1/lambda in s, e.g. 1,2,4,7")
     p.add_argument("--lanes", help="lane openings, e.g. 1,2")
