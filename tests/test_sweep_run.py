@@ -29,9 +29,29 @@ def fake_mtt(spec: RunSpec) -> float:
     return 30.0 + spec.seed % 1000 / 100.0 + (spec.setting.dp or 0)
 
 
+def block_until_orphaned() -> None:
+    """A run that never ends on its own: the worker waits until the main process is gone, then exits
+    (its parent changes), or until the pool kills it."""
+    parent = os.getppid()
+    while os.getppid() == parent:
+        time.sleep(0.01)
+    os._exit(0)
+
+
+def count_start(count_dir: str) -> int:
+    """Record that a run started (one file per run) and return how many have started so far."""
+    starts = Path(count_dir)
+    n = len(list(starts.glob("start-*"))) + 1
+    (starts / f"start-{n}").touch()
+    return n
+
+
 def fake_execute(spec: RunSpec) -> dict:
-    """A deterministic summary; BOOM_KEY raises; sleeps FLEETPARK_TEST_SLEEP_S per run if set."""
-    time.sleep(float(os.environ.get("FLEETPARK_TEST_SLEEP_S", "0")))
+    """A deterministic summary; BOOM_KEY raises; with FLEETPARK_TEST_COUNT_DIR (one worker), the run
+    after the first FLEETPARK_TEST_BLOCK_AFTER never ends."""
+    count_dir = os.environ.get("FLEETPARK_TEST_COUNT_DIR")
+    if count_dir and count_start(count_dir) > int(os.environ["FLEETPARK_TEST_BLOCK_AFTER"]):
+        block_until_orphaned()
     if spec.key == BOOM_KEY and os.environ.get("FLEETPARK_TEST_BOOM") == "1":
         raise RuntimeError("bad spot table")
     marker_dir = os.environ.get("FLEETPARK_TEST_DIE_ONCE")
@@ -40,9 +60,8 @@ def fake_execute(spec: RunSpec) -> dict:
         if not marker.exists():
             marker.write_text(str(os.getpid()))
             os.kill(os.getpid(), signal.SIGKILL)
-    hang = os.environ.get("FLEETPARK_TEST_HANG_KEY")
-    if hang == spec.key:
-        time.sleep(60)
+    if os.environ.get("FLEETPARK_TEST_HANG_KEY") == spec.key:
+        block_until_orphaned()
     return {
         "settings": {"layout_id": "lot-test", "maneuver_library_id": "lib-test"},
         "results": {"mtt_s": fake_mtt(spec), "mql": float(spec.run_index), "n_vehicles": 48, "n_parked": 48,
@@ -93,26 +112,29 @@ def test_a_run_that_raises_is_recorded_failed_and_the_others_finish(tmp_path: Pa
 
 def test_resume_after_the_main_process_is_killed(tmp_path: Path) -> None:
     out = tmp_path / "sweep"
+    starts = tmp_path / "starts"
+    starts.mkdir()
     script = textwrap.dedent(f"""
         import test_sweep_run as t
         from fleetpark_cosim.sweep import run_sweep
         run_sweep(t.tiny_config(runs=6), {str(out)!r}, workers=1, execute_fn=t.fake_execute, progress=False)
     """)
-    env = {**os.environ, "PYTHONPATH": str(TESTS_DIR), "FLEETPARK_TEST_SLEEP_S": "0.25"}
+    # One worker: runs 1-3 finish, run 4 never does. The pool hands a worker its next run only after
+    # it recorded the last one's row, so once run 4 has started the store holds exactly 3 rows.
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(TESTS_DIR), *sys.path]),
+           "FLEETPARK_TEST_COUNT_DIR": str(starts), "FLEETPARK_TEST_BLOCK_AFTER": "3"}
     proc = subprocess.Popen([sys.executable, "-c", script], env=env)
     try:
-        deadline = time.monotonic() + 60
-        while len(list((out / "results").glob("*.parquet"))) < 3:
+        while len(list(starts.glob("start-*"))) < 4:
             assert proc.poll() is None, "the sweep ended before it could be killed"
-            assert time.monotonic() < deadline, "the sweep made no progress"
-            time.sleep(0.05)
+            time.sleep(0.01)
         os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
+        proc.wait()
     finally:
         if proc.poll() is None:
             proc.kill()
     before = read_results(out)
-    assert 3 <= len(before) < 12 and before["run_key"].is_unique
+    assert len(before) == 3 and before["run_key"].is_unique
     outcome = run_sweep(tiny_config(runs=6), out, workers=2, execute_fn=fake_execute, progress=False)
     after = read_results(out)
     assert outcome.skipped == len(before) and outcome.ran == 12 - len(before)
@@ -134,10 +156,9 @@ def test_a_killed_worker_is_replaced_and_its_run_redone(tmp_path: Path, monkeypa
 def test_a_run_over_the_time_limit_is_killed_as_timeout(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("FLEETPARK_TEST_HANG_KEY", "is-dp1-1L-h2-per_step#0")
     cfg = tiny_config()
-    cfg = SweepConfig(cfg.base_config, cfg.grid, SweepOptions(run_timeout_s=1.0, compact_every=3))
-    start = time.monotonic()
+    # the hanging run never ends by itself; the others take milliseconds, far below the limit
+    cfg = SweepConfig(cfg.base_config, cfg.grid, SweepOptions(run_timeout_s=2.0, compact_every=3))
     outcome = run_sweep(cfg, tmp_path, workers=2, execute_fn=fake_execute, progress=False)
-    assert time.monotonic() - start < 30
     df = read_results(tmp_path).set_index("run_key")
     assert df.loc["is-dp1-1L-h2-per_step#0", "status"] == "timeout"
     assert "run_timeout_s" in df.loc["is-dp1-1L-h2-per_step#0", "error"]
