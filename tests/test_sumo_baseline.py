@@ -24,6 +24,7 @@ def setup():
     return cfg, lot, ensure_network(cfg, lot)
 
 
+@pytest.mark.sumo
 def test_sumo_alone_drives_everyone_through_and_out(setup) -> None:
     cfg, lot, net = setup
     arrivals = [Arrival(f"v{i}", round(0.1 + 2.0 * i, 1), LaneId.INNER if i % 2 else LaneId.OUTER)
@@ -39,6 +40,7 @@ def test_sumo_alone_drives_everyone_through_and_out(setup) -> None:
     assert 0 < res.start_wall_s < res.wall_time_s
 
 
+@pytest.mark.sumo
 def test_baseline_parks_a_handful_of_vehicles_in_free_spots(setup) -> None:
     cfg, lot, net = setup
     seed = 11

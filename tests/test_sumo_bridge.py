@@ -52,6 +52,7 @@ def _hold_first_and_queue(cfg, lot, net, arrivals, steps):
     return bridge, held
 
 
+@pytest.mark.sumo
 def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
     cfg, lot, net = setup
     lanes = [LaneId.INNER, LaneId.INNER, LaneId.OUTER, LaneId.INNER, LaneId.OUTER, LaneId.INNER]
@@ -86,6 +87,7 @@ def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
         bridge.close()
 
 
+@pytest.mark.sumo
 def test_first_arrival_is_inserted_at_the_gate(setup) -> None:
     cfg, lot, net = setup
     bridge = SumoBridge(cfg, lot, net, [Arrival("g0", 0.5, LaneId.OUTER)], seed=1)
@@ -102,6 +104,7 @@ def test_first_arrival_is_inserted_at_the_gate(setup) -> None:
         bridge.close()
 
 
+@pytest.mark.sumo
 def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setup, capfd) -> None:
     """Two vehicles driven along the inner lane 0.5 m apart (far below minGap) through the U-turn,
     then one maneuvers off the road into a spot beside the lane while the other passes it."""
@@ -166,6 +169,7 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
 
 @pytest.mark.parametrize("reference", ["rear_axle", "body_center"])
 @pytest.mark.parametrize("lane", list(LaneId))
+@pytest.mark.sumo
 def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(setup, capfd, lane,
                                                                                reference) -> None:
     """The loop's cheap path: a vehicle that keeps its speed on a straight piece (standing still
@@ -207,6 +211,7 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
     _assert_no_sumo_warnings(bridge, capfd)
 
 
+@pytest.mark.sumo
 def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:
     """The collision check stays on: bodies placed 1 m into each other are a collision."""
     cfg, lot, net = setup

@@ -16,6 +16,8 @@ from fleetpark_cosim.sumo.convert import sumo_lane_index, sumo_to_center
 from fleetpark_cosim.sumo.network import (EdgeId, NetworkError, build_network, ensure_network, input_hash,
                                           parking_area_id)
 
+pytestmark = pytest.mark.sumo  # the fixture builds a network with netconvert; one test runs libsumo
+
 TOL_M = 0.01
 
 
