@@ -100,6 +100,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .cosim import run_scenario
 
     cfg = scenario_from_args(args)
+    if cfg.policy.name == "sumo" and (args.record or args.spawn or args.connect):
+        raise UsageError("--record / --spawn / --connect: policy sumo (SUMO's own parking) has no recording; "
+                         "its run folder holds SUMO's trajectories")
     out = ensure_writable_dir(args.out if args.out is not None else default_run_dir(cfg))
     target = None
     if args.record or args.spawn or args.connect:

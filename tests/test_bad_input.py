@@ -135,3 +135,9 @@ def test_replay_of_a_file_that_is_not_a_recording(tmp_path: Path, capsys: pytest
     (run_dir / "recording.rrd").write_bytes(b"")
     line = _error_line(["replay", str(run_dir)], capsys)
     assert f"replay: {run_dir / 'recording.rrd'} is not a Rerun recording" in line
+
+
+@pytest.mark.parametrize("flag", [["--record"], ["--spawn"], ["--connect", "rerun+http://127.0.0.1:9876/proxy"]])
+def test_a_recording_of_the_sumo_baseline(flag: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert "policy sumo (SUMO's own parking) has no recording" in _error_line(["run", "--policy", "sumo", *flag],
+                                                                               capsys)

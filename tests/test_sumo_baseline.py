@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import math
 
+import pandas as pd
 import pytest
 
 from fleetpark_cosim.allocation import initial_occupancy
 from fleetpark_cosim.arrivals import run_streams
+from fleetpark_cosim.cli import main
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import LaneId, build_lot
+from fleetpark_cosim.outputs import VEHICLE_COLUMNS
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.alone import run_sumo_alone
 from fleetpark_cosim.sumo.baseline import BaselineError, run_sumo_parking
@@ -68,3 +71,39 @@ def test_baseline_rejects_more_vehicles_than_free_spots(setup) -> None:
     occupied = frozenset(s.spot_id for s in lot.spots[2:])
     with pytest.raises(BaselineError, match="3 vehicles but only 2 free spots"):
         run_sumo_parking(cfg, lot, net, arrivals, seed=0, occupied=occupied)
+
+
+@pytest.mark.sumo
+def test_a_baseline_run_folder_has_the_co_simulated_runs_files_but_the_grid(tmp_path, capfd) -> None:
+    out = tmp_path / "sumo"
+    assert main(["run", "--policy", "sumo", "--lanes", "2", "--vehicles", "8", "--seed", "3", "--out", str(out)]) == 0
+    assert capfd.readouterr().err == ""  # SUMO's expected action-step warning is not shown
+    assert sorted(p.name for p in out.iterdir()) == ["events.csv", "spots.csv", "summary.json",
+                                                      "trajectories.parquet", "vehicles.csv"]
+    cfg = load_config(DEFAULT_CONFIG)
+    lot = build_lot(cfg.lot)
+    vehicles = pd.read_csv(out / "vehicles.csv")
+    assert list(vehicles.columns[:12]) == VEHICLE_COLUMNS and len(vehicles) == 8
+    assert vehicles["parked_s"].notna().all() and vehicles["spot_id"].is_unique
+    times = vehicles[["arrival_s", "enter_lot_s", "maneuver_start_s", "parked_s"]].to_numpy()
+    assert (times[:, 0] <= times[:, 1]).all() and (times[:, 1] < times[:, 2]).all() and (times[:, 2] < times[:, 3]).all()
+    spots = pd.read_csv(out / "spots.csv", keep_default_na=False).set_index("spot_id")
+    for v in vehicles.itertuples():
+        assert spots.loc[v.spot_id, "assigned_to"] == v.vehicle_id and not spots.loc[v.spot_id, "initially_occupied"]
+        spot = lot.spots[v.spot_id]
+        assert (v.section, v.X, v.Y) == (spot.section.value, spot.X, spot.Y)
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    order = {"outside": 0, "queuing": 1, "maneuvering": 2, "parked": 3}
+    for v in vehicles.itertuples():
+        rows = traj[traj["vehicle_id"] == v.vehicle_id]
+        assert rows["t_s"].iloc[0] == pytest.approx(v.depart_s) and rows["t_s"].is_monotonic_increasing
+        assert rows["mode"].map(order).is_monotonic_increasing
+        assert list(rows["mode"].iloc[[0, -1]]) == ["outside", "parked"]
+        assert rows.loc[rows["mode"] == "maneuvering", "t_s"].min() == pytest.approx(v.maneuver_start_s)
+        last = rows.iloc[-1]
+        spot = lot.spots[v.spot_id]
+        assert last["t_s"] == pytest.approx(v.parked_s)
+        assert math.hypot(last["x"] - spot.x_center, last["y"] - spot.y_center) < 0.01  # centred in its spot
+    events = pd.read_csv(out / "events.csv")
+    assert events["kind"].value_counts().to_dict() == {"arrived": 8, "maneuver_start": 8, "parked": 8}
+    assert events["t_s"].is_monotonic_increasing

@@ -18,6 +18,11 @@ Times (SPEC "Runs, arrivals and metrics"), read from SUMO after each step:
   entering maneuver, when SUMO moves the vehicle off the lane into its space.
 MTT = mean(parked_s - arrival_s) over parked vehicles; MQL = max over steps of the number of
 arrived vehicles not yet in the lot.
+
+With `trace=True` (a run folder) every vehicle's pose is read from SUMO after each step, from its
+insertion until it parks: mode outside on the approach, queuing in the lot, maneuvering from the
+step at which it came to its last standstill before parking (SUMO's entering maneuver: the vehicle
+stands on its lane next to its space), and one row parked in the space.
 """
 
 from __future__ import annotations
@@ -34,9 +39,12 @@ import pandas as pd
 from ..allocation import initial_occupancy
 from ..arrivals import run_streams
 from ..config import ScenarioConfig
+from ..frames import Event, EventKind, Mode
+from ..geometry import VehicleShape, wrap_angle
 from ..layout import LaneId, Lot, SectionId
 from .bridge import (ArrivalLike, check_sumo_settings, open_sumo, sumo_command)
 from .convert import sumo_lane_index, sumo_to_center
+from .messages import SumoWarnings
 from .network import (LOT_EDGES, ROUTE_ID, EdgeId, NetworkFiles, VehicleTypeId, parking_area_id,
                       parking_xml)
 
@@ -57,12 +65,56 @@ def rerouter_xml(lot: Lot, areas: Sequence[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+class _Trace:
+    """Every vehicle's body-centre pose after each step, and its maneuver start (trace=True)."""
+
+    def __init__(self, shape: VehicleShape) -> None:
+        self.shape = shape
+        self.rows: list[tuple[float, str, float, float, float, bool]] = []  # t, id, x, y, heading, outside
+        self.parked_rows: dict[str, tuple[float, float, float, float]] = {}  # id -> t, x, y, heading
+        self.standstill_s: dict[str, float] = {}   # id -> start of its current standstill in the lot
+        self.maneuver_start_s: dict[str, float] = {}
+
+    def observe(self, api, t: float, on_approach: set[str], parked: set[str]) -> None:
+        veh = api.vehicle
+        for vid in veh.getIDList():
+            if vid in parked:
+                continue
+            x, y = veh.getPosition(vid)
+            cx, cy, h = sumo_to_center(x, y, veh.getAngle(vid), self.shape)
+            outside = vid in on_approach
+            self.rows.append((t, vid, cx, cy, h, outside))
+            if outside or veh.getSpeed(vid) > 0.0:
+                self.standstill_s.pop(vid, None)
+            else:
+                self.standstill_s.setdefault(vid, t)
+
+    def parked(self, vid: str, t: float, x: float, y: float, angle: float) -> None:
+        cx, cy, h = sumo_to_center(x, y, angle, self.shape)
+        self.parked_rows[vid] = (t, cx, cy, h)
+        self.maneuver_start_s[vid] = self.standstill_s.pop(vid, t)
+
+    def frame(self) -> pd.DataFrame:
+        """trajectories.parquet's rows (outputs.TRAJECTORY_COLUMNS), in time order."""
+        starts = self.maneuver_start_s
+        rows = [(t, vid, x, y, h, Mode.OUTSIDE.value if outside else
+                 Mode.MANEUVERING.value if t >= starts.get(vid, math.inf) - 1e-9 else Mode.QUEUING.value)
+                for t, vid, x, y, h, outside in self.rows]
+        rows += [(t, vid, x, y, h, Mode.PARKED.value) for vid, (t, x, y, h) in self.parked_rows.items()]
+        rows.sort(key=lambda r: (r[0], r[5] == Mode.PARKED.value))
+        df = pd.DataFrame(rows, columns=["t_s", "vehicle_id", "x", "y", "heading", "mode"])
+        df["heading"] = wrap_angle(df["heading"].to_numpy(dtype=float))
+        df["yielding"] = False  # SUMO's car following has no yield rules
+        return df
+
+
 def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals: Sequence[ArrivalLike],
-                     seed: int, occupied: frozenset[int] | None = None) -> dict:
+                     seed: int, occupied: frozenset[int] | None = None, trace: bool = False) -> dict:
     """One baseline run; returns the co-simulated run's metrics and a per-vehicle DataFrame.
 
     occupied: spot ids parked at the start; by default drawn from the seed exactly as a
-    co-simulated run of that seed draws them.
+    co-simulated run of that seed draws them. trace: also return the run's trajectories and
+    events (keys "trajectories", "events") and the initially occupied spots ("occupied").
     """
     check_sumo_settings(cfg)
     t_wall = time.perf_counter()
@@ -80,9 +132,17 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         rerouter = Path(tmp) / "choice.rerouter.add.xml"
         rerouter.write_text(rerouter_xml(lot, areas))
         maneuver = "true" if cfg.sumo.parking_maneuver else "false"
+        warnings = SumoWarnings()  # the expected action-step warning is not shown (sumo/messages.py)
         cmd = sumo_command(cfg, net, seed, additional=[str(parking), str(rerouter)],
-                           extra=["--parking.maneuver", maneuver])
-        api = open_sumo(cmd, gui=False)
+                           extra=["--parking.maneuver", maneuver, *warnings.options()])
+        try:
+            api = open_sumo(cmd, gui=False)
+        except BaseException:
+            warnings.collect()
+            raise
+    shape = cfg.vehicle.shape
+    tracer = _Trace(shape) if trace else None
+    parked_ids: set[str] = set()
     try:
         veh = api.vehicle
         first_area = {LaneId.INNER: parking_area_id(SectionId.NEAR, 0),
@@ -101,7 +161,6 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         n_entered = n_parked = mql = 0
         max_steps = int(round(cfg.timing.max_sim_time_s / dt))
         status = "completed"
-        shape = cfg.vehicle.shape
         spot_xy = np.array([[s.x_center, s.y_center] for s in lot.spots])
         steps = 0
         while n_parked < len(arrivals):
@@ -125,10 +184,16 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
                     continue
                 rec["parked_s"] = t
                 x, y = veh.getPosition(vid)
-                cx, cy, _ = sumo_to_center(x, y, veh.getAngle(vid), shape)
+                angle = veh.getAngle(vid)
+                cx, cy, _ = sumo_to_center(x, y, angle, shape)
                 rec["spot_id"] = int(np.argmin(np.hypot(spot_xy[:, 0] - cx, spot_xy[:, 1] - cy)))
                 rec["parking_area"] = veh.getStops(vid, 1)[0].stoppingPlaceID
                 n_parked += 1
+                parked_ids.add(vid)
+                if tracer is not None:
+                    tracer.parked(vid, t, x, y, angle)
+            if tracer is not None:
+                tracer.observe(api, t, on_approach, parked_ids)
             arrived = int(np.searchsorted(arrival_times, t + 1e-9, side="right"))
             mql = max(mql, arrived - n_entered)
         sim_time = round(api.simulation.getTime(), 9)
@@ -137,6 +202,7 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         teleports = int(get("", "stats.teleports.total"))
     finally:
         api.close()
+        warnings.collect()
     frame = pd.DataFrame([records[a.vehicle_id] for a in arrivals])
     parked = frame[frame["parked_s"].notna()]
     mtt = float((parked["parked_s"] - parked["arrival_s"]).mean()) if len(parked) else math.nan
@@ -148,4 +214,19 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         "collisions": collisions, "teleports": teleports,
         "parking_maneuver": cfg.sumo.parking_maneuver,
         "vehicles": frame,
+        **(_traced(tracer, frame, arrivals, occupied) if tracer is not None else {}),
     }
+
+
+def _traced(tracer: _Trace, vehicles: pd.DataFrame, arrivals: Sequence[ArrivalLike],
+            occupied: frozenset[int]) -> dict:
+    """The trace's outputs: trajectories, events (arrival, maneuver start, parking), maneuver starts."""
+    vehicles["maneuver_start_s"] = [tracer.maneuver_start_s.get(v, math.nan) for v in vehicles["vehicle_id"]]
+    events = [Event(float(a.t_s), a.vehicle_id, EventKind.ARRIVED, f"lane={a.lane.value}") for a in arrivals]
+    for row in vehicles.itertuples():
+        if not math.isnan(row.parked_s):
+            events.append(Event(row.maneuver_start_s, row.vehicle_id, EventKind.MANEUVER_START,
+                                f"area={row.parking_area}"))
+            events.append(Event(row.parked_s, row.vehicle_id, EventKind.PARKED, f"spot={row.spot_id}"))
+    events.sort(key=lambda e: e.t_s)  # stable: arrival, maneuver start, parking within one step
+    return {"trajectories": tracer.frame(), "events": events, "occupied": occupied}
