@@ -141,3 +141,31 @@ def test_replay_of_a_file_that_is_not_a_recording(tmp_path: Path, capsys: pytest
 def test_a_recording_of_the_sumo_baseline(flag: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     assert "policy sumo (SUMO's own parking) has no recording" in _error_line(["run", "--policy", "sumo", *flag],
                                                                                capsys)
+
+
+def test_record_and_report_into_a_file_or_a_read_only_folder(tmp_path: Path, a_file: Path, read_only_dir: Path,
+                                                              capsys: pytest.CaptureFixture[str]) -> None:
+    from fleetpark_cosim.recording.synthetic import synthetic_run, write_run_folder
+    from fleetpark_cosim.config import load_config
+    from fleetpark_cosim.layout import build_lot
+    from fleetpark_cosim.sweep.store import ResultsStore
+
+    cfg = load_config(DEFAULT_CONFIG)
+    run_dir = write_run_folder(synthetic_run(cfg, build_lot(cfg.lot), 2, 50, seed=1), cfg, tmp_path / "run")
+    line = _error_line(["record", str(run_dir), "--out", str(read_only_dir / "r.rrd")], capsys)
+    assert f"--out: cannot write to {read_only_dir} (" in line
+    with ResultsStore(tmp_path / "sweep"):
+        pass  # an empty results table is enough: the folder is checked first
+    for out, needle in ((a_file, f"--out: {a_file} is a file"), (read_only_dir / "rep", "--out: cannot write to")):
+        assert needle in _error_line(["report", str(tmp_path / "sweep"), "--out", str(out)], capsys)
+
+
+def test_a_recording_of_a_baseline_run_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run_dir = tmp_path / "sumo"
+    run_dir.mkdir()
+    for name in ("vehicles.csv", "spots.csv", "trajectories.parquet", "events.csv"):
+        (run_dir / name).write_text("")
+    (run_dir / "summary.json").write_text('{"settings": {"policy": "sumo"}, "results": {}}')
+    for command in ("record", "replay"):
+        line = _error_line([command, str(run_dir)], capsys)
+        assert f"{run_dir}: a run of policy sumo (SUMO's own parking) has no grid layers" in line

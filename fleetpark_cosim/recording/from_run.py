@@ -22,6 +22,7 @@ from ..capture import StepBatch
 from ..config import ConfigError, ScenarioConfig, from_dict
 from ..frames import Event, EventKind, Mode, StepFrame, VehicleFrame
 from ..layout import Lot, build_lot
+from ..outdir import ensure_writable_dir
 from .stream import RunRecorder
 from .target import RecordingError, RecordingTarget
 
@@ -79,6 +80,9 @@ def load_run_folder(run_dir: Path) -> RunFolder:
         raise RecordingError(f"run folder not found: {run_dir}")
     for name in RUN_FILES:
         if not (run_dir / name).is_file():
+            if name == "occupancy.npz" and _policy_of(run_dir) == "sumo":
+                raise RecordingError(f"{run_dir}: a run of policy sumo (SUMO's own parking) has no grid "
+                                     f"layers (occupancy.npz), so no recording")
             raise RecordingError(f"{run_dir}: not a run folder (no {name})")
     try:
         summary = json.loads((run_dir / "summary.json").read_text())
@@ -200,10 +204,20 @@ def _unpack(packed: np.ndarray, g: GridSpec) -> np.ndarray:
     return np.unpackbits(packed, count=g.nx * g.ny).reshape(g.ny, g.nx).astype(bool)
 
 
+def _policy_of(run_dir: Path) -> str | None:
+    """The policy a run folder's summary.json names, if it can be read."""
+    try:
+        return json.loads((run_dir / "summary.json").read_text())["settings"]["policy"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
 def record_run_dir(run_dir: Path, out: Path | None = None) -> Path:
     """Build the run's recording (default: RUN_DIR/recording.rrd) from its files; returns its path."""
     run = load_run_folder(Path(run_dir))
     out_path = Path(out) if out is not None else run.path / RECORDING_FILE
+    if out_path.parent.exists():  # a missing folder is the recorder's one-line error
+        ensure_writable_dir(out_path.parent, "--out" if out is not None else "RUN_DIR")
     g = run.grid
     rec = RunRecorder(run.cfg, run.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny,
                       RecordingTarget(path=out_path), run.run_name)

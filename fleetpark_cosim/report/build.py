@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..outdir import ensure_writable_dir
 from ..sweep.errors import SweepError
 from ..sweep.rows import COLUMNS
 from ..sweep.store import read_results
@@ -34,8 +35,8 @@ def make_report(sweep_dir: str | Path, out_dir: str | Path | None = None,
     (default: `sweep_dir`/report)."""
     sweep_dir = Path(sweep_dir)
     df = read_results(sweep_dir)
-    return report_from_table(df, Path(out_dir) if out_dir is not None else sweep_dir / "report", boot,
-                             source=str(sweep_dir / "results"))
+    out = ensure_writable_dir(Path(out_dir) if out_dir is not None else sweep_dir / "report", "--out")
+    return report_from_table(df, out, boot, source=str(sweep_dir / "results"))
 
 
 def report_from_table(df: pd.DataFrame, out_dir: Path, boot: BootstrapSettings = BootstrapSettings(),
