@@ -23,7 +23,8 @@ def _run(out: Path, *flags: str) -> dict:
 
 
 def test_a_run_that_ends_on_a_capture_batch_boundary_writes_its_folder(tmp_path: Path) -> None:
-    # 1954 loop steps and 46 extra t + dt entries: exactly two batches of 1000, the third one empty
+    # 1954 loop steps and 47 extra t + dt entries (steps in which a vehicle parked) fill two capture
+    # batches of at least 1000 entries to the end, so the batch left when the run ends is empty
     out = tmp_path / "fs"
     r = _run(out, "--policy", "fs", "--lanes", "2", "--headway", "2", "--seed", "1013", "--dp", "4")
     assert r["status"] == "completed" and r["n_parked"] == 48
