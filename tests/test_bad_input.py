@@ -5,13 +5,18 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from fleetpark_cosim import cosim
 from fleetpark_cosim.cli import main
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.layout import build_lot
 from fleetpark_cosim.paths import CONFIG_DIR, DEFAULT_CONFIG, PROJECT_ROOT
+from fleetpark_cosim.recording.synthetic import synthetic_run, write_run_folder
+from fleetpark_cosim.sweep.store import ResultsStore
 
 SWEEP = str(CONFIG_DIR / "paper_sweep.toml")
 
@@ -42,7 +47,7 @@ def a_file(tmp_path: Path) -> Path:
 
 
 @pytest.fixture
-def read_only_dir(tmp_path: Path) -> Path:
+def read_only_dir(tmp_path: Path) -> Iterator[Path]:
     """A folder no file can be created in: permission bits for a user, a kernel folder for root
     (whom permission bits do not stop)."""
     if os.geteuid() != 0:
@@ -145,11 +150,6 @@ def test_a_recording_of_the_sumo_baseline(flag: list[str], capsys: pytest.Captur
 
 def test_record_and_report_into_a_file_or_a_read_only_folder(tmp_path: Path, a_file: Path, read_only_dir: Path,
                                                               capsys: pytest.CaptureFixture[str]) -> None:
-    from fleetpark_cosim.recording.synthetic import synthetic_run, write_run_folder
-    from fleetpark_cosim.config import load_config
-    from fleetpark_cosim.layout import build_lot
-    from fleetpark_cosim.sweep.store import ResultsStore
-
     cfg = load_config(DEFAULT_CONFIG)
     run_dir = write_run_folder(synthetic_run(cfg, build_lot(cfg.lot), 2, 50, seed=1), cfg, tmp_path / "run")
     line = _error_line(["record", str(run_dir), "--out", str(read_only_dir / "r.rrd")], capsys)
