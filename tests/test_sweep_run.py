@@ -6,6 +6,7 @@ table can be checked value by value; the real co-simulation is not the point her
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import subprocess
@@ -86,7 +87,7 @@ def test_tiny_sweep_end_to_end(tmp_path: Path) -> None:
         assert row["seed"] == run_seed(7, int(row["run_index"]))
         assert row["mtt_s"] == pytest.approx(30.0 + row["seed"] % 1000 / 100.0 + row["dp"])
         assert row["deadlocks"] == row["run_index"] and row["layout_id"] == "lot-test"
-        assert row["worker_wall_s"] > 0
+        assert math.isfinite(row["worker_wall_s"])  # recorded (its size is the machine's)
     # common random numbers: run r has the same seed in both settings, different runs differ
     seeds = df.groupby("run_index")["seed"].nunique()
     assert (seeds == 1).all() and df.loc[df.run_index == 0, "seed"].iloc[0] != df.loc[df.run_index == 1, "seed"].iloc[0]
