@@ -16,7 +16,7 @@ from fleetpark_cosim.geometry import Pose2D
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.alone import run_sumo_alone
-from fleetpark_cosim.sumo.bridge import Arrival, SumoBridge
+from fleetpark_cosim.sumo.bridge import Arrival, open_lot_sumo
 from fleetpark_cosim.sumo.network import ensure_network
 
 
@@ -35,14 +35,14 @@ def main() -> None:
     arrivals = make_arrivals(cfg, run_streams(seed))
 
     # start (a fresh SUMO in this process after the previous one was closed) and load (reuse)
-    SumoBridge(cfg, lot, net, [], seed).close()  # the first start also pays for importing libsumo
+    open_lot_sumo(cfg, lot, net, [], seed).close()  # the first start also pays for importing libsumo
     starts, loads = [], []
     for _ in range(args.reps):
         t = time.perf_counter()
-        b = SumoBridge(cfg, lot, net, arrivals, seed)
+        b = open_lot_sumo(cfg, lot, net, arrivals, seed)
         starts.append(time.perf_counter() - t)
         t = time.perf_counter()
-        b2 = SumoBridge(cfg, lot, net, arrivals, seed)  # SUMO still loaded: libsumo.load
+        b2 = open_lot_sumo(cfg, lot, net, arrivals, seed)  # SUMO still loaded: libsumo.load
         loads.append(time.perf_counter() - t)
         b2.close()
         del b
@@ -51,7 +51,7 @@ def main() -> None:
 
     # one step with 20 vehicles SUMO drives on the road, and the bridge's approaching()
     twenty = [Arrival(f"s{i}", round(0.1 + 0.1 * i, 1), LaneId.LEFT if i % 2 else LaneId.RIGHT) for i in range(20)]
-    b = SumoBridge(cfg, lot, net, twenty, seed)
+    b = open_lot_sumo(cfg, lot, net, twenty, seed)
     for _ in range(40):
         b.step()
     n = len(b.approaching())
@@ -62,7 +62,7 @@ def main() -> None:
     step_us = (time.perf_counter() - t) / k * 1e6
     b.close()
     # approaching() once per step, as the loop calls it, on a held outside queue of 20
-    b = SumoBridge(cfg, lot, net, [Arrival("h", 0.1, LaneId.LEFT)] + twenty[1:], seed)
+    b = open_lot_sumo(cfg, lot, net, [Arrival("h", 0.1, LaneId.LEFT)] + twenty[1:], seed)
     for _ in range(3):
         b.step()
     held = b.approaching()[0]
@@ -80,7 +80,7 @@ def main() -> None:
           f"{len(queue)}: {appr_us:.1f} us per step")
 
     # place(): moveToXY on the lane and off the road, per call
-    b = SumoBridge(cfg, lot, net, [Arrival("p", 0.1, LaneId.LEFT)], seed)
+    b = open_lot_sumo(cfg, lot, net, [Arrival("p", 0.1, LaneId.LEFT)], seed)
     b.step()
     b.step()
     b.take_over("p")

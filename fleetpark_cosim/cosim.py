@@ -30,7 +30,8 @@ from .geometry import rear_axle_to_center
 from .layout import LaneId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
-from .sumo.bridge import SumoBridge
+from .sumo.adapter import SumoAdapter
+from .sumo.bridge import open_lot_sumo
 from .sumo.network import ensure_network, unreachable_past_gate_m
 
 
@@ -93,7 +94,7 @@ class CoSimulation:
         self.n_arrived = 0
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
-        self.bridge: SumoBridge | None = None
+        self.bridge: SumoAdapter | None = None
         self._placements: dict[str, tuple] = {}  # vehicle -> (its maneuver plan, the plan's SUMO placements)
         # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
         self._mirror_lot = cfg.sumo.mirror_lot
@@ -105,7 +106,7 @@ class CoSimulation:
 
     # ------------------------------------------------------------------ the loop
     def run(self, net) -> None:
-        self.bridge = SumoBridge(self.cfg, self.ctx.lot, net, self.arrivals, self.cfg.run.seed)
+        self.bridge = open_lot_sumo(self.cfg, self.ctx.lot, net, self.arrivals, self.cfg.run.seed)
         if self.recorder is not None:
             self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
         try:

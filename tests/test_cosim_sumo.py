@@ -12,7 +12,7 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.geometry import VehicleShape, body_corners, polygons_overlap
 from fleetpark_cosim.paths import DEFAULT_CONFIG
-from fleetpark_cosim.sumo.bridge import SumoBridge
+from fleetpark_cosim.sumo.adapter import SumoAdapter
 
 pytestmark = pytest.mark.sumo
 
@@ -153,13 +153,13 @@ def test_without_mirroring_the_lot_vehicles_leave_sumo_early_and_the_run_is_the_
     """sumo.mirror_lot = false takes vehicles out of SUMO before they park; nothing else changes."""
     _, out = run_2l
     left: dict[str, float] = {}
-    remove = SumoBridge.remove
+    remove = SumoAdapter.remove
 
     def noting_remove(self, vehicle_id):
         left[vehicle_id] = self.time_s
         remove(self, vehicle_id)
 
-    monkeypatch.setattr(SumoBridge, "remove", noting_remove)
+    monkeypatch.setattr(SumoAdapter, "remove", noting_remove)
     lean = tmp_path / "lean"
     run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2},
                               sumo={"mirror_lot": False}), lean)

@@ -12,7 +12,8 @@ from fleetpark_cosim.controller import queue_reference_offset
 from fleetpark_cosim.geometry import Pose2D
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
-from fleetpark_cosim.sumo.bridge import Arrival, SumoBridge, check_sumo_settings
+from fleetpark_cosim.sumo.adapter import SumoAdapter
+from fleetpark_cosim.sumo.bridge import Arrival, check_sumo_settings, open_lot_sumo
 from fleetpark_cosim.sumo.network import ensure_network
 
 POS_TOL_M = 1e-3
@@ -30,7 +31,7 @@ def _same_pose(a: Pose2D, b: Pose2D) -> bool:
             and abs(math.remainder(a.heading - b.heading, 2 * math.pi)) < 1e-6)
 
 
-def _assert_no_sumo_warnings(bridge: SumoBridge, capfd) -> None:
+def _assert_no_sumo_warnings(bridge: SumoAdapter, capfd) -> None:
     """Once closed: SUMO warned about nothing but the expected (sumo/messages.py)."""
     err = capfd.readouterr().err
     assert "Warning" not in err, err
@@ -39,7 +40,7 @@ def _assert_no_sumo_warnings(bridge: SumoBridge, capfd) -> None:
 
 def _hold_first_and_queue(cfg, lot, net, arrivals, steps):
     """Take over the first vehicle at the takeover line and hold it there; SUMO queues the rest."""
-    bridge = SumoBridge(cfg, lot, net, arrivals, seed=3)
+    bridge = open_lot_sumo(cfg, lot, net, arrivals, seed=3)
     held: dict[str, Pose2D] = {}
     for _ in range(steps):
         bridge.step()
@@ -90,7 +91,7 @@ def test_arrivals_queue_in_their_lanes_behind_a_held_vehicle(setup) -> None:
 @pytest.mark.sumo
 def test_first_arrival_is_inserted_at_the_gate(setup) -> None:
     cfg, lot, net = setup
-    bridge = SumoBridge(cfg, lot, net, [Arrival("g0", 0.5, LaneId.RIGHT)], seed=1)
+    bridge = open_lot_sumo(cfg, lot, net, [Arrival("g0", 0.5, LaneId.RIGHT)], seed=1)
     try:
         seen = []
         for _ in range(6):
@@ -110,7 +111,7 @@ def test_placed_poses_along_the_lane_and_off_the_road_are_what_sumo_reports(setu
     then one maneuvers off the road into a spot beside the lane while the other passes it."""
     cfg, lot, net = setup
     arrivals = [Arrival("a", 0.1, LaneId.LEFT), Arrival("b", 0.2, LaneId.LEFT)]
-    bridge = SumoBridge(cfg, lot, net, arrivals, seed=5)
+    bridge = open_lot_sumo(cfg, lot, net, arrivals, seed=5)
     path = lot.lane(LaneId.LEFT)
     shape = cfg.vehicle.shape
     gap = 0.5
@@ -180,7 +181,7 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
     cfg, lot, net = setup
     cfg = cfg.with_overrides(rules={"queue_reference": reference})
     offset = queue_reference_offset(cfg)
-    bridge = SumoBridge(cfg, lot, net, [Arrival("c", 0.1, lane)], seed=2)
+    bridge = open_lot_sumo(cfg, lot, net, [Arrival("c", 0.1, lane)], seed=2)
     path = lot.lane(lane)
     ds = cfg.timing.v_ref_mps * cfg.timing.dt_s
     try:
@@ -215,7 +216,7 @@ def test_cruising_vehicles_are_where_the_controller_puts_them_without_commands(s
 def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:
     """The collision check stays on: bodies placed 1 m into each other are a collision."""
     cfg, lot, net = setup
-    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.RIGHT), Arrival("b", 0.2, LaneId.RIGHT)], seed=5)
+    bridge = open_lot_sumo(cfg, lot, net, [Arrival("a", 0.1, LaneId.RIGHT), Arrival("b", 0.2, LaneId.RIGHT)], seed=5)
     path = lot.lane(LaneId.RIGHT)
     try:
         for _ in range(3):

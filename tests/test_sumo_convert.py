@@ -9,9 +9,9 @@ import pytest
 
 from fleetpark_cosim.geometry import Pose2D, VehicleShape, rear_axle_to_center
 from fleetpark_cosim.layout import LaneId
-from fleetpark_cosim.sumo.convert import (front_to_rear_axle, heading_to_sumo_angle, lane_from_sumo_index,
-                                          pose_to_sumo, rear_axle_to_front, sumo_angle_to_heading,
-                                          sumo_lane_index, sumo_to_center, sumo_to_pose)
+from fleetpark_cosim.sumo.convert import (front_to_rear_axle, heading_to_sumo_angle, pose_to_sumo,
+                                          rear_axle_to_front, sumo_angle_to_heading, sumo_to_center, sumo_to_pose)
+from fleetpark_cosim.sumo.network import lane_from_sumo_index, sumo_lane_index
 
 SHAPE = VehicleShape(front_m=3.7, rear_m=1.0, half_width_m=1.0)
 

@@ -11,7 +11,7 @@ import pytest
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
-from fleetpark_cosim.sumo.bridge import Arrival, SumoBridge
+from fleetpark_cosim.sumo.bridge import Arrival, open_lot_sumo
 from fleetpark_cosim.sumo.messages import SumoWarnings
 from fleetpark_cosim.sumo.network import ensure_network
 
@@ -20,7 +20,7 @@ EXPECTED = ("Warning: Action step length '1.00' is used for vehicle type 'fleet_
 
 
 def test_only_unexpected_warnings_are_passed_on(capsys) -> None:
-    w = SumoWarnings()
+    w = SumoWarnings("fleet_placed")
     other = "Warning: Vehicle 'v001'; collision with vehicle 'v002', lane='lot_near_0', gap=-0.50, time=12.30."
     w.path.write_text("\n".join([EXPECTED, other, "Error: something SUMO printed already",
                                  EXPECTED.replace("fleet_placed", "someone_elses_type")]) + "\n")
@@ -36,7 +36,7 @@ def test_a_real_warning_reaches_stderr_and_the_expected_one_does_not(capfd) -> N
     cfg = load_config(DEFAULT_CONFIG)
     lot = build_lot(cfg.lot)
     net = ensure_network(cfg, lot)
-    bridge = SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT), Arrival("b", 0.2, LaneId.LEFT)], seed=1)
+    bridge = open_lot_sumo(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT), Arrival("b", 0.2, LaneId.LEFT)], seed=1)
     try:
         for _ in range(3):
             bridge.step()
@@ -64,5 +64,5 @@ def test_a_sumo_that_cannot_start_leaves_no_log_behind(tmp_path, monkeypatch) ->
     lot = build_lot(cfg.lot)
     net = dataclasses.replace(ensure_network(cfg, lot), net=tmp_path / "missing.net.xml")
     with pytest.raises(Exception):
-        SumoBridge(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT)], seed=1)
+        open_lot_sumo(cfg, lot, net, [Arrival("a", 0.1, LaneId.LEFT)], seed=1)
     assert list(tmp_path.glob("fleetpark-sumo-*.log")) == []

@@ -12,9 +12,9 @@ import pytest
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
-from fleetpark_cosim.sumo.convert import sumo_lane_index, sumo_to_center
+from fleetpark_cosim.sumo.convert import sumo_to_center
 from fleetpark_cosim.sumo.network import (NetworkError, build_network, ensure_network, input_hash,
-                                          parking_area_id, route_edges, turn_edge)
+                                          parking_area_id, route_edges, sumo_lane_index, turn_edge)
 
 pytestmark = pytest.mark.sumo  # the fixture builds a network with netconvert; one test runs libsumo
 

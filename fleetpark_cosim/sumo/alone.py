@@ -12,7 +12,7 @@ from typing import Sequence
 
 from ..config import ScenarioConfig
 from ..layout import Lot
-from .bridge import ArrivalLike, SumoBridge
+from .bridge import ArrivalLike, open_lot_sumo
 from .network import NetworkFiles
 
 
@@ -33,7 +33,7 @@ def run_sumo_alone(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals: S
                    seed: int) -> SumoAloneResult:
     """Step SUMO with the run's arrivals until every vehicle has left the exit road."""
     t0 = time.perf_counter()
-    bridge = SumoBridge(cfg, lot, net, arrivals, seed)
+    bridge = open_lot_sumo(cfg, lot, net, arrivals, seed)
     t_started = time.perf_counter()
     steps = 0
     max_steps = int(round(cfg.timing.max_sim_time_s / cfg.timing.dt_s))

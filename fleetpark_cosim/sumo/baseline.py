@@ -42,11 +42,12 @@ from ..config import ScenarioConfig
 from ..frames import Event, EventKind, Mode
 from ..geometry import VehicleShape, wrap_angle
 from ..layout import LaneId, Lot
-from .bridge import (ArrivalLike, check_sumo_settings, open_sumo, sumo_command)
-from .convert import sumo_lane_index, sumo_to_center
+from .adapter import open_sumo
+from .bridge import ArrivalLike, check_sumo_settings, sumo_command
+from .convert import sumo_to_center
 from .messages import SumoWarnings
 from .network import (APPROACH_EDGE, ROUTE_ID, NetworkFiles, route_edges, VehicleTypeId, parking_area_id,
-                      parking_xml)
+                      parking_xml, sumo_lane_index)
 
 PARK_FOREVER_S = 1.0e7   # stop duration: parked vehicles stay for the rest of the run
 
@@ -132,7 +133,7 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
         rerouter = Path(tmp) / "choice.rerouter.add.xml"
         rerouter.write_text(rerouter_xml(lot, areas))
         maneuver = "true" if cfg.sumo.parking_maneuver else "false"
-        warnings = SumoWarnings()  # the expected action-step warning is not shown (sumo/messages.py)
+        warnings = SumoWarnings(VehicleTypeId.PLACED.value)  # the expected action-step warning is not shown (sumo/messages.py)
         cmd = sumo_command(cfg, net, seed, additional=[str(parking), str(rerouter)],
                            extra=["--parking.maneuver", maneuver, *warnings.options()])
         try:

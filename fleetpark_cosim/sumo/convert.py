@@ -1,9 +1,10 @@
 """The one place where SUMO's conventions meet the project's.
 
 SUMO: a vehicle's position is the centre of its front bumper; its angle is a compass heading in
-degrees (0 = north, clockwise); lanes are indices counted from the right (0 = rightmost).
+degrees (0 = north, clockwise).
 Project: a pose is the rear axle (x, y in metres) with the heading in radians counter-clockwise
-from +x (SPEC "World frame"); outputs use the body centre; lanes are LaneId.
+from +x (SPEC "World frame"); outputs use the body centre. Which SUMO lane is which of the lot's
+lanes is the lot's business (network.py, lot_mapping.py).
 
 All functions are pure and vectorise over numpy arrays.
 """
@@ -15,7 +16,6 @@ import math
 import numpy as np
 
 from ..geometry import Pose2D, VehicleShape, rear_axle_to_center, wrap_angle
-from ..layout import LaneId
 
 
 def heading_to_sumo_angle(heading_rad: np.ndarray | float) -> np.ndarray | float:
@@ -66,18 +66,3 @@ def sumo_to_center(x: float, y: float, angle_deg: float, shape: VehicleShape) ->
     p = sumo_to_pose(x, y, angle_deg, shape)
     cx, cy = rear_axle_to_center(p.x, p.y, p.heading, shape)
     return float(cx), float(cy), p.heading
-
-
-_LANE_INDEX = {LaneId.RIGHT: 0, LaneId.LEFT: 1}  # SUMO counts lanes from the right: outer first
-
-
-def sumo_lane_index(lane: LaneId) -> int:
-    """SUMO's lane index of one of our lanes on a lot or approach edge."""
-    return _LANE_INDEX[lane]
-
-
-def lane_from_sumo_index(index: int) -> LaneId:
-    for lane, i in _LANE_INDEX.items():
-        if i == index:
-            return lane
-    raise ValueError(f"SUMO lane index {index} is not a lot lane (0 = outer, 1 = inner)")

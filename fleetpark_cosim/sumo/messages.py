@@ -3,7 +3,7 @@
 SUMO writes its warnings to stderr as they happen. One of them is expected in every
 co-simulated run and says nothing about it: the placed type's action step (docs/sumo.md,
 "Take-over") makes SUMO warn that an action step with Euler integration "may cause collisions",
-which concerns SUMO's own car following, and SUMO never drives a placed vehicle. A bridge
+which concerns SUMO's own car following, and SUMO never drives a placed vehicle. The adapter
 therefore runs SUMO with `--no-warnings --error-log FILE` (errors still reach stderr at once,
 and raise) and, when the simulation is closed and the file complete, passes every other warning
 on to stderr unchanged and keeps the list.
@@ -17,20 +17,22 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .network import VehicleTypeId
 
-# The warnings that are expected and explained (full lines of SUMO 1.28's wording).
-EXPECTED_WARNINGS = (
-    re.compile(r"Warning: Action step length '[^']*' is used for vehicle type "
-               rf"'{VehicleTypeId.PLACED.value}' but step-method\.ballistic was not set\. "
-               r"This may cause collisions\."),
-)
+
+def expected_warnings(placed_type: str) -> tuple[re.Pattern[str], ...]:
+    """The warnings that are expected and explained (full lines of SUMO 1.28's wording)."""
+    return (re.compile(r"Warning: Action step length '[^']*' is used for vehicle type "
+                       rf"'{re.escape(placed_type)}' but step-method\.ballistic was not set\. "
+                       r"This may cause collisions\."),)
 
 
 class SumoWarnings:
-    """The warnings log of one SUMO simulation (a temporary file until `collect`)."""
+    """The warnings log of one SUMO simulation (a temporary file until `collect`).
 
-    def __init__(self) -> None:
+    placed_type: the vehicle type of placed vehicles, whose action-step warning is expected."""
+
+    def __init__(self, placed_type: str) -> None:
+        self._expected = expected_warnings(placed_type)
         fd, name = tempfile.mkstemp(prefix="fleetpark-sumo-", suffix=".log")
         os.close(fd)
         self.path = Path(name)
@@ -50,7 +52,7 @@ class SumoWarnings:
         finally:
             self.path.unlink(missing_ok=True)
         self.unexpected = [line for line in lines if line and not line.startswith("Error:")
-                           and not any(p.fullmatch(line) for p in EXPECTED_WARNINGS)]
+                           and not any(p.fullmatch(line) for p in self._expected)]
         for line in self.unexpected:
             print(line, file=sys.stderr)
         return self.unexpected

@@ -40,7 +40,7 @@ from xml.sax.saxutils import quoteattr
 from ..config import ScenarioConfig
 from ..layout import LaneId, Lot, Spot, geometry_hash
 from .binaries import sumo_binary
-from .convert import heading_to_sumo_angle, sumo_lane_index
+from .convert import heading_to_sumo_angle
 
 # Bump when the files this module writes change for the same inputs (forces a rebuild).
 BUILDER_VERSION = 8
@@ -81,7 +81,22 @@ class EdgeSpec:
 
 class VehicleTypeId(str, Enum):
     DRIVEN = "fleet"          # driven by SUMO's car following (the approach, SUMO alone, the baseline)
-    PLACED = "fleet_placed"   # placed by the controller with moveToXY (see bridge.py)
+    PLACED = "fleet_placed"   # placed by the controller with moveToXY (see adapter.py)
+
+
+_LANE_INDEX = {LaneId.RIGHT: 0, LaneId.LEFT: 1}  # SUMO counts lanes from the right
+
+
+def sumo_lane_index(lane: LaneId) -> int:
+    """SUMO's lane index of one of our lanes on a lot or approach edge."""
+    return _LANE_INDEX[lane]
+
+
+def lane_from_sumo_index(index: int) -> LaneId:
+    for lane, i in _LANE_INDEX.items():
+        if i == index:
+            return lane
+    raise ValueError(f"SUMO lane index {index} is not a lot lane (0 = outer, 1 = inner)")
 
 
 ROUTE_ID = "fleet_through"
