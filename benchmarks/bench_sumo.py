@@ -17,7 +17,7 @@ from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.alone import run_sumo_alone
 from fleetpark_cosim.sumo.bridge import Arrival, open_lot_sumo
-from fleetpark_cosim.sumo.network import ensure_network
+from fleetpark_cosim.sumo.network import ROUTE_ID, ensure_network
 
 
 def _median_ms(samples: list[float]) -> float:
@@ -79,6 +79,42 @@ def main() -> None:
     print(f"step with {n} SUMO-driven vehicles: {step_us:.1f} us; approaching() with a queue of "
           f"{len(queue)}: {appr_us:.1f} us per step")
 
+    # due_for_takeover() once per step, as the loop calls it: 40 arrivals on both lanes behind two
+    # held vehicles, alone and with 20 background vehicles of another type among them
+    due_us = {}
+    for label, background in (("fleet only", 0), ("with background", 20)):
+        arr = [Arrival(f"d{i}", round(0.1 + 0.3 * i, 1), LaneId.LEFT if i % 2 else LaneId.RIGHT) for i in range(40)]
+        b = open_lot_sumo(cfg, lot, net, arr, seed)
+        if background:
+            import libsumo
+
+            if "background" not in libsumo.vehicletype.getIDList():
+                libsumo.vehicletype.copy("DEFAULT_VEHTYPE", "background")
+            for j in range(background):
+                libsumo.vehicle.add(f"bg{j}", ROUTE_ID, typeID="background", depart=str(j),
+                                    departLane=str(j % 2), departPos="0")
+                libsumo.vehicle.setLaneChangeMode(f"bg{j}", 0)
+        held = {}
+        total, n_steps = 0.0, 0
+        line = cfg.lot.takeover_before_gate_m + 1e-9
+        for i in range(900):
+            b.step()
+            t = time.perf_counter()
+            due = b.due_for_takeover(line)
+            if i >= 300:
+                total += time.perf_counter() - t
+                n_steps += 1
+            for av in due:
+                if len(held) < 2:
+                    b.take_over(av.vehicle_id)
+                    held[av.vehicle_id] = av.pose
+            for vid, pose in held.items():
+                b.place(vid, pose, on_lane=True)
+        b.close()
+        due_us[label] = total / n_steps * 1e6
+    print(f"due_for_takeover(): {due_us['fleet only']:.2f} us per step with 38 fleet vehicles queued, "
+          f"{due_us['with background']:.2f} us with 20 background vehicles among them")
+
     # place(): moveToXY on the lane and off the road, per call
     b = open_lot_sumo(cfg, lot, net, [Arrival("p", 0.1, LaneId.LEFT)], seed)
     b.step()
@@ -111,7 +147,8 @@ def main() -> None:
           f"{wall / r0.steps * 1e6:.1f} us per step)")
     print(f"start_ms={_median_ms(starts):.2f} load_ms={_median_ms(loads):.2f} step_us={step_us:.1f} "
           f"place_on_lane_us={times['on lane']:.1f} place_off_road_us={times['off road']:.1f} "
-          f"approaching_us={appr_us:.1f} sumo_alone_wall_s={wall:.4f} sumo_alone_realtime_factor={r0.sim_time_s / wall:.0f}")
+          f"approaching_us={appr_us:.1f} due_us={due_us['fleet only']:.2f} "
+          f"due_background_us={due_us['with background']:.2f} sumo_alone_wall_s={wall:.4f} sumo_alone_realtime_factor={r0.sim_time_s / wall:.0f}")
 
 
 if __name__ == "__main__":

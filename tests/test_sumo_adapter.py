@@ -11,14 +11,14 @@ import pytest
 
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import Pose2D
-from fleetpark_cosim.layout import LaneId, SectionId, build_lot
+from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.adapter import (LEGAL_FROM, StraightPiece, StraightPieces, SumoAdapter, Verb,
                                           VehicleState, VehicleStateError, check_transition)
 from fleetpark_cosim.sumo.bridge import sumo_command
 from fleetpark_cosim.sumo.convert import pose_to_sumo
 from fleetpark_cosim.sumo.lot_mapping import build_lot_mapping, road_settings
-from fleetpark_cosim.sumo.network import ROUTE_ID, EdgeId, VehicleTypeId, ensure_network
+from fleetpark_cosim.sumo.network import APPROACH_EDGE, EXIT_EDGE, ROUTE_ID, VehicleTypeId, aisle_edge, ensure_network
 
 S = VehicleState
 
@@ -75,11 +75,12 @@ def test_the_paper_lots_mapping() -> None:
     cfg = load_config(DEFAULT_CONFIG)
     lot = build_lot(cfg.lot)
     m = build_lot_mapping(cfg, lot)
-    assert {p.lane_id for p in m.pieces} == {f"{e.value}_{i}" for e in (EdgeId.APPROACH, EdgeId.LOT_NEAR,
-                                                                       EdgeId.LOT_FAR, EdgeId.EXIT) for i in (0, 1)}
-    assert m.sumo_lane(SectionId.FAR, LaneId.INNER) == "lot_far_1"
-    assert m.aisle_lanes["lot_near_0"] == (SectionId.NEAR, LaneId.OUTER)
-    assert m.gate.edge_id == EdgeId.LOT_NEAR.value and m.gate.pos_m == 0.0
+    near, far = (a.section for a in lot.aisles)
+    assert [p.lane_id for p in m.pieces] == [f"{e}_{i}" for e in (APPROACH_EDGE, aisle_edge(near), aisle_edge(far),
+                                                                  EXIT_EDGE) for i in (1, 0)]
+    assert m.sumo_lane(far, LaneId.LEFT) == f"{aisle_edge(far)}_1"
+    assert m.aisle_lanes[f"{aisle_edge(near)}_0"] == (near, LaneId.RIGHT)
+    assert m.gate.edge_id == aisle_edge(near) and m.gate.pos_m == 0.0
     table = StraightPieces(m.pieces)
     shape = cfg.vehicle.shape
     for lane in LaneId:
@@ -87,12 +88,12 @@ def test_the_paper_lots_mapping() -> None:
         assert e.entry_pos_m == cfg.lot.approach_length_m - cfg.lot.takeover_before_gate_m
         path = lot.lane(lane)
         # a body along its lane: on the approach, the near aisle, in the U-turn (none), on the far aisle
-        for s, lane_id, pos in ((-20.0, "approach", cfg.lot.approach_length_m - 20.0), (10.0, "lot_near", 10.0),
-                                (path.length - 10.0, "lot_far", None)):
+        for s, lane_id, pos in ((-20.0, APPROACH_EDGE, cfg.lot.approach_length_m - 20.0),
+                                (10.0, aisle_edge(near), 10.0), (path.length - 10.0, aisle_edge(far), None)):
             x, y, h = (float(v[0]) for v in path.pose_at(s - shape.front_m))
             hit = table.locate(*pose_to_sumo(Pose2D(x, y, h), shape)[:2], h)
             assert hit is not None and hit[0].lane_id.startswith(lane_id), (lane, s, hit)
-            assert hit[0].lane_id.endswith("_1" if lane is LaneId.INNER else "_0")
+            assert hit[0].lane_id.endswith("_1" if lane is LaneId.LEFT else "_0")
             if pos is not None:
                 assert hit[1] == pytest.approx(pos)
         x, y, h = (float(v[0]) for v in path.pose_at(path.length / 2))  # the middle of the U-turn
@@ -137,7 +138,7 @@ def test_vehicles_it_does_not_control_are_left_alone_and_ours_is_taken_over_at_t
     cfg, lot, net, mapping = setup
     line_m = cfg.lot.takeover_before_gate_m
     dt, v_ref = cfg.timing.dt_s, cfg.timing.v_ref_mps
-    far_back = dataclasses.replace(mapping.entrances[LaneId.INNER], entry_pos_m=320.0)  # drives up to the line
+    far_back = dataclasses.replace(mapping.entrances[LaneId.LEFT], entry_pos_m=320.0)  # drives up to the line
     adapter = _adapter(cfg, net, mapping)
     try:
         adapter.insert("ours", far_back, 0.1)
@@ -165,7 +166,7 @@ def test_vehicles_it_does_not_control_are_left_alone_and_ours_is_taken_over_at_t
             assert all(v.vehicle_id == "ours" for v in adapter.approaching())
             for av in adapter.due_for_takeover(line_m + 1e-9):
                 assert av.vehicle_id == "ours"
-                route_m = libsumo.vehicle.getDrivingDistance("ours", EdgeId.LOT_NEAR.value, 0.0)
+                route_m = libsumo.vehicle.getDrivingDistance("ours", mapping.gate.edge_id, 0.0)
                 taken["to_gate"], taken["route"] = av.front_to_gate_m, route_m
                 adapter.take_over("ours")
                 held = av.pose
@@ -179,7 +180,7 @@ def test_vehicles_it_does_not_control_are_left_alone_and_ours_is_taken_over_at_t
         assert math.hypot(shown.x - held.x, shown.y - held.y) < 1e-3
         assert adapter.state_of("ours") is S.CRUISING   # held on the approach: SUMO keeps it there at speed 0
         # bg_ahead and bg_other drove on past the gate; bg_behind queues behind ours, by SUMO's car following
-        assert libsumo.vehicle.getRoadID("bg_behind") == EdgeId.APPROACH.value
+        assert libsumo.vehicle.getRoadID("bg_behind") == APPROACH_EDGE
         assert libsumo.vehicle.getSpeed("bg_behind") == pytest.approx(0.0, abs=1e-6)
         assert last_pos["bg_ahead"] > 400.0 - 340.0 + 20.0
         c = adapter.counters()
@@ -194,7 +195,7 @@ def test_hand_back_gives_the_vehicle_to_sumo_again_and_verbs_out_of_turn_raise(s
     cfg, lot, net, mapping = setup
     adapter = _adapter(cfg, net, mapping)
     try:
-        adapter.insert("a", mapping.entrances[LaneId.OUTER], 0.1)
+        adapter.insert("a", mapping.entrances[LaneId.RIGHT], 0.1)
         with pytest.raises(VehicleStateError, match=r"place\('a'\): the vehicle is SCHEDULED"):
             adapter.place("a", Pose2D(0.0, 0.0, 0.0), on_lane=False)
         for _ in range(3):
@@ -235,7 +236,7 @@ def test_a_vehicle_placed_in_the_step_it_is_removed_leaves_right_after_that_step
     cfg, lot, net, mapping = setup
     adapter = _adapter(cfg, net, mapping)
     try:
-        adapter.insert("p", mapping.entrances[LaneId.INNER], 0.1)
+        adapter.insert("p", mapping.entrances[LaneId.LEFT], 0.1)
         for _ in range(3):
             adapter.step()
         adapter.take_over("p")

@@ -70,15 +70,16 @@ class Verb(Enum):
     REMOVE = "remove"
 
 
-S = VehicleState
-_OURS_ON_ROAD = frozenset({S.TAKEN_OVER, S.PLACED, S.ON_LANE, S.CRUISING})
+_S = VehicleState
+_OURS_ON_ROAD = frozenset({_S.TAKEN_OVER, _S.PLACED, _S.ON_LANE, _S.CRUISING})
+_ON_ROAD = _OURS_ON_ROAD | {_S.DRIVEN, _S.HANDED_BACK, _S.REMOVING}
 # The states each verb may be called in (insert creates the record, so none).
 LEGAL_FROM: dict[Verb, frozenset[VehicleState]] = {
     Verb.INSERT: frozenset(),
-    Verb.TAKE_OVER: frozenset({S.DRIVEN, S.HANDED_BACK}),
+    Verb.TAKE_OVER: frozenset({_S.DRIVEN, _S.HANDED_BACK}),
     Verb.PLACE: _OURS_ON_ROAD,
     Verb.HAND_BACK: _OURS_ON_ROAD,
-    Verb.REMOVE: frozenset({S.SCHEDULED, S.INSERTING, S.DRIVEN, S.HANDED_BACK}) | _OURS_ON_ROAD,
+    Verb.REMOVE: frozenset({_S.SCHEDULED, _S.INSERTING, _S.DRIVEN, _S.HANDED_BACK}) | _OURS_ON_ROAD,
 }
 
 
@@ -267,7 +268,7 @@ def open_sumo(cmd: list[str], gui: bool) -> ModuleType:
     return libsumo
 
 
-_DRIVEN, _CRUISING, _INSERTING = S.DRIVEN, S.CRUISING, S.INSERTING  # plain values for the hot paths
+_DRIVEN, _CRUISING, _INSERTING = _S.DRIVEN, _S.CRUISING, _S.INSERTING  # plain values for the hot paths
 
 
 class SumoAdapter:
@@ -342,7 +343,7 @@ class SumoAdapter:
         computed then (`_entry_position`), and SUMO drives it from its insertion on."""
         if vehicle_id in self._records:
             check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
-        rec = VehicleRecord(vehicle_id, S.SCHEDULED, len(self._records), entrance=entrance, depart_s=float(depart_s))
+        rec = VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), entrance=entrance, depart_s=float(depart_s))
         self._records[vehicle_id] = rec
         insort(self._scheduled, rec, lo=self._next, key=lambda r: (r.depart_s, r.rank))
 
@@ -359,14 +360,14 @@ class SumoAdapter:
         while self._next < len(self._scheduled) and self._scheduled[self._next].depart_s < due:
             rec = self._scheduled[self._next]
             self._next += 1
-            if rec.state is not S.SCHEDULED:
+            if rec.state is not _S.SCHEDULED:
                 continue  # removed before it was due
             entrance = rec.entrance
             rec.planned_pos_m = pos = self._entry_position(entrance)
             veh.add(rec.vehicle_id, road.route_id, typeID=road.driven_type, depart=repr(rec.depart_s),
                     departLane=str(entrance.lane_index), departPos=repr(pos), departSpeed=self._depart_speed)
             veh.setLaneChangeMode(rec.vehicle_id, LANE_CHANGE_MODE_KEEP)
-            rec.state = S.INSERTING
+            rec.state = _S.INSERTING
             self._inserting[rec.vehicle_id] = rec
 
     def _entry_position(self, entrance: Entrance) -> float:
@@ -392,7 +393,7 @@ class SumoAdapter:
         if self._leaving:
             for rec in self._leaving:
                 self._api.vehicle.remove(rec.vehicle_id, REMOVE_PARKING)
-                rec.state = S.REMOVED
+                rec.state = _S.REMOVED
             self._leaving.clear()
         records = self._records
         for vid in self._departed():
@@ -403,7 +404,7 @@ class SumoAdapter:
             rec = records.get(vid)
             if rec is not None:
                 self._driven.pop(vid, None)
-                rec.state = S.REMOVED
+                rec.state = _S.REMOVED
 
     def _start_driving(self, rec: VehicleRecord) -> None:
         """INSERTING -> DRIVEN: SUMO inserted it. Its driving distance to the gate along its route
@@ -441,6 +442,7 @@ class SumoAdapter:
             self._line_m = line_m
             for i, (_, seq, rec) in enumerate(heap):
                 heap[i] = (now, seq, rec)
+            heapq.heapify(heap)
         due: list[tuple[VehicleRecord, float]] = []
         while heap and heap[0][0] <= now:
             _, _, rec = heapq.heappop(heap)
@@ -500,7 +502,7 @@ class SumoAdapter:
         if rec is None:
             if vehicle_id not in veh.getIDList():
                 check_transition(vehicle_id, None, Verb.TAKE_OVER)
-            rec = self._records[vehicle_id] = VehicleRecord(vehicle_id, S.HANDED_BACK, len(self._records))
+            rec = self._records[vehicle_id] = VehicleRecord(vehicle_id, _S.HANDED_BACK, len(self._records))
         elif rec.state not in LEGAL_FROM[Verb.TAKE_OVER]:
             check_transition(vehicle_id, rec.state, Verb.TAKE_OVER)
         self._driven.pop(vehicle_id, None)
@@ -511,7 +513,7 @@ class SumoAdapter:
         veh.setSpeedMode(vehicle_id, SPEED_MODE_PLACED)
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
         veh.setType(vehicle_id, self._road.placed_type)
-        rec.state = S.TAKEN_OVER
+        rec.state = _S.TAKEN_OVER
 
     def place(self, vehicle_id: str, pose: Pose2D, on_lane: bool) -> None:
         """Put a taken-over vehicle at a rear-axle pose at the end of the next step.
@@ -552,7 +554,7 @@ class SumoAdapter:
         # its lateral offset and lateral speed (after a curve the front bumper is off the lane's
         # centre line; moveTo right after that misplaces it once).
         self._stop_cruising(rec)
-        rec.state = S.ON_LANE
+        rec.state = _S.ON_LANE
         rec.moved_step = self._steps
         self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
 
@@ -572,7 +574,7 @@ class SumoAdapter:
     def _place_xy(self, rec: VehicleRecord, x: float, y: float, angle: float) -> None:
         self._stop_cruising(rec)
         rec.piece = None
-        rec.state = S.PLACED
+        rec.state = _S.PLACED
         rec.moved_step = self._steps
         self._move_to_xy(rec.vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
 
@@ -581,7 +583,9 @@ class SumoAdapter:
         placement: True if SUMO's own step already takes it there (it cruises on a straight piece at
         exactly that speed, and stays on the piece), so nothing needs to be sent; else False and
         the caller places it."""
-        rec = self._records[vehicle_id]
+        rec = self._records.get(vehicle_id)
+        if rec is None:
+            check_transition(vehicle_id, None, Verb.PLACE)
         if rec.state is not _CRUISING:
             return False
         speed = rec.speed_mps
@@ -606,7 +610,7 @@ class SumoAdapter:
         veh.setSpeedMode(vehicle_id, rec.own_speed_mode)
         veh.setLaneChangeMode(vehicle_id, rec.own_lane_change_mode)
         rec.piece = None
-        rec.state = S.HANDED_BACK
+        rec.state = _S.HANDED_BACK
 
     def remove(self, vehicle_id: str) -> None:
         """The vehicle leaves SUMO (a parked one leaves SUMO's road).
@@ -617,14 +621,14 @@ class SumoAdapter:
         rec = self._record(vehicle_id, Verb.REMOVE)
         self._driven.pop(vehicle_id, None)
         self._inserting.pop(vehicle_id, None)
-        if rec.state is S.SCHEDULED:
-            rec.state = S.REMOVED  # SUMO never heard of it
+        if rec.state is _S.SCHEDULED:
+            rec.state = _S.REMOVED  # SUMO never heard of it
         elif rec.moved_step == self._steps:
-            rec.state = S.REMOVING
+            rec.state = _S.REMOVING
             self._leaving.append(rec)
         else:
             self._api.vehicle.remove(vehicle_id, REMOVE_PARKING)
-            rec.state = S.REMOVED
+            rec.state = _S.REMOVED
 
     # ------------------------------------------------------------------ queries
     def expected_vehicles(self) -> int:
@@ -656,8 +660,7 @@ class SumoAdapter:
         """
         if not self._closed:
             self._closed = True
-            ours = [rec for rec in self._records.values()
-                    if rec.state in _OURS_ON_ROAD or rec.state in (S.DRIVEN, S.HANDED_BACK, S.REMOVING)]
+            ours = [rec for rec in self._records.values() if rec.state in _ON_ROAD]
             if ours:
                 if any(rec.moved_step == self._steps for rec in ours):
                     self._step()
