@@ -248,3 +248,4 @@ def test_a_vehicle_placed_in_the_step_it_is_removed_leaves_right_after_that_step
         assert adapter.state_of("p") is S.REMOVED and "p" not in libsumo.vehicle.getIDList()
     finally:
         adapter.close()
+
