@@ -185,6 +185,8 @@ def test_vehicles_it_does_not_control_are_left_alone_and_ours_is_taken_over_at_t
         assert last_pos["bg_ahead"] > 400.0 - 340.0 + 20.0
         c = adapter.counters()
         assert (c.collisions, c.teleports) == (0, 0)
+        with pytest.raises(VehicleStateError, match="not a vehicle of ours"):  # placing one needs take_over
+            adapter.place("bg_behind", adapter.pose_of("bg_behind"), on_lane=True)
     finally:
         adapter.close()
     assert adapter.unexpected_warnings == []

@@ -312,10 +312,9 @@ class SumoAdapter:
         self._inserting: dict[str, VehicleRecord] = {}  # INSERTING
         self._driven: dict[str, VehicleRecord] = {}     # DRIVEN, in the order SUMO inserted them
         self._leaving: list[VehicleRecord] = []         # REMOVING
-        # Takeover checks: (step, sequence, record). A DRIVEN vehicle is read again only at the
-        # first step it could reach the line driving at its top speed (docs/sumo.md, "Take-over").
+        # Takeover checks: (step, rank, record), one per DRIVEN vehicle. It is read again only at the
+        # first step it could reach the line driving at its top speed (docs/sumo.md, "Takeover from the route").
         self._checks: list[tuple[int, int, VehicleRecord]] = []
-        self._check_seq = 0
         self._line_m = math.nan
 
     # ------------------------------------------------------------------ records
@@ -418,8 +417,7 @@ class SumoAdapter:
             return  # the gate is not ahead on its route: never due
         rec.gate_odometer_m = to_gate
         rec.max_step_m = max(self._api.vehicle.getMaxSpeed(vid) * self._dt * (1.0 + 1e-9) + 1e-9, 1e-9)
-        self._check_seq += 1
-        heapq.heappush(self._checks, (self._steps, self._check_seq, rec))
+        heapq.heappush(self._checks, (self._steps, rec.rank, rec))
 
     # ------------------------------------------------------------------ vehicles SUMO drives
     def _to_gate(self, rec: VehicleRecord) -> float:
@@ -444,12 +442,14 @@ class SumoAdapter:
                 heap[i] = (now, seq, rec)
             heapq.heapify(heap)
         due: list[tuple[VehicleRecord, float]] = []
+        distance, edge, pos = self._driving_distance, self._gate_edge, self._gate_pos
         while heap and heap[0][0] <= now:
-            _, _, rec = heapq.heappop(heap)
+            _, seq, rec = heap[0]
             if rec.state is not _DRIVEN:
-                continue  # taken over or gone since it was scheduled
+                heapq.heappop(heap)  # taken over or gone since it was scheduled
+                continue
             # decided by SUMO's driving distance along the vehicle's current route
-            route_m = self._driving_distance(rec.vehicle_id, self._gate_edge, self._gate_pos)
+            route_m = distance(rec.vehicle_id, edge, pos)
             if route_m == INVALID_DISTANCE:  # past the gate
                 route_m = self._to_gate(rec)
             slack = route_m - line_m
@@ -457,9 +457,9 @@ class SumoAdapter:
                 due.append((rec, self._to_gate(rec)))
                 wait = 1
             else:
-                wait = max(1, int(slack / rec.max_step_m))
-            self._check_seq += 1
-            heapq.heappush(heap, (now + wait, self._check_seq, rec))
+                wait = int(slack / rec.max_step_m) or 1
+            # one entry per vehicle, its sequence number its own: no two entries compare equal
+            heapq.heapreplace(heap, (now + wait, seq, rec))
         return self._approach_vehicles(due) if due else []
 
     def approaching(self) -> list[ApproachVehicle]:
@@ -522,7 +522,9 @@ class SumoAdapter:
         it maneuvers. Off the straight pieces it is placed exactly, off the road. Call once per
         step per placed vehicle.
         """
-        rec = self._record(vehicle_id, Verb.PLACE)
+        rec = self._records.get(vehicle_id)
+        if rec is None or rec.state not in _OURS_ON_ROAD:  # inlined _record: called for most vehicles each step
+            rec = self._record(vehicle_id, Verb.PLACE)
         x, y, angle = pose_to_sumo(pose, self._shape)
         hit = self._pieces.locate(x, y, pose.heading) if on_lane else None
         if hit is None:
@@ -568,8 +570,11 @@ class SumoAdapter:
 
     def place_exact(self, vehicle_id: str, placement: tuple[float, float, float]) -> None:
         """`place` of a maneuvering vehicle (off the lane) at a placement of `exact_placements`."""
+        rec = self._records.get(vehicle_id)
+        if rec is None or rec.state not in _OURS_ON_ROAD:
+            rec = self._record(vehicle_id, Verb.PLACE)
         x, y, angle = placement
-        self._place_xy(self._record(vehicle_id, Verb.PLACE), x, y, angle)
+        self._place_xy(rec, x, y, angle)
 
     def _place_xy(self, rec: VehicleRecord, x: float, y: float, angle: float) -> None:
         self._stop_cruising(rec)
