@@ -123,7 +123,8 @@ def summary_line(summary: dict, out: Path | None) -> str:
 
 def _resolved_by(results: dict) -> str:
     """'2 proceed, 1 re-plan, ' for the resolutions that cleared any deadlock (older summaries: '')."""
-    names = (("proceed", "proceed"), ("alternative", "alternative"), ("replan", "re-plan"))
+    names = (("proceed", "proceed"), ("alternative", "alternative"), ("replan", "re-plan"),
+             ("central", "central order"))
     parts = [f"{results[f'deadlocks_{how}']} {word}" for how, word in names
              if results.get(f"deadlocks_{how}")]
     return "".join(p + ", " for p in parts)

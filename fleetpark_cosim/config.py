@@ -140,8 +140,9 @@ class ManeuverConfig:
 @dataclass(frozen=True)
 class DeadlockConfig:
     # tried in this order, each over the vehicles in priority order: "proceed" for queuing vehicles,
-    # "alternative" and "replan" for maneuvering ones (docs/model.md, "Deadlocks")
-    resolve: tuple[str, ...] = ("proceed", "alternative", "replan")
+    # "alternative" and "replan" for maneuvering ones, "central" (last resort) for the whole lot
+    # (docs/model.md, "Deadlocks"); ("alternative",) is the authors' resolution
+    resolve: tuple[str, ...] = ("proceed", "alternative", "replan", "central")
     stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
     # A vehicle given a new maneuver by a resolution goes first from then on: the others yield to
     # its remaining maneuver (eqs. 5b, 6b), so that the new maneuver is deadlock-free.
@@ -378,8 +379,9 @@ def validate(cfg: ScenarioConfig) -> None:
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):
-        if step not in ("alternative", "replan", "proceed"):
-            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan' or 'proceed'")
+        if step not in ("alternative", "replan", "proceed", "central"):
+            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan', 'proceed' "
+                              "or 'central'")
     if cfg.deadlock.stall_steps < 1:
         raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
     _positive("sumo.accel_mps2", cfg.sumo.accel_mps2)

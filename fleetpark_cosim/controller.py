@@ -29,6 +29,7 @@ import numpy as np
 
 from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .config import ScenarioConfig
+from .deadlock import CentralOrder, plan_order, step_order
 from .frames import Event, EventKind, Mode, Rule
 from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
@@ -39,7 +40,7 @@ OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FOR
 _QUEUING, _MANEUVERING, _PARKED = Mode.QUEUING, Mode.MANEUVERING, Mode.PARKED
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
-RESOLUTIONS = ("proceed", "alternative", "replan")  # the values deadlock.resolve may list
+RESOLUTIONS = ("proceed", "alternative", "replan", "central")  # the values deadlock.resolve may list
 PROCEED_CHECK_DS_M = 0.1   # sampling of the exact swept-body check of the "proceed" resolution
 
 
@@ -187,6 +188,7 @@ class Controller:
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
         self._stalled_steps = 0
+        self._order: CentralOrder | None = None  # a running "central" resolution (deadlock/central.py)
 
     # ------------------------------------------------------------------ admission
     def admit(self, vehicle_id: str, index: int, lane: LaneId, pose: ParkPose, s0: float,
@@ -214,6 +216,11 @@ class Controller:
         agents = self.agents
         n = len(agents)
         if n == 0:
+            return out
+        if self._order is not None:  # the last-resort resolution moves one vehicle, the others frozen
+            if not step_order(self, self._order, t_s, out):
+                self._order = None
+                self._end_deadlock()
             return out
         preview_m = self.preview_m
         bodies = [0] * n
@@ -367,7 +374,8 @@ class Controller:
                 out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
                 # In the configured order of resolutions, each over the vehicles in priority order.
                 self._resolutions = [(how, a) for how in self.cfg.deadlock.resolve for a in self.agents
-                                     if (how == "proceed") == (a.mode is Mode.QUEUING)]
+                                     if (how == "proceed") == (a.mode is Mode.QUEUING) and how != "central"
+                                     or how == "central" and a is self.agents[0]]  # once, for the whole lot
                 self._tried = 0
         self._stalled_steps += 1
         for a in self.agents:
@@ -376,6 +384,18 @@ class Controller:
         while self._tried < len(self._resolutions):
             how, target = self._resolutions[self._tried]
             self._tried += 1
+            if how == "central":
+                self._order = plan_order(self)
+                if self._order is None:
+                    out.events.append(Event(t_s, "", EventKind.RESOLUTION_FAILED,
+                                            "central order: every vehicle's path is blocked by two or more "
+                                            "bodies, or by one that cannot back out"))
+                    continue
+                self._stalled_steps = 0
+                self._last_resolution = how
+                out.events.append(Event(t_s, self._order.driver.vehicle_id, EventKind.RESOLVED,
+                                        self._order.describe()))
+                return
             if how == "proceed":
                 done, why = self._proceed(target, rules.get(target.vehicle_id, ""), t_s, out)
                 if done:

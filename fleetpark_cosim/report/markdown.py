@@ -41,15 +41,15 @@ def write_report(path: Path, df: pd.DataFrame, stats: pd.DataFrame, impr: pd.Dat
               + ", ".join(f"{counts.get(s, 0)} {s}" for s in ("ok", "failed", "stalled", "timeout")) + ".",
               "MTT and MQL statistics are over the runs that finished (status ok); IQR = q75 - q25.",
               "deadlocks: steps in which every vehicle in the lot yields (counted once per standstill); "
-              "by proceed / alternative / re-plan: the resolution that got it moving; unresolved: runs it ended.",
+              "by proceed / alternative / re-plan / central order: the resolution that got it moving; unresolved: runs it ended.",
               f"Bootstrap: {boot.resamples} resamples, {100 * boot.confidence:g}% percentile intervals, "
               f"seed {boot.seed}.", ""]
     lines += ["## Per setting", ""]
     headers = ["policy", "dp", "lanes", "1/λ (s)", "playback", "runs", "ok", "failed", "stalled", "deadlocks",
-               "by proceed", "by alternative", "by re-plan", "unresolved", "MTT mean", "MTT median", "MTT IQR", "MQL mean", "MQL median", "MQL IQR"]
+               "by proceed", "by alternative", "by re-plan", "by central order", "unresolved", "MTT mean", "MTT median", "MTT IQR", "MQL mean", "MQL median", "MQL IQR"]
     lines += table(headers, ([r.policy, r.dp, str(r.lanes), f"{r.mean_headway_s:g}", r.playback, str(r.runs),
                               str(r.ok), str(r.failed), str(r.stalled), str(r.deadlocks),
-                              str(r.deadlocks_proceed), str(r.deadlocks_alternative), str(r.deadlocks_replan),
+                              str(r.deadlocks_proceed), str(r.deadlocks_alternative), str(r.deadlocks_replan), str(r.deadlocks_central),
                               str(r.deadlocks_unresolved), r.mtt_s_mean, r.mtt_s_median, r.mtt_s_iqr,
                               r.mql_mean, r.mql_median, r.mql_iqr] for r in stats.itertuples()))
     for metric in ("mtt_s", "mql"):

@@ -24,6 +24,7 @@ RESULT_FIELDS: tuple[tuple[str, pa.DataType], ...] = (
     ("deadlocks_proceed", pa.int64()),      # deadlocks by the resolution that got them moving
     ("deadlocks_alternative", pa.int64()),
     ("deadlocks_replan", pa.int64()),
+    ("deadlocks_central", pa.int64()),
     ("sim_time_s", pa.float64()),
     ("wall_time_s", pa.float64()),
     ("stuck_vehicles", pa.int64()),

@@ -1,0 +1,230 @@
+"""The last-resort deadlock resolution "central": one vehicle at a time moves, all others frozen.
+
+Used only when the configured resolutions before it (proceed, the alternative maneuver, a re-plan)
+have all failed for a deadlock (docs/model.md, "Deadlocks"). It looks for a *driver*: a vehicle whose
+whole remaining path to its spot (the rest of its lane, then its maneuver; or the rest of its
+maneuver) overlaps no other vehicle's exact body. If none exists as the vehicles stand, it looks for
+one vehicle whose body alone stands in some vehicle's path and that can *back out* along its own
+maneuver, sample by sample, every pose clear of every other body, until that path is clear; the
+fewest samples backed out win (the earliest-arrived driver on a tie).
+
+The order then runs alone: the backing vehicle reverses to its chosen sample, then the driver drives
+to its spot, one step per simulation step, with every other vehicle frozen. Every pose of both (and
+the motion between poses, sub-sampled) is checked against the exact rectangles of the frozen
+bodies, so no two bodies overlap; with the others frozen, nothing can enter the checked path, so the
+driver is certain to park: each order takes one vehicle out of the deadlock. Every step re-checks
+the next pose against all current bodies, so a vehicle taken over meanwhile cannot be run into
+(the order is given up instead, and the deadlock handling starts again).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..frames import Mode
+from ..geometry import VehicleShape, any_polygons_overlap, body_corners
+
+if TYPE_CHECKING:  # the controller imports this module
+    from ..controller import Agent, Controller, StepOutcome
+
+LANE_DS_M = 0.1        # sampling of a queuing vehicle's remaining lane path
+SUBSAMPLES = 4         # poses checked per interval between two maneuver samples (corners cut between samples)
+MAX_BACK_STEPS = 300   # at v_ref 120 m: further than any lane of the lot from the gate
+NEAR_M = 5.2           # centre distance beyond which two 4.7 m x 2 m bodies cannot overlap (diagonal 5.1 m)
+
+
+@dataclass(slots=True)
+class CentralOrder:
+    """One application: `backer` (if any) goes back through `back` (one state per step: a maneuver
+    sample k >= 0, or k = -1 and an arc length s on its lane), then `driver` drives alone to its spot."""
+
+    driver: "Agent"
+    backer: "Agent | None" = None
+    back: list[tuple[int, float]] = field(default_factory=list)
+    done: int = 0          # states of `back` reached
+
+    def describe(self) -> str:
+        text = "central order: drives alone to its spot, the others frozen"
+        if self.backer is not None:
+            text += f", after {self.backer.vehicle_id} backs out {len(self.back)} steps along its own path"
+        return text
+
+
+def plan_order(ctl: "Controller") -> CentralOrder | None:
+    """The order that frees a vehicle's whole path with the fewest steps backed out, or None."""
+    agents = ctl.agents
+    shape = ctl.cfg.vehicle.shape
+    bodies = {id(a): _body(a, shape) for a in agents}
+    paths = {id(a): remaining_path(ctl, a) for a in agents}
+    blockers: dict[int, list["Agent"]] = {}
+    for f in agents:  # priority order: the earliest-arrived free vehicle drives first
+        blockers[id(f)] = [b for b in agents if b is not f and _hits(paths[id(f)], bodies[id(b)], shape)]
+        if not blockers[id(f)]:
+            return CentralOrder(f)
+    best: tuple[int, int, CentralOrder] | None = None
+    for rank, f in enumerate(agents):
+        if len(blockers[id(f)]) != 1:
+            continue
+        b = blockers[id(f)][0]
+        n = _back_out(ctl, b, paths[id(f)], [bodies[id(o)] for o in agents if o is not b], shape)
+        if n is not None and (best is None or (len(n), rank) < best[:2]):
+            best = (len(n), rank, CentralOrder(f, b, n))
+    return best[2] if best is not None else None
+
+
+def step_order(ctl: "Controller", order: CentralOrder, t_s: float, out: "StepOutcome") -> bool:
+    """One step of a running order; False when it ends (the driver parked, or it was given up)."""
+    shape = ctl.cfg.vehicle.shape
+    backing = order.backer is not None and order.done < len(order.back)
+    mover = order.backer if backing else order.driver
+    assert mover is not None
+    for a in ctl.agents:
+        if a is not mover:
+            a.wait_steps += 1
+            a.moved_m = 0.0
+    if backing:
+        state = order.back[order.done]
+        nxt = _subsample(np.stack([_pose_row(mover), _state_pose(ctl, mover, state)]))
+    else:
+        nxt = _next_poses(ctl, mover)
+    others = [_body(a, shape) for a in ctl.agents if a is not mover]
+    if others and any_polygons_overlap(body_corners(nxt[:, 0], nxt[:, 1], nxt[:, 2], shape), np.stack(others)):
+        return False  # someone entered the path (a vehicle taken over meanwhile): start over
+    mover.yielding, mover.yield_rule = False, ""
+    if backing:
+        _set_state(mover, state)
+        order.done += 1
+        return True
+    ctl._advance(mover, t_s, out)
+    if mover in out.parked:
+        ctl.agents.remove(mover)
+        return False
+    return True
+
+
+def _back_out(ctl: "Controller", b: "Agent", path: np.ndarray, others: list[np.ndarray],
+              shape: VehicleShape) -> list[tuple[int, float]] | None:
+    """The fewest back-out states of `b` after which its body is clear of `path`, every pose on the
+    way clear of `others`; None if it hits another body or the end of its way back first."""
+    stack = np.stack(others) if others else np.zeros((0, 4, 2))
+    states = _back_states(ctl, b)
+    prev = _pose_row(b)
+    for i, state in enumerate(states):
+        pose = _state_pose(ctl, b, state)
+        seg = _subsample(np.stack([prev, pose]))
+        if any_polygons_overlap(body_corners(seg[:, 0], seg[:, 1], seg[:, 2], shape), stack):
+            return None
+        if not _hits(path, body_corners(pose[0], pose[1], pose[2], shape), shape):
+            return states[:i + 1]
+        prev = pose
+    return None
+
+
+def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
+    """Where `b` can go backwards, one state per step: back through its maneuver's samples, then (if
+    its maneuver starts on its lane) back along the lane at v_ref, no further than the entrance gate
+    (s = 0): behind it, vehicles SUMO drives may stand."""
+    states: list[tuple[int, float]] = []
+    s = b.s
+    if b.mode is Mode.MANEUVERING:
+        assert b.plan is not None
+        states = [(j, b.s_start) for j in range(b.plan.k - 1, -1, -1)]
+        start = np.asarray(b.plan.poses[0], dtype=float)
+        on_lane = _lane_pose(b, b.s_start)
+        if np.abs(start[:2] - on_lane[:2]).max() > 1e-6:  # a re-planned maneuver starts off its lane
+            return states
+        s = b.s_start
+    while s - ctl.step_m >= 0.0 and len(states) < MAX_BACK_STEPS:
+        s -= ctl.step_m
+        states.append((-1, s))
+    return states
+
+
+def _state_pose(ctl: "Controller", b: "Agent", state: tuple[int, float]) -> np.ndarray:
+    k, s = state
+    if k >= 0:
+        assert b.plan is not None
+        return np.asarray(b.plan.poses[k], dtype=float)
+    return _lane_pose(b, s)
+
+
+def _set_state(b: "Agent", state: tuple[int, float]) -> None:
+    """Put `b` in a back-out state; leaving its maneuver backwards it queues again on its lane (its
+    library maneuver starts anew when it reaches the maneuver start)."""
+    k, s = state
+    if k >= 0:
+        assert b.plan is not None
+        b.plan.k = k
+        return
+    b.mode, b.plan, b.s = Mode.QUEUING, None, s
+    b.moved_m = 0.0
+
+
+def _lane_pose(a: "Agent", s: float) -> np.ndarray:
+    x, y, h = a.lane_path.pose_at_scalar(s)
+    d = a.ref_offset
+    return np.array([x - d * math.cos(h), y - d * math.sin(h), h])
+
+
+def _pose_row(a: "Agent") -> np.ndarray:
+    p = a.pose()
+    return np.array([p.x, p.y, p.heading])
+
+
+def remaining_path(ctl: "Controller", a: "Agent") -> np.ndarray:
+    """Rear-axle poses (P, 3) the vehicle goes through until parked, motion between samples included."""
+    if a.mode is Mode.MANEUVERING:
+        assert a.plan is not None
+        return _subsample(np.asarray(a.plan.poses[a.plan.k:], dtype=float))
+    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)
+    s = np.append(np.arange(a.s, a.s_start, LANE_DS_M), a.s_start)
+    x, y, h = a.lane_path.pose_at(s)
+    d = a.ref_offset
+    lane = np.stack([x - d * np.cos(h), y - d * np.sin(h), h], axis=1)
+    return np.concatenate([lane, _subsample(np.asarray(poses, dtype=float))])
+
+
+def _next_poses(ctl: "Controller", a: "Agent") -> np.ndarray:
+    """The poses of the vehicle's next step forward (the motion to its next pose, sub-sampled)."""
+    if a.mode is Mode.MANEUVERING:
+        assert a.plan is not None
+        k = a.plan.k
+        return _subsample(np.asarray(a.plan.poses[k:k + 2], dtype=float))
+    end = min(a.s + ctl.step_m, a.s_start)
+    lane = np.stack([_lane_pose(a, s) for s in np.linspace(a.s, end, SUBSAMPLES + 1)])
+    if end < a.s_start - 1e-9:
+        return lane
+    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)  # it starts its maneuver this step
+    return np.concatenate([lane, np.asarray(poses[:1], dtype=float)])
+
+
+def _hits(path: np.ndarray, body: np.ndarray, shape: VehicleShape) -> bool:
+    """Whether the exact body (4, 2) overlaps the vehicle's body at any pose of `path` (P, 3)."""
+    c = body.mean(axis=0)
+    near = np.hypot(path[:, 0] - c[0], path[:, 1] - c[1]) < NEAR_M + 3.7  # rear axle to body: < 3.7 m
+    if not near.any():
+        return False
+    p = path[near]
+    return any_polygons_overlap(body_corners(p[:, 0], p[:, 1], p[:, 2], shape), body[None])
+
+
+def _body(a: "Agent", shape: VehicleShape) -> np.ndarray:
+    p = a.pose()
+    return body_corners(p.x, p.y, p.heading, shape)
+
+
+def _subsample(poses: np.ndarray) -> np.ndarray:
+    """Poses with SUBSAMPLES - 1 interpolated between each pair (headings unwrapped)."""
+    if len(poses) < 2:
+        return poses
+    h = np.unwrap(poses[:, 2])
+    t = np.linspace(0.0, len(poses) - 1, (len(poses) - 1) * SUBSAMPLES + 1)
+    i = np.arange(len(poses))
+    return np.stack([np.interp(t, i, poses[:, 0]), np.interp(t, i, poses[:, 1]), np.interp(t, i, h)], axis=1)
+
+
+__all__ = ["CentralOrder", "plan_order", "step_order", "remaining_path"]
