@@ -13,6 +13,7 @@ from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.controller import Controller, Replanned, maneuver_start_s, queue_shape
 from fleetpark_cosim.frames import EventKind, Mode
+from fleetpark_cosim.geometry import body_corners, polygons_overlap
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
 from fleetpark_cosim.layout import LaneId, ParkPose, SectionId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
@@ -256,7 +257,7 @@ def test_deadlock_resolved_by_the_alternative_maneuver(world):
     out = ctl.step(0.1)
     assert not out.deadlock and m.plan.k == 1
     assert ctl.deadlocks == 1 and ctl.deadlocks_unresolved == 0
-    assert ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 1, "replan": 0}
+    assert ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 1, "replan": 0, "central": 0}
 
 
 def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
@@ -271,13 +272,16 @@ def test_deadlock_resolved_by_replan_when_the_alternative_also_blocks(world):
     out = ctl.step(0.2)
     assert not out.deadlock and m.plan.k == 1
     # One standstill, which the alternative did not clear and the re-plan did.
-    assert ctl.deadlocks == 1 and ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 0, "replan": 1}
+    assert ctl.deadlocks == 1 and ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 0, "replan": 1, "central": 0}
 
 
-def test_unresolvable_deadlock_ends_the_run_stalled(world):
-    cfg = world[0]
-    ctl, source, m, q = _deadlock_scene(world, {ParkPose.FORWARD: back_then_in, ParkPose.REVERSE: back_then_in},
-                                        replan_result=None)
+PAPER_RESOLUTIONS = ("proceed", "alternative", "replan")  # without the last resort "central"
+
+
+def test_unresolvable_deadlock_ends_the_run_stalled_with_the_papers_resolutions(world):
+    cfg = world[0].with_overrides(deadlock={"resolve": list(PAPER_RESOLUTIONS)})
+    ctl, source, m, q = _deadlock_scene((cfg, *world[1:]), {ParkPose.FORWARD: back_then_in,
+                                                            ParkPose.REVERSE: back_then_in}, replan_result=None)
     stalled_at = None
     for k in range(cfg.deadlock.stall_steps + 5):
         out = ctl.step(k * 0.1)
@@ -368,3 +372,66 @@ def test_side_by_side_in_the_u_turn_share_grid_cells_and_proceed_resolves_it(res
     if not expect_stall:
         assert ctl.deadlocks_unresolved == 0
         assert ctl.deadlocks_resolved_by["proceed"] == ctl.deadlocks >= 1
+
+
+def _exact_overlap(a, b, shape) -> bool:
+    pa, pb = a.pose(), b.pose()
+    return polygons_overlap(body_corners(pa.x, pa.y, pa.heading, shape), body_corners(pb.x, pb.y, pb.heading, shape))
+
+
+def test_central_order_resolves_the_deadlock_the_papers_resolutions_leave(world):
+    """The same scene: the alternative and the re-plan fail; q backs out along its lane until m's
+    whole maneuver is clear, then m drives alone to its spot and q, never moved meanwhile, follows."""
+    cfg = world[0]
+    assert cfg.deadlock.resolve == ("proceed", "alternative", "replan", "central")  # the default
+    ctl, source, m, q = _deadlock_scene(world, {ParkPose.FORWARD: back_then_in, ParkPose.REVERSE: back_then_in},
+                                        replan_result=None)
+    q_before = q.s
+    details, parked, min_q_s = [], [], q.s
+    for k in range(400):
+        out = ctl.step(k * 0.1)
+        assert not out.stalled
+        details += [(e.vehicle_id, e.detail) for e in out.events if e.kind is EventKind.RESOLVED]
+        parked += [a.vehicle_id for a in out.parked]
+        if ctl.agents and len(ctl.agents) == 2:
+            assert not _exact_overlap(m, q, cfg.vehicle.shape)
+        if "q" not in parked:
+            min_q_s = min(min_q_s, q.s)
+        if len(parked) == 2:
+            break
+    assert parked == ["m", "q"]
+    central = [d for d in details if d[1].startswith("central order")]
+    assert len(central) == 1 and central[0][0] == "m"
+    assert "q backs out" in central[0][1]
+    assert min_q_s < q_before                      # q did go back
+    assert ctl.deadlocks_unresolved == 0 and ctl.deadlocks_resolved_by["central"] == 1
+
+
+def test_central_order_is_not_tried_while_an_earlier_resolution_works(world):
+    ctl, _, m, q = _deadlock_scene(world, {ParkPose.FORWARD: into_spot, ParkPose.REVERSE: back_then_in})
+    for k in range(3):
+        ctl.step(k * 0.1)
+    assert ctl.deadlocks_resolved_by == {"proceed": 0, "alternative": 1, "replan": 0, "central": 0}
+
+
+def test_central_order_moves_nobody_when_no_single_back_out_frees_a_path(world):
+    """The deadlock scene with a third vehicle r 0.1 m behind q: q cannot back out, m backing out
+    along its lane meets q before it frees anything, r's path meets two bodies. The resolution says so,
+    moves no one, and the run ends stalled."""
+    cfg = world[0]
+    ctl, source, m, q = _deadlock_scene(world, {ParkPose.FORWARD: back_then_in, ParkPose.REVERSE: back_then_in},
+                                        replan_result=None)
+    ctl.policy.spots["r"] = near_spot(world[1], 28.5)
+    r, _ = ctl.admit("r", 2, LaneId.INNER, ParkPose.FORWARD, 0.0, 0.0)
+    r.s = q.s - cfg.vehicle.length_m - 0.1
+    before = [(a.vehicle_id, a.s, a.plan.k if a.plan else None) for a in ctl.agents]
+    failed, stalled = [], False
+    for k in range(cfg.deadlock.stall_steps + 5):
+        out = ctl.step(k * 0.1)
+        failed += [e.detail for e in out.events if e.kind is EventKind.RESOLUTION_FAILED]
+        if out.stalled:
+            stalled = True
+            break
+    assert stalled
+    assert any(d.startswith("central order") for d in failed)
+    assert [(a.vehicle_id, a.s, a.plan.k if a.plan else None) for a in ctl.agents] == before

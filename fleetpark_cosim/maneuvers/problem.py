@@ -125,6 +125,52 @@ class _Structure:
     time_weight: float
     effort_weight: float
     options: SolverOptions
+    max_multiplier: float = float("inf")  # stop a solve whose constraint multipliers pass this (diverging)
+
+
+class _DivergenceStop(ca.Callback):
+    """IPOPT iteration callback: stop (status User_Requested_Stop) once the largest constraint
+    multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
+    same iteration on every machine. In the diverging re-plans of docs/maneuvers.md the multipliers
+    climb from 1e7 to 1e15 in four iterations, right before IPOPT's inertia correction spends tens of
+    seconds in one iteration; successful re-plans stay below about 1e5."""
+
+    def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
+        ca.Callback.__init__(self)
+        self.nx, self.ng, self.n_params, self.limit = nx, ng, n_params, limit
+        self.stopped = False
+        self.construct("divergence_stop", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return "stop"
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        name = ca.nlpsol_out(i)
+        if name == "f":
+            return ca.Sparsity.scalar()
+        if name in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if name in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        if name == "lam_p":
+            return ca.Sparsity.dense(self.n_params)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg: list) -> list:
+        lam_g = np.asarray(arg[ca.nlpsol_out().index("lam_g")])
+        if lam_g.size and float(np.abs(lam_g).max()) > self.limit:
+            self.stopped = True
+            return [1]
+        return [0]
 
 
 @dataclass(frozen=True)
@@ -133,6 +179,7 @@ class _Compiled:
     lbg: np.ndarray
     ubg: np.ndarray
     n_params: int
+    stop: _DivergenceStop | None = None
 
 
 @functools.lru_cache(maxsize=32)
@@ -198,19 +245,27 @@ def _compile(st: _Structure) -> _Compiled:
     P = ca.vertcat(*params)
     Wv, G = ca.vertcat(*w), ca.vertcat(*cons)
     nlp = {"x": Wv, "f": J, "g": G, "p": P}
-    solver = ca.nlpsol("maneuver", "ipopt", nlp, st.options.ipopt())
-    return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()))
+    opts = st.options.ipopt()
+    stop = None
+    if np.isfinite(st.max_multiplier):
+        stop = _DivergenceStop(int(Wv.numel()), int(G.numel()), int(P.numel()), st.max_multiplier)
+        opts["iteration_callback"] = stop
+    solver = ca.nlpsol("maneuver", "ipopt", nlp, opts)
+    return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()), stop)
 
 
 def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, limits: Limits,
                    init_states: np.ndarray, init_controls: np.ndarray, init_h: float,
                    time_weight: float, effort_weight: float,
-                   options: SolverOptions = SolverOptions()) -> OcpResult:
-    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h)."""
+                   options: SolverOptions = SolverOptions(), max_multiplier: float = float("inf")) -> OcpResult:
+    """Solve the problem above from a warm start (states (N+1, 4), controls (N, 2), h).
+
+    max_multiplier: end the solve as diverging (status "Diverging") once a constraint multiplier
+    passes it; infinite (IPOPT alone) for the library."""
     N = len(init_controls)
     polys = [np.asarray(p, dtype=float) for p in scene.polygons]
     st = _Structure(N, tuple(len(p) for p in polys), len(scene.half_planes), shape, limits,
-                    float(time_weight), float(effort_weight), options)
+                    float(time_weight), float(effort_weight), options, float(max_multiplier))
     t0 = time.perf_counter()
     comp = _compile(st)
     build_s = time.perf_counter() - t0
@@ -237,6 +292,8 @@ def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShap
         lb += [np.zeros(lam0.size + mu0.size)]
         ub += [np.full(lam0.size + mu0.size, inf)]
     t1 = time.perf_counter()
+    if comp.stop is not None:
+        comp.stop.stopped = False
     sol = comp.solver(x0=np.concatenate(x0), lbx=np.concatenate(lb), ubx=np.concatenate(ub),
                       lbg=comp.lbg, ubg=comp.ubg, p=np.concatenate(par))
     elapsed = time.perf_counter() - t1
@@ -246,6 +303,9 @@ def solve_maneuver(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShap
     states = z[:n_x].reshape(N + 1, 4)
     controls = z[n_x:n_x + 2 * N].reshape(N, 2)
     h_opt = float(z[n_x + 2 * N])
-    return OcpResult(bool(stats.get("success", False)), str(stats.get("return_status", "")),
+    status = str(stats.get("return_status", ""))
+    if comp.stop is not None and comp.stop.stopped:
+        status = "Diverging"
+    return OcpResult(bool(stats.get("success", False)) and status != "Diverging", status,
                      int(stats.get("iter_count", -1)), elapsed, float(sol["f"]), states, controls, h_opt,
                      {"n_variables": int(z.size), "n_constraints": int(comp.lbg.size), "build_s": build_s})

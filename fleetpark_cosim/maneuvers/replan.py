@@ -108,6 +108,8 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
                          options=SolverOptions(h_max_s=REPLAN_H_MAX_S, max_iter=max_iter,
                                                max_hessian_perturbation=cfg.maneuvers.replan_max_hessian_perturbation),
                          initial_tightening_m=INITIAL_TIGHTENING_M, initial_boundary_m=INITIAL_BOUNDARY_M,
+                         # a diverging solve fails at once; the next resolution (central) takes over
+                         max_multiplier=cfg.maneuvers.replan_max_multiplier,
                          # one sample count for every re-plan, so the compiled problem is reused
                          samples=(cfg.maneuvers.max_samples, cfg.maneuvers.max_samples))
     except SearchFailed as exc:

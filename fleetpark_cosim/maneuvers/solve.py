@@ -42,12 +42,13 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
                scene: Scene, extra_polygons: list[np.ndarray] | None = None,
                search: SearchSettings = SearchSettings(), options: SolverOptions = SolverOptions(),
                samples: tuple[int, int] | None = None, initial_tightening_m: float = 0.0,
-               initial_boundary_m: float = 0.0) -> Solution:
+               initial_boundary_m: float = 0.0, max_multiplier: float = float("inf")) -> Solution:
     """Search, optimize and check; raises SearchFailed when no warm start exists.
 
     samples: (min, max) stored samples instead of the config's; initial_tightening_m: margin (m) added
     to d_min at the samples from the first solve on; initial_boundary_m: distance (m) the samples
-    before the goal keep from the back line.
+    before the goal keep from the back line; max_multiplier: a solve whose constraint multipliers
+    pass it ends as diverging (`solve_maneuver`).
     """
     lim = Limits.from_vehicle(cfg.vehicle)
     man = cfg.maneuvers
@@ -73,7 +74,7 @@ def solve_from(cfg: ScenarioConfig, geo: FrameGeometry, start: Pose2D, goal: Pos
     boundary = initial_boundary_m
     for _ in range(MAX_REFINEMENTS + 1):
         ocp = solve_maneuver(start_u, goal_u, scene.tightened(tightening, boundary), geo.shape, lim, *init,
-                             man.time_weight, man.effort_weight, options)
+                             man.time_weight, man.effort_weight, options, max_multiplier)
         checks = run_checks(ocp.states, ocp.controls, ocp.h, start_u, goal_u, row_sign, geo, lim,
                             ocp.success, extra_polygons)
         shortfall = -checks.min_clearance_m

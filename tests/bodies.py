@@ -1,0 +1,76 @@
+"""An exact overlap check of a run folder's bodies, independent of the controller and its grid.
+
+Bodies are rebuilt from trajectories.parquet (body-centre poses) and spots.csv with their own
+rectangle and separating-axis code, so a bug shared with fleetpark_cosim.geometry cannot hide.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+LENGTH_M, WIDTH_M = 4.7, 2.0   # SPEC "Vehicle": the body, centred on the trajectories' (x, y)
+TOL_M = 1e-6                   # bodies that only touch (a parked car on its spot's edge) do not overlap
+
+
+def rectangles(x: np.ndarray, y: np.ndarray, heading: np.ndarray) -> np.ndarray:
+    """(n, 4, 2) corners of bodies centred at (x, y)."""
+    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    lx = np.array([1, 1, -1, -1]) * LENGTH_M / 2
+    ly = np.array([1, -1, -1, 1]) * WIDTH_M / 2
+    return np.stack([x[:, None] + c * lx - s * ly, y[:, None] + s * lx + c * ly], axis=-1)
+
+
+def _axes(polys: np.ndarray) -> np.ndarray:
+    """(n, 2, 2) unit directions of a rectangle's two edges."""
+    d = polys[:, 1:3] - polys[:, 0:2]
+    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def _separated_on_axes_of(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(len(a), len(b)) bool: an edge direction of a[i] separates a[i] from b[j]."""
+    ax = _axes(a)                                      # (A, 2, 2)
+    own = np.einsum("ikd,ied->iek", a, ax)             # (A, 2, 4)
+    other = np.einsum("jkd,ied->ijek", b, ax)          # (A, B, 2, 4)
+    lo, hi = own.min(-1)[:, None], own.max(-1)[:, None]
+    return ((hi <= other.min(-1) + TOL_M) | (other.max(-1) <= lo + TOL_M)).any(-1)
+
+
+def overlapping_pairs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(len(a), len(b)) bool: rectangles a[i] and b[j] overlap (no separating axis, by more than TOL_M)."""
+    if len(a) == 0 or len(b) == 0:
+        return np.zeros((len(a), len(b)), dtype=bool)
+    return ~(_separated_on_axes_of(a, b) | _separated_on_axes_of(b, a).T)
+
+
+def overlaps_in_run(out: Path) -> tuple[list[str], int]:
+    """Every overlap of two bodies at any step (moving with moving, moving with a parked car), and how
+    many close pairs were checked."""
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    spots = pd.read_csv(out / "spots.csv")
+    vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
+    fixed = spots[spots["initially_occupied"].astype(bool)]
+    static = rectangles(fixed["x_center"].to_numpy(float), fixed["y_center"].to_numpy(float),
+                        np.full(len(fixed), np.pi / 2))
+    final = traj[traj["mode"] == "parked"].drop_duplicates("vehicle_id", keep="last").set_index("vehicle_id")
+    final_rects = rectangles(final["x"].to_numpy(float), final["y"].to_numpy(float), final["heading"].to_numpy(float))
+    parked_at = vehicles.loc[final.index, "parked_s"].to_numpy(float)
+    found: list[str] = []
+    checked = 0
+    for t, step in traj.groupby("t_s", sort=True):
+        moving = step[step["mode"] != "parked"]
+        ids = moving["vehicle_id"].to_numpy()
+        r = rectangles(moving["x"].to_numpy(float), moving["y"].to_numpy(float), moving["heading"].to_numpy(float))
+        others = np.concatenate([static, final_rects[parked_at < t - 1e-9]])
+        centres, ocentres = r.mean(axis=1), others.mean(axis=1)
+        near = np.linalg.norm(centres[:, None] - centres[None], axis=-1) < 5.2
+        near &= np.triu(np.ones_like(near), 1).astype(bool)
+        near_o = np.linalg.norm(centres[:, None] - ocentres[None], axis=-1) < 5.2
+        checked += int(near.sum() + near_o.sum())
+        for i, j in zip(*np.nonzero(near & overlapping_pairs(r, r))):
+            found.append(f"{ids[i]} and {ids[j]} overlap at t={t}")
+        for i, _ in zip(*np.nonzero(near_o & overlapping_pairs(r, others))):
+            found.append(f"{ids[i]} overlaps a parked car at t={t}")
+    return found, checked
