@@ -12,7 +12,8 @@ One step (paper Algorithm 2, per 0.1 s):
    next maneuver sample), the others yield (v = 0);
 4. if every active vehicle yields, the deadlock is resolved (docs/model.md, "Deadlocks": a
    queuing vehicle held only by the grid's rounding proceeds; else the earliest maneuvering
-   vehicle's alternative maneuver, then an online re-plan) or the run ends stalled;
+   vehicle's alternative maneuver, then an online re-plan, then the central order of
+   deadlock/central.py) or the run ends stalled;
 5. vehicles at the end of their maneuver are parked and leave the active set.
 
 Footprints are Python ints used as bitsets over the grid's cells, so every rule is a few
