@@ -98,8 +98,10 @@ def step_order(ctl: "Controller", order: CentralOrder, t_s: float, out: "StepOut
     if backing:
         _set_state(mover, state)
         order.done += 1
-        return True
-    ctl._advance(mover, t_s, out)
+    else:
+        ctl._advance(mover, t_s, out)
+    for a in ctl.agents:  # the grid's bodies, for the run folder's occupancy layers
+        out.body_bits |= a.body_bits()
     if mover in out.parked:
         ctl.agents.remove(mover)
         return False
