@@ -33,6 +33,7 @@ if TYPE_CHECKING:  # the controller imports this module
 
 LANE_DS_M = 0.1        # sampling of a queuing vehicle's remaining lane path
 SUBSAMPLES = 4         # poses checked per interval between two maneuver samples (corners cut between samples)
+SUMO_MARGIN_M = 1.0    # a SUMO vehicle's front may pass the takeover line by one step before it is taken over
 MAX_BACK_STEPS = 300   # at v_ref 120 m: further than any lane of the lot from the gate
 NEAR_M = 5.2           # centre distance beyond which two 4.7 m x 2 m bodies cannot overlap (diagonal 5.1 m)
 
@@ -128,8 +129,10 @@ def _back_out(ctl: "Controller", b: "Agent", path: np.ndarray, others: list[np.n
 
 def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
     """Where `b` can go backwards, one state per step: back through its maneuver's samples, then (if
-    its maneuver starts on its lane) back along the lane at v_ref, no further than the entrance gate
-    (s = 0): behind it, vehicles SUMO drives may stand."""
+    its maneuver starts on its lane) back along the lane at v_ref. Behind the takeover line stand
+    vehicles SUMO drives, which the controller does not see: unless a vehicle the controller drives
+    queues behind `b` on its lane (then the SUMO vehicles are behind that one, and the exact check
+    against it bounds the way back), b's rear stays SUMO_MARGIN_M ahead of the takeover line."""
     states: list[tuple[int, float]] = []
     s = b.s
     if b.mode is Mode.MANEUVERING:
@@ -140,7 +143,11 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
         if np.abs(start[:2] - on_lane[:2]).max() > 1e-6:  # a re-planned maneuver starts off its lane
             return states
         s = b.s_start
-    while s - ctl.step_m >= 0.0 and len(states) < MAX_BACK_STEPS:
+    s_min = -ctl.cfg.lot.takeover_before_gate_m + ctl.cfg.vehicle.shape.rear_m + b.ref_offset + SUMO_MARGIN_M
+    if any(o is not b and o.mode is Mode.QUEUING and o.lane is b.lane and o.s < s for o in ctl.agents):
+        s_min = -math.inf
+    s_min = max(s_min, ctl.cfg.grid.footprint_s_min_m)  # the lane's footprint table starts there
+    while s - ctl.step_m >= s_min and len(states) < MAX_BACK_STEPS:
         s -= ctl.step_m
         states.append((-1, s))
     return states
