@@ -128,3 +128,29 @@ def test_mixed_run_gives_the_published_result(mixed):
     assert r["mtt_s"] == pytest.approx(pub["mtt_s"], abs=1e-9) and r["mql"] == pub["mql"]
     for key in ("deadlocks", "deadlocks_proceed", "deadlocks_alternative", "deadlocks_replan"):
         assert r[key] == pub[key], key
+
+
+# FS(20), 2L, 1/lambda = 4 s: two vehicles bound for column 20 of the near section (maneuvers that
+# start before the gate) block each other; the one still at its maneuver start must back out past
+# the gate, towards the vehicle queuing behind it
+AT_THE_GATE = {"policy": {"name": "fs", "dp": 20, "lanes": 2}, "arrivals": {"mean_headway_s": 4.0},
+               "run": {"seed": 268709610}}
+
+
+@pytest.fixture(scope="module")
+def at_the_gate(tmp_path_factory):
+    return _run(tmp_path_factory, "gate", AT_THE_GATE)
+
+
+def test_a_deadlock_at_the_gate_is_cleared_by_backing_out_past_it(at_the_gate):
+    summary, out = at_the_gate
+    r = summary["results"]
+    assert _published(AT_THE_GATE)["status"] == "stalled"
+    assert r["status"] == "completed" and r["n_parked"] == 48 and r["deadlocks_central"] >= 1
+    central = [d for d in _resolved(out)["detail"] if d.startswith("central order")]
+    assert central and "v025 backs out" in central[0]
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    v025 = traj[traj["vehicle_id"] == "v025"].sort_values("t_s")
+    assert (v025["x"].diff() < -1e-6).any()          # it did drive backwards
+    found, checked = overlaps_in_run(out)
+    assert found == [] and checked > 1000
