@@ -1,7 +1,7 @@
 """Co-simulated runs chosen for their deadlocks: each resolution on a real run, checked for overlaps.
 
 The runs are settings of the results sweep (docs/results.md) whose published results
-(docs/results/results.parquet) say which resolutions they need: a 2L run that the paper's
+(docs/results/paper_resolutions/results.parquet: the sweep with deadlock.resolve = ["proceed", "alternative", "replan"]) say which resolutions they need: a 2L run that the paper's
 resolutions leave stalled, and a finished run of over 1000 steps that uses proceed, the
 alternative maneuver and a re-plan. Overlaps are checked on exact rectangles by tests/bodies.py,
 which shares no code with the controller or its grid.
@@ -22,7 +22,7 @@ from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 pytestmark = pytest.mark.sumo
 
-RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "results.parquet"
+RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "paper_resolutions" / "results.parquet"
 PAPER_RESOLUTIONS = ["proceed", "alternative", "replan"]
 # FS(1), 2L, 1/lambda = 4 s: v021 and v023 block each other in the far section after the U-turn;
 # the alternative and both re-plans fail (stalled in the published sweep, 46 of 48 parked)
