@@ -5,10 +5,12 @@ have all failed for a deadlock (docs/model.md, "Deadlocks"). It looks for a *dri
 whole remaining path to its spot (the rest of its lane, then its maneuver; or the rest of its
 maneuver) overlaps no other vehicle's exact body. If none exists as the vehicles stand, it looks for
 one vehicle whose body alone stands in some vehicle's path and that can *back out* along its own
-maneuver, sample by sample, every pose clear of every other body, until that path is clear; the
-fewest samples backed out win (the earliest-arrived driver on a tie).
+path (its maneuver's samples, then its lane; `_back_states`), every pose clear of every other
+body, until that path is clear; the fewest steps backed out win (the earliest-arrived driver on a
+tie). Parked cars need no check: maneuvers never enter a spot other than their own, and a vehicle
+backing out only goes where it has been.
 
-The order then runs alone: the backing vehicle reverses to its chosen sample, then the driver drives
+The order then runs alone: the backing vehicle reverses to its chosen state, then the driver drives
 to its spot, one step per simulation step, with every other vehicle frozen. Every pose of both (and
 the motion between poses, sub-sampled) is checked against the exact rectangles of the frozen
 bodies, so no two bodies overlap; with the others frozen, nothing can enter the checked path, so the
