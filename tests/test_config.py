@@ -108,3 +108,20 @@ def test_numerical_libraries_get_one_thread_unless_the_user_chose(preset, expect
     out = subprocess.run([sys.executable, "-c", "import os, fleetpark_cosim; print(os.environ['OPENBLAS_NUM_THREADS'])"],
                          capture_output=True, text=True, env=env, check=True)
     assert out.stdout.strip() == expect
+
+
+def test_the_default_deadlock_resolution_ends_with_the_central_order():
+    """configs/paper.toml and the dataclass default agree: the last resort that never stalls is on."""
+    from fleetpark_cosim.config import DeadlockConfig
+
+    assert DeadlockConfig().resolve == ("proceed", "alternative", "replan", "central")
+    assert load_config(DEFAULT_CONFIG).deadlock.resolve == DeadlockConfig().resolve
+
+
+def test_the_papers_resolutions_stay_selectable_and_unknown_ones_are_refused():
+    cfg = load_config(DEFAULT_CONFIG)
+    assert cfg.with_overrides(deadlock={"resolve": ["alternative"]}).deadlock.resolve == ("alternative",)
+    with pytest.raises(ConfigError, match="deadlock.resolve"):
+        cfg.with_overrides(deadlock={"resolve": ["proceed", "teleport"]})
+    with pytest.raises(ConfigError, match="replan_max_multiplier"):
+        cfg.with_overrides(maneuvers={"replan_max_multiplier": 0.0})

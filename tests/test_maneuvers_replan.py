@@ -178,3 +178,21 @@ def test_a_replan_is_the_same_whatever_openblas_thread_count_the_environment_set
         assert run.returncode == 0, run.stderr
         digests.append(run.stdout.strip().splitlines()[-1])
     assert digests[0] == digests[1]
+
+
+def test_a_solve_whose_multipliers_pass_the_limit_ends_as_diverging(world):
+    """maneuvers.replan_max_multiplier: the same re-plan succeeds under the default limit (its
+    multipliers stay far below 1e10) and stops as diverging at its first iterate above a limit of 1."""
+    cfg, lot, lib = world
+    spot = lot.spot_at(SectionId.FAR, 6, 1)
+    m = lib.get(ManeuverCase(LaneId.INNER, spot.row_side(LaneId.INNER), ParkPose.REVERSE))
+    start = Pose2D(*place_maneuver(m, lot, spot)[20])
+    other = _other_car(cfg, lot, spot, LaneId.OUTER, 9.0)
+    assert cfg.maneuvers.replan_max_multiplier == 1e10
+    ok = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
+    assert ok.ok, ok.reason
+    tight = cfg.with_overrides(maneuvers={"replan_max_multiplier": 1.0})
+    stopped = replan(tight, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
+    assert not stopped.ok and stopped.reason == "optimizer: Diverging"
+    np.testing.assert_array_equal(ok.poses, replan(cfg, lot, start, spot, ParkPose.FORWARD, [other],
+                                                   max_iter=cfg.maneuvers.replan_max_iter).poses)
