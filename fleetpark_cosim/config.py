@@ -128,8 +128,8 @@ class ManeuverConfig:
                                          # restoration phase. 1e10 ends the rare diverging solves sooner,
                                          # but changes some re-plans' outcomes (docs/maneuvers.md)
     replan_max_multiplier: float = 1e10  # a re-plan's IPOPT solve whose largest constraint multiplier passes
-                                         # this is diverging and fails at once (successful re-plans stay
-                                         # below about 1e5; docs/maneuvers.md); inf: IPOPT alone
+                                         # this is diverging and fails at once (the successful re-plans
+                                         # measured stayed below 7e4; docs/maneuvers.md)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,

@@ -133,7 +133,7 @@ class _DivergenceStop(ca.Callback):
     multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
     same iteration on every machine. In the diverging re-plans of docs/maneuvers.md the multipliers
     climb from 1e7 to 1e15 in four iterations, right before IPOPT's inertia correction spends tens of
-    seconds in one iteration; successful re-plans stay below about 1e5."""
+    seconds in one iteration; the successful re-plans measured stayed below 7e4."""
 
     def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
         ca.Callback.__init__(self)
