@@ -172,6 +172,9 @@ class ManeuverConfig:
                                          # (its default); an iteration that needs more goes to the
                                          # restoration phase. 1e10 ends the rare diverging solves sooner,
                                          # but changes some re-plans' outcomes (docs/maneuvers.md)
+    replan_max_multiplier: float = 1e10  # a re-plan's IPOPT solve whose largest constraint multiplier passes
+                                         # this is diverging and fails at once (the successful re-plans
+                                         # measured stayed below 7e4; docs/maneuvers.md)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
@@ -185,8 +188,9 @@ class ManeuverConfig:
 @dataclass(frozen=True)
 class DeadlockConfig:
     # tried in this order, each over the vehicles in priority order: "proceed" for queuing vehicles,
-    # "alternative" and "replan" for maneuvering ones (docs/model.md, "Deadlocks")
-    resolve: tuple[str, ...] = ("proceed", "alternative", "replan")
+    # "alternative" and "replan" for maneuvering ones, "central" (last resort) for the whole lot
+    # (docs/model.md, "Deadlocks"); ("alternative",) is the authors' resolution
+    resolve: tuple[str, ...] = ("proceed", "alternative", "replan", "central")
     stall_steps: int = 50                # no vehicle moved for this many steps after resolution: end the run
     # A vehicle given a new maneuver by a resolution goes first from then on: the others yield to
     # its remaining maneuver (eqs. 5b, 6b), so that the new maneuver is deadlock-free.
@@ -466,11 +470,13 @@ def validate(cfg: ScenarioConfig) -> None:
     if man.replan_max_iter < 1:
         raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
     _positive("maneuvers.replan_max_hessian_perturbation", man.replan_max_hessian_perturbation)
+    _positive("maneuvers.replan_max_multiplier", man.replan_max_multiplier)
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):
-        if step not in ("alternative", "replan", "proceed"):
-            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan' or 'proceed'")
+        if step not in ("alternative", "replan", "proceed", "central"):
+            raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan', 'proceed' "
+                              "or 'central'")
     if cfg.deadlock.stall_steps < 1:
         raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
     if not 0 <= cfg.run.seed <= MAX_SEED:

@@ -12,7 +12,8 @@ One step (paper Algorithm 2, per 0.1 s):
    next maneuver sample), the others yield (v = 0);
 4. if every active vehicle yields, the deadlock is resolved (docs/model.md, "Deadlocks": a
    queuing vehicle held only by the grid's rounding proceeds; else the earliest maneuvering
-   vehicle's alternative maneuver, then an online re-plan) or the run ends stalled;
+   vehicle's alternative maneuver, then an online re-plan, then the central order of
+   deadlock/central.py) or the run ends stalled;
 5. vehicles at the end of their maneuver are parked and leave the active set.
 
 Footprints are Python ints used as bitsets over the grid's cells, so every rule is a few
@@ -30,6 +31,7 @@ import numpy as np
 from .allocation import AssignmentRequest, LotState, SpotPolicy
 from .commands import CommandKind, VehicleCommand
 from .config import ScenarioConfig
+from .deadlock import CentralOrder, plan_order, step_order
 from .frames import Event, EventKind, Mode, Rule
 from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
@@ -42,7 +44,7 @@ _ON_LANE, _AT_POSE, _PARKED_CMD = CommandKind.ON_LANE, CommandKind.AT_POSE, Comm
 _new_tuple = tuple.__new__
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
-RESOLUTIONS = ("proceed", "alternative", "replan")  # the values deadlock.resolve may list
+RESOLUTIONS = ("proceed", "alternative", "replan", "central")  # the values deadlock.resolve may list
 PROCEED_CHECK_DS_M = 0.1   # sampling of the exact swept-body check of the "proceed" resolution
 
 
@@ -244,6 +246,7 @@ class Controller:
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
         self._stalled_steps = 0
+        self._order: CentralOrder | None = None  # a running "central" resolution (deadlock/central.py)
 
     # ------------------------------------------------------------------ admission
     def admit(self, vehicle_id: str, index: int, lane: LaneId, pose: ParkPose, s0: float,
@@ -273,6 +276,12 @@ class Controller:
         agents = self.agents
         n = len(agents)
         if n == 0:
+            return out
+        if self._order is not None:  # the last-resort resolution moves one vehicle, the others frozen
+            if not step_order(self, self._order, t_s, out):
+                self._order = None
+                self._end_deadlock()
+            out.commands = [a.command() for a in agents] + [a.command() for a in out.parked]
             return out
         preview_m = self.preview_m
         bodies = [0] * n
@@ -378,6 +387,16 @@ class Controller:
         if a.plan.finished:
             self._next_leg(a, t_next, out)
 
+    def back_to_lane_leg(self, a: Agent) -> None:
+        """A maneuvering vehicle that backed out of its maneuver onto its lane (deadlock/central.py)
+        is on the lane leg before the maneuver again, at its end."""
+        a.leg_index -= 1
+        leg = a.legs[a.leg_index]
+        assert isinstance(leg, LaneLeg), leg
+        a.mode = Mode.QUEUING
+        a.lane_path, a.path, a.s, a.s_start = leg.path, leg.footprints, leg.s_to, leg.s_to
+        a.plan = None
+
     def _next_leg(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         """The current leg is done at t_s: begin the next one."""
         a.leg_index += 1
@@ -443,7 +462,8 @@ class Controller:
                 out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
                 # In the configured order of resolutions, each over the vehicles in priority order.
                 self._resolutions = [(how, a) for how in self.cfg.deadlock.resolve for a in self.agents
-                                     if (how == "proceed") == (a.mode is Mode.QUEUING)]
+                                     if (how == "proceed") == (a.mode is Mode.QUEUING) and how != "central"
+                                     or how == "central" and a is self.agents[0]]  # once, for the whole lot
                 self._tried = 0
         self._stalled_steps += 1
         for a in self.agents:
@@ -452,6 +472,18 @@ class Controller:
         while self._tried < len(self._resolutions):
             how, target = self._resolutions[self._tried]
             self._tried += 1
+            if how == "central":
+                self._order = plan_order(self)
+                if self._order is None:
+                    out.events.append(Event(t_s, "", EventKind.RESOLUTION_FAILED,
+                                            "central order: every vehicle's path is blocked by two or more "
+                                            "bodies, or by one that cannot back out"))
+                    continue
+                self._stalled_steps = 0
+                self._last_resolution = how
+                out.events.append(Event(t_s, self._order.driver.vehicle_id, EventKind.RESOLVED,
+                                        self._order.describe()))
+                return
             if how == "proceed":
                 done, why = self._proceed(target, rules.get(target.vehicle_id, ""), t_s, out)
                 if done:
