@@ -14,7 +14,7 @@ from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.recording import RecordingTarget, readback, record_run_dir, style
 
-from test_recording_rrd import POSE_ATOL, rerun_binary
+from test_recording_rrd import POSE_ATOL, assert_shows, rerun_binary
 
 pytestmark = pytest.mark.sumo
 
@@ -40,14 +40,14 @@ def test_live_recording_passes_rerun_verify(recorded_run):
 def test_live_recording_matches_the_trajectories_at_every_step(recorded_run):
     out, live, _ = recorded_run
     traj = pd.read_parquet(out / "trajectories.parquet")
-    poses = readback.vehicle_poses(live)
-    assert set(poses["vehicle_id"]) == set(traj["vehicle_id"])
-    for vid, rows in traj.groupby("vehicle_id"):
-        shown = readback.latest_at(poses, vid, rows["t_s"].to_numpy())
-        np.testing.assert_allclose(shown, rows[["x", "y", "heading"]].to_numpy(float), atol=POSE_ATOL,
-                                   err_msg=vid)
+    times = np.unique(traj["t_s"].to_numpy())
+    # every vehicle at its pose and colour, and the parked ones still shown after their last row
+    assert_shows(live, traj, np.append(times, times[-1] + 1.0))
     static = readback.entity_paths(live, static=True)
     assert {f"/{style.SPOTS}", f"/{style.LANES}", f"/{style.WALLS}"} <= static
+    temporal = readback.entity_paths(live, static=False)
+    assert {f"/{style.VEHICLES_ACTIVE}", f"/{style.VEHICLES_PARKED}", f"/{style.PLANS}"} <= temporal
+    assert readback.plans_at(live, float(times[-1])) == []  # every vehicle parked: no plan left
     assert any(p.startswith("/view/") for p in readback.blueprint_entities(live))
 
 

@@ -18,6 +18,7 @@ from fleetpark_cosim.layout import build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.recording import RecordingError, RecordingTarget, RunRecorder, record_run_dir
 from fleetpark_cosim.recording import readback, style
+from fleetpark_cosim.recording.from_run import load_run_folder, plan_calls
 from fleetpark_cosim.recording.synthetic import synthetic_run, write_run_folder
 
 N_VEHICLES = 4
@@ -93,23 +94,87 @@ def test_rrd_passes_rerun_verify(which, request):
     assert res.returncode == 0, res.stdout + res.stderr
 
 
-def test_one_entity_per_vehicle_with_its_pose_at_every_step(rebuilt, run_dir):
-    traj = pd.read_parquet(run_dir / "trajectories.parquet")
-    poses = readback.vehicle_poses(rebuilt)
-    assert set(poses["vehicle_id"]) == set(traj["vehicle_id"])
-    for vid, rows in traj.groupby("vehicle_id"):
-        shown = readback.latest_at(poses, vid, rows["t_s"].to_numpy())
-        expected = rows[["x", "y", "heading"]].to_numpy(float)
-        np.testing.assert_allclose(shown, expected, atol=POSE_ATOL, err_msg=vid)
-        # Nothing is shown for a vehicle before its first trajectory row.
-        assert poses[poses["vehicle_id"] == vid]["t_s"].min() == pytest.approx(rows["t_s"].min())
+def expected_shown(traj: pd.DataFrame, times: np.ndarray) -> pd.DataFrame:
+    """What one entity per vehicle showed: each vehicle seen by then at its latest row."""
+    rows = traj.sort_values("t_s", kind="stable")
+    parts = []
+    for vid, g in rows.groupby("vehicle_id"):
+        idx = np.searchsorted(g["t_s"].to_numpy(), times + 1e-6, side="right") - 1
+        ok = idx >= 0
+        part = g.iloc[idx[ok]][["vehicle_id", "x", "y", "heading", "mode", "yielding"]].copy()
+        part.insert(0, "t_s", times[ok])
+        parts.append(part)
+    return pd.concat(parts).sort_values(["vehicle_id", "t_s"], ignore_index=True)
 
 
-def test_unchanged_poses_are_not_logged_again(rebuilt, run_dir):
+def assert_shows(path: Path, traj: pd.DataFrame, times: np.ndarray) -> None:
+    shown = readback.vehicles_at(path, times)
+    expected = expected_shown(traj, times)
+    # every vehicle from its first row on, also after its last (parked) row, and none before
+    assert list(zip(shown["t_s"], shown["vehicle_id"])) == list(zip(expected["t_s"], expected["vehicle_id"]))
+    np.testing.assert_allclose(shown[["x", "y"]].to_numpy(float), expected[["x", "y"]].to_numpy(float),
+                               atol=POSE_ATOL)
+    dh = np.angle(np.exp(1j * (shown["heading"].to_numpy(float) - expected["heading"].to_numpy(float))))
+    np.testing.assert_allclose(dh, 0.0, atol=POSE_ATOL)
+    rgb = np.array([style.VEHICLE_RGB[style.VehicleLook.of(Mode(m), bool(y))]
+                    for m, y in zip(expected["mode"], expected["yielding"])])
+    np.testing.assert_array_equal(shown[["r", "g", "b"]].to_numpy(int), rgb)
+
+
+def test_every_vehicle_is_shown_at_its_pose_and_colour_at_every_step(rebuilt, run_dir):
     traj = pd.read_parquet(run_dir / "trajectories.parquet")
-    poses = readback.vehicle_poses(rebuilt)
-    # The synthetic vehicles stand still while yielding, so fewer poses than rows are logged.
-    assert len(poses) < len(traj)
+    times = np.unique(traj["t_s"].to_numpy())
+    assert_shows(rebuilt, traj, np.append(times, times[-1] + 5.0))
+
+
+def test_a_row_is_logged_only_when_what_it_shows_changes(rebuilt, run_dir):
+    traj = pd.read_parquet(run_dir / "trajectories.parquet")
+    by_t = {t: frozenset(zip(g["vehicle_id"], g["x"], g["y"], g["heading"], g["mode"], g["yielding"]))
+            for t, g in traj.groupby("t_s")}
+    contents = [by_t[t] for t in sorted(by_t)]
+    active_changes = sum(a != b for a, b in zip([frozenset()] + contents, contents))
+    # the parked entity changes when a vehicle seen before has no row any more (or again)
+    ids = [frozenset(v for v, *_ in c) for c in contents]
+    seen, held = set(), []
+    for now in ids:
+        held.append(frozenset(seen - now))
+        seen |= now
+    held_changes = sum(a != b for a, b in zip([frozenset()] + held, held))
+    counts = readback.vehicle_row_counts(rebuilt)
+    assert counts == {f"/{style.VEHICLES_ACTIVE}": active_changes, f"/{style.VEHICLES_PARKED}": held_changes}
+    # one change per vehicle that parks, but the last: its parked row is the run's last
+    assert held_changes == N_VEHICLES - 1
+
+
+def test_plans_show_every_current_plan_until_the_vehicle_parks(rebuilt, synthetic, run_dir):
+    traj = pd.read_parquet(run_dir / "trajectories.parquet")
+    parked_at = traj[traj["mode"] == "parked"].groupby("vehicle_id")["t_s"].min()
+    calls = plan_calls(load_run_folder(run_dir))
+    times = sorted({c.t_s for c in calls} | set(parked_at) | {c.t_s + 0.05 for c in calls})
+    for t in times:
+        latest = {c.vehicle_id: c.path_xy for c in calls if c.t_s <= t + 1e-6}
+        want = [xy for vid, xy in latest.items() if not parked_at.get(vid, np.inf) <= t + 1e-6]
+        got = readback.plans_at(rebuilt, t)
+        key = lambda xy: (len(xy), round(float(xy[0, 0]), 3), round(float(xy[0, 1]), 3))  # noqa: E731
+        assert sorted(map(key, got)) == sorted(map(key, want)), t
+        for a, b in zip(sorted(got, key=key), sorted(want, key=key)):
+            np.testing.assert_allclose(a, b, atol=POSE_ATOL)
+    assert readback.plans_at(rebuilt, float(traj["t_s"].max())) == []  # all parked: no plan drawn
+
+
+def test_a_plan_before_the_plans_sent_is_refused(scenario, synthetic, tmp_path):
+    cfg, lot = scenario
+    g = synthetic.grid
+    rec = RunRecorder(cfg, lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny,
+                      RecordingTarget(path=tmp_path / "r.rrd"), "late_plan", flush_steps=10)
+    rec.log_static(synthetic.spots)
+    rec.log_plan(0.5, "v0", np.zeros((3, 2)))
+    for frame in synthetic.frames[:20]:
+        rec.log_step(frame)  # flushes after 10 steps: the plan at 0.5 s is sent
+    with pytest.raises(RecordingError, match="time order"):
+        rec.log_plan(0.2, "v1", np.zeros((3, 2)))
+    rec.log_plan(synthetic.frames[19].t_s, "v1", np.zeros((3, 2)))  # at the latest step: fine
+    rec.close()
 
 
 def test_static_lot_and_blueprint_are_present(rebuilt):
@@ -121,14 +186,14 @@ def test_static_lot_and_blueprint_are_present(rebuilt):
     assert any(p.startswith("/view/") for p in readback.blueprint_entities(rebuilt))
 
 
-def test_streamed_and_rebuilt_show_the_same_vehicle_poses(streamed, rebuilt, run_dir):
+def test_streamed_and_rebuilt_show_the_same_vehicles(streamed, rebuilt, run_dir):
+    # Streamed step by step (one batch per step, a flush every 37 steps): the rows carried over
+    # between batches must give the same picture as one batch for the whole run.
     traj = pd.read_parquet(run_dir / "trajectories.parquet")
-    live, after = readback.vehicle_poses(streamed), readback.vehicle_poses(rebuilt)
-    assert set(live["vehicle_id"]) == set(after["vehicle_id"])
-    times = np.unique(traj["t_s"].to_numpy())
-    for vid in set(traj["vehicle_id"]):
-        np.testing.assert_allclose(readback.latest_at(live, vid, times), readback.latest_at(after, vid, times),
-                                   atol=1e-6, equal_nan=True, err_msg=vid)
+    times = np.unique(np.concatenate([traj["t_s"].to_numpy(), traj["t_s"].to_numpy() + 0.05]))
+    live, after = readback.vehicles_at(streamed, times), readback.vehicles_at(rebuilt, times)
+    pd.testing.assert_frame_equal(live, after, atol=1e-6)
+    assert_shows(streamed, traj, times)
 
 
 def test_record_to_other_file(run_dir, tmp_path):

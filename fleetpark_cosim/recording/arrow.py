@@ -14,6 +14,7 @@ import rerun as rr
 # Arrow types of Rerun's components, read once from its own batches
 _POINT2 = rr.components.Position2DBatch([[0.0, 0.0]]).as_arrow_array().type   # fixed_size_list<float32, 2>
 _STRIP2 = rr.components.LineStrip2DBatch([[[0.0, 0.0], [1.0, 1.0]]]).as_arrow_array().type
+_BLOB = rr.components.BlobBatch([b"\x00"]).as_arrow_array().type                  # list<uint8 not null>
 
 
 class ArrowBatch:
@@ -57,3 +58,11 @@ def colors(rgb: np.ndarray) -> pa.Array:
     rgb = np.asarray(rgb, dtype=np.uint32)
     alpha = rgb[:, 3] if rgb.shape[1] == 4 else np.uint32(255)
     return pa.array((rgb[:, 0] << 24) | (rgb[:, 1] << 16) | (rgb[:, 2] << 8) | alpha, type=pa.uint32())
+
+
+def blobs(rows: np.ndarray) -> pa.Array:
+    """(n, m) uint8 -> n blobs of m bytes (an image buffer per row), without copying the bytes."""
+    n, m = rows.shape
+    offsets = pa.array(np.arange(0, n * m + 1, m, dtype=np.int32))
+    return pa.ListArray.from_arrays(offsets, pa.array(np.ascontiguousarray(rows, dtype=np.uint8).reshape(-1)),
+                                    type=_BLOB)

@@ -1,8 +1,8 @@
-"""Read a recording back with Rerun's own reader: vehicle poses, entities, blueprint presence."""
+"""Read a recording back with Rerun's own reader: what the viewer shows of the vehicles and plans
+at a time, entities, blueprint presence."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +13,9 @@ from rerun.chunk import RrdReader
 from . import style
 from .target import RecordingError
 
-_VEHICLE_PREFIX = f"/{style.VEHICLES}/"
+_VEHICLE_ENTITIES = (f"/{style.VEHICLES_ACTIVE}", f"/{style.VEHICLES_PARKED}")
+_TIME_TOL_S = 1e-6
+_SHOWN_COLUMNS = ["t_s", "vehicle_id", "x", "y", "heading", "r", "g", "b"]
 
 
 def _reader(path: Path) -> RrdReader:
@@ -25,51 +27,80 @@ def _reader(path: Path) -> RrdReader:
         raise RecordingError(f"{path}: not a readable .rrd file ({exc})") from None
 
 
-def _vehicle_batches(path: Path, column: str) -> Iterator[tuple[str, pa.RecordBatch]]:
-    """(vehicle id, record batch) of every temporal vehicle chunk that holds `column`."""
+def _seconds(batch: pa.RecordBatch) -> np.ndarray:
+    return batch.column(style.TIMELINE).to_numpy().astype("timedelta64[ns]").astype(np.int64) / 1e9
+
+
+def _entity_rows(path: Path, entity: str, columns: tuple[str, ...]) -> tuple[np.ndarray, list[tuple]]:
+    """Times and values (one list per column) of every temporal row of `entity` that holds `columns`,
+    ordered as the viewer resolves them: by time, and at equal times the row sent later last."""
+    times, rows = [], []
     for chunk in _reader(path).stream():
-        if not chunk.entity_path.startswith(_VEHICLE_PREFIX) or chunk.is_static:
+        if chunk.entity_path != entity or chunk.is_static:
             continue
         batch = chunk.to_record_batch()
-        if column in batch.schema.names:
-            yield chunk.entity_path[len(_VEHICLE_PREFIX):], batch
+        if not set(columns) <= set(batch.schema.names):
+            continue
+        times.append(_seconds(batch))
+        rows.extend(zip(*(batch.column(c).to_pylist() for c in columns)))
+    t = np.concatenate(times) if times else np.zeros(0)
+    order = np.argsort(t, kind="stable")
+    return t[order], [rows[i] for i in order]
+
+
+def vehicles_at(path: Path, times: np.ndarray) -> pd.DataFrame:
+    """The vehicles the viewer shows at each time (the latest row at or before it of each vehicle
+    entity): t_s, vehicle_id, x, y, heading (body centre, world frame, radians), r, g, b (0-255)."""
+    records = []
+    columns = ("LineStrips2D:labels", "Arrows2D:origins", "Arrows2D:vectors", "LineStrips2D:colors")
+    for entity in _VEHICLE_ENTITIES:
+        row_t, rows = _entity_rows(path, entity, columns)
+        idx = np.searchsorted(row_t, np.asarray(times, dtype=float) + _TIME_TOL_S, side="right") - 1
+        for t, i in zip(times, idx):
+            if i < 0:
+                continue
+            labels, origins, vectors, colors = rows[i]
+            for vid, o, v, c in zip(labels, origins, vectors, colors):
+                records.append((float(t), vid, o[0], o[1], float(np.arctan2(v[1], v[0])),
+                                c >> 24, (c >> 16) & 255, (c >> 8) & 255))
+    return pd.DataFrame(records, columns=_SHOWN_COLUMNS).sort_values(["vehicle_id", "t_s"], ignore_index=True)
+
+
+def _vehicle_row_times(path: Path) -> np.ndarray:
+    times = [_entity_rows(path, e, ("Arrows2D:origins",))[0] for e in _VEHICLE_ENTITIES]
+    return np.unique(np.concatenate(times))
 
 
 def vehicle_poses(path: Path) -> pd.DataFrame:
-    """Every logged vehicle pose: t_s, vehicle_id, x, y, heading (body centre, world frame, radians)."""
-    parts = []
-    for vid, batch in _vehicle_batches(path, "Arrows2D:origins"):
-        t = batch.column(style.TIMELINE).to_numpy().astype("timedelta64[ns]").astype(np.int64) / 1e9
-        origins = np.array([row[0] for row in batch.column("Arrows2D:origins").to_pylist()], dtype=float)
-        vectors = np.array([row[0] for row in batch.column("Arrows2D:vectors").to_pylist()], dtype=float)
-        parts.append(pd.DataFrame({"t_s": t, "vehicle_id": vid, "x": origins[:, 0], "y": origins[:, 1],
-                                   "heading": np.arctan2(vectors[:, 1], vectors[:, 0])}))
-    if not parts:
-        return pd.DataFrame(columns=["t_s", "vehicle_id", "x", "y", "heading"])
-    return pd.concat(parts, ignore_index=True).sort_values(["vehicle_id", "t_s"], ignore_index=True)
+    """The vehicle poses shown at every time a vehicle row was logged: t_s, vehicle_id, x, y, heading."""
+    return vehicles_at(path, _vehicle_row_times(path))[["t_s", "vehicle_id", "x", "y", "heading"]]
+
+
+def vehicle_colors(path: Path) -> pd.DataFrame:
+    """The body colours shown at every time a vehicle row was logged: t_s, vehicle_id, r, g, b."""
+    return vehicles_at(path, _vehicle_row_times(path))[["t_s", "vehicle_id", "r", "g", "b"]]
 
 
 def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
     """Every logged vehicle body outline per vehicle id: the points (k, 2) of each strip, in log order."""
     out: dict[str, list[np.ndarray]] = {}
-    for vid, batch in _vehicle_batches(path, "LineStrips2D:strips"):
-        for row in batch.column("LineStrips2D:strips").to_pylist():
-            if row:
-                out.setdefault(vid, []).extend(np.asarray(strip, dtype=float) for strip in row)
+    for entity in _VEHICLE_ENTITIES:
+        for labels, strips in _entity_rows(path, entity, ("LineStrips2D:labels", "LineStrips2D:strips"))[1]:
+            for vid, strip in zip(labels, strips):
+                out.setdefault(vid, []).append(np.asarray(strip, dtype=float))
     return out
 
 
-def vehicle_colors(path: Path) -> pd.DataFrame:
-    """Every logged body colour: t_s, vehicle_id, r, g, b (0-255)."""
-    parts = []
-    for vid, batch in _vehicle_batches(path, "LineStrips2D:colors"):
-        t = batch.column(style.TIMELINE).to_numpy().astype("timedelta64[ns]").astype(np.int64) / 1e9
-        rgba = np.array([row[0] for row in batch.column("LineStrips2D:colors").to_pylist()], dtype=np.uint32)
-        parts.append(pd.DataFrame({"t_s": t, "vehicle_id": vid, "r": rgba >> 24, "g": (rgba >> 16) & 255,
-                                   "b": (rgba >> 8) & 255}))
-    if not parts:
-        return pd.DataFrame(columns=["t_s", "vehicle_id", "r", "g", "b"])
-    return pd.concat(parts, ignore_index=True).sort_values(["vehicle_id", "t_s"], ignore_index=True)
+def vehicle_row_counts(path: Path) -> dict[str, int]:
+    """Rows logged per vehicle entity path."""
+    return {e: len(_entity_rows(path, e, ("Arrows2D:origins",))[0]) for e in _VEHICLE_ENTITIES}
+
+
+def plans_at(path: Path, t_s: float) -> list[np.ndarray]:
+    """The plans the viewer shows at t_s: the points (M, 2) of each strip of the latest plans row."""
+    row_t, rows = _entity_rows(path, f"/{style.PLANS}", ("LineStrips2D:strips",))
+    i = np.searchsorted(row_t, t_s + _TIME_TOL_S, side="right") - 1
+    return [] if i < 0 else [np.asarray(strip, dtype=float) for strip in rows[i][0]]
 
 
 def entity_paths(path: Path, *, static: bool) -> set[str]:

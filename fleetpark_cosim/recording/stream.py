@@ -1,15 +1,14 @@
 """Logging of a run to Rerun, cheap enough to run inside the co-simulation loop.
 
-The loop hands over step batches (`capture.StepBatch`: numpy columns of many steps); only what
-changed is kept, and every `flush_steps` steps or FLUSH_INTERVAL_S of wall time (and at close)
-the buffers go out as Arrow columns built from numpy (`arrow.py`): per vehicle one
-`send_columns` call for its body, heading and colours and one for its plans, which costs far
-less than one `log` call per vehicle per step. A vehicle whose pose, mode and yielding flag did
-not change since its previous row is not logged again, nor is an unchanged grid: the viewer
-shows the latest value, so the picture is the same.
+The loop hands over step batches (`capture.StepBatch`: numpy columns of many steps). The
+recorder turns them with numpy alone into what the viewer shows (`vehicles.py`: all vehicles
+in two entities, ACTIVE and PARKED; an unchanged grid image dropped), and every `flush_steps`
+steps or FLUSH_INTERVAL_S of wall time (and at close) sends its buffers as Arrow columns built
+from numpy (`arrow.py`): one `send_columns` call per entity and flush, whatever the fleet size.
 
-Per vehicle entity (lot/vehicles/<id>): LineStrips2D (the rotated body, coloured by mode,
-labelled with the id) and Arrows2D (origin = body centre, vector along the heading).
+Vehicles (lot/vehicles/active, lot/vehicles/parked): LineStrips2D (the rotated bodies, coloured
+by look, labelled with the ids) and Arrows2D (origin = body centre, vector along the heading),
+one instance per vehicle. Plans (lot/plans): the current plan of every vehicle, one strip each.
 """
 
 from __future__ import annotations
@@ -17,30 +16,33 @@ from __future__ import annotations
 import math
 import re
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 import pyarrow as pa
 import rerun as rr
 
-from ..capture import StepBatch, VehicleRows
+from ..capture import StepBatch
 from ..config import ScenarioConfig
-from ..frames import Event, EventKind, Mode, StepFrame
+from ..frames import Event, EventKind, StepFrame
 from ..geometry import body_corners
 from ..layout import Lot
 from . import arrow, scene, style
 from .blueprint import build_blueprint
 from .events import event_text
 from .target import RecordingError, RecordingTarget, open_stream
+from .vehicles import LOOK, LOOKS, ShownRows, VehicleTable
 
 DEFAULT_FLUSH_STEPS = 5000  # steps buffered at most between sends (500 s of simulated time at dt = 0.1 s)
 FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follows a slow run
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
-# What never changes per vehicle and per plan, sent once (static) with prebuilt batches
-_VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE).as_component_batches()
+# What never changes on the vehicle and plan entities, sent once (static) with prebuilt batches;
+# labels shown always, as the viewer did for one vehicle per entity
+_VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE,
+                                                   show_labels=True).as_component_batches()
 _VEHICLE_ARROW_STYLE = rr.Arrows2D.from_fields(draw_order=style.ORDER_VEHICLE).as_component_batches()
 _PLAN_STYLE = rr.LineStrips2D.from_fields(radii=0.07, colors=[style.VEHICLE_RGB[style.VehicleLook.QUEUING]],
                                           draw_order=style.ORDER_PLAN).as_component_batches()
@@ -48,19 +50,29 @@ _STRIPS, _STRIP_COLORS = rr.LineStrips2D.descriptor_strips(), rr.LineStrips2D.de
 _LABELS = rr.LineStrips2D.descriptor_labels()
 _ORIGINS, _VECTORS, _ARROW_COLORS = (rr.Arrows2D.descriptor_origins(), rr.Arrows2D.descriptor_vectors(),
                                      rr.Arrows2D.descriptor_colors())
+_GRID_BUFFER = rr.SegmentationImage.descriptor_buffer()
 _TEXT, _LEVEL = rr.TextLog.descriptor_text(), rr.TextLog.descriptor_level()
-_NO_POINTS = np.zeros((0, 2))
+_LOOK_RGBA = arrow.colors(np.array([style.VEHICLE_RGB[look] for look in LOOKS])).to_numpy()  # by look code
+_TIME_TOL_S = 1e-9
 
 
 @dataclass
-class _VehicleBuffer:
-    """Changed poses and looks of one vehicle since the last flush."""
+class _PlanEvent:
+    """A plan made (points (M, 2)) or ended (None: the vehicle parked) at t_s."""
 
-    pose_t: list[np.ndarray] = field(default_factory=list)
-    pose: list[np.ndarray] = field(default_factory=list)     # (n, 3) body centre x, y, heading
-    rgb: list[np.ndarray] = field(default_factory=list)      # (n, 3) the colour of its look, row for row
-    plan_t: list[float] = field(default_factory=list)
-    plan: list[np.ndarray] = field(default_factory=list)  # (M, 2); empty once it parked (nothing drawn)
+    t_s: float
+    vehicle_id: str
+    points: np.ndarray | None
+
+
+def _layer_codes(layers: np.ndarray) -> np.ndarray:
+    """(K, 3, ny, nx) bool -> (K, ny * nx) uint8 codes B | D << 1 | B_M << 2."""
+    k = len(layers)
+    u8 = np.ascontiguousarray(layers).view(np.uint8).reshape(k, 3, -1)
+    if u8.shape[2] % 8 == 0:  # eight cells per uint64 word: each byte is 0 or 1, so shifts stay in their byte
+        u8 = u8.view(np.uint64)
+    code = u8[:, 0] | (u8[:, 1] << 1) | (u8[:, 2] << 2)
+    return code.view(np.uint8).reshape(k, -1)
 
 
 class RunRecorder:
@@ -90,11 +102,15 @@ class RunRecorder:
         self._closed = False
         self._steps_buffered = 0
         self._last_flush = time.monotonic()
-        self._last: dict[str, tuple[float, float, float, Mode, bool]] = {}
-        self._last_rgb: dict[str, np.ndarray] = {}
-        self._vehicles: dict[str, _VehicleBuffer] = {}
-        self._styled: set[str] = set()              # vehicles whose static label and style were sent
-        self._plan_styled: set[str] = set()
+        self._table = VehicleTable()
+        self._active: list[ShownRows] = []          # rows of VEHICLES_ACTIVE / VEHICLES_PARKED not sent yet
+        self._parked: list[ShownRows] = []
+        self._vehicles_styled = False
+        self._plan_events: list[_PlanEvent] = []    # in the order logged; sent once their time is covered
+        self._plans: dict[str, np.ndarray] = {}     # each vehicle's current plan, as of _plans_sent_t
+        self._plans_sent_t = -math.inf
+        self._steps_t = -math.inf                   # the latest step time logged
+        self._plans_styled = False
         self._grid_t: list[np.ndarray] = []
         self._grid_img: list[np.ndarray] = []       # (k, ny * nx) layer codes
         self._last_grid: np.ndarray | None = None
@@ -143,9 +159,10 @@ class RunRecorder:
         xy = np.asarray(path_xy, dtype=float)
         if xy.ndim != 2 or xy.shape[1] != 2:
             raise RecordingError(f"plan of {vehicle_id}: expected an (M, 2) array, got shape {xy.shape}")
-        buf = self._buffer_of(vehicle_id)
-        buf.plan_t.append(float(t_s))
-        buf.plan.append(xy)
+        if t_s < self._plans_sent_t - _TIME_TOL_S:  # its row would carry later plans of the others
+            raise RecordingError(f"plan of {vehicle_id} at t={t_s}: plans up to t={self._plans_sent_t} "
+                                 f"were sent already; log plans in time order")
+        self._plan_events.append(_PlanEvent(float(t_s), vehicle_id, xy))
 
     def log_step(self, frame: StepFrame) -> None:
         """One simulation step (a run folder read back, synthetic runs): see `log_batch`."""
@@ -157,7 +174,7 @@ class RunRecorder:
         if len(batch) and batch.layers.shape[1:] != (3, ny, nx):
             raise RecordingError(f"grid layers at t={batch.t_s[0]}: shape {batch.layers.shape[2:]}, "
                                  f"expected {(ny, nx)}")
-        self._buffer_vehicles(batch.vehicles)
+        self._buffer_vehicles(batch)
         self._buffer_grid(batch)
         for ev in batch.events:
             self._buffer_event(ev)
@@ -166,9 +183,10 @@ class RunRecorder:
         if self._steps_buffered >= self._flush_steps or time.monotonic() - self._last_flush >= FLUSH_INTERVAL_S:
             self.flush()
 
-    def flush(self) -> None:
-        """Send everything buffered."""
+    def flush(self, *, final: bool = False) -> None:
+        """Send everything buffered (plans up to the latest step logged, or all if final)."""
         self._flush_vehicles()
+        self._flush_plans(final)
         self._flush_spots()
         self._flush_grid()
         self._flush_stats()
@@ -181,7 +199,7 @@ class RunRecorder:
         if self._closed:
             return
         self._closed = True
-        self.flush()
+        self.flush(final=True)
         self._rec.flush()
         self._rec.disconnect()
 
@@ -193,59 +211,27 @@ class RunRecorder:
 
     # ------------------------------------------------------------------ buffering
 
-    def _buffer_vehicles(self, rows: VehicleRows) -> None:
-        """Per vehicle, the rows whose pose, mode or yielding flag differ from its previous row."""
-        if not len(rows):
+    def _buffer_vehicles(self, batch: StepBatch) -> None:
+        """The rows of both vehicle entities, and the ends of plans where vehicles park."""
+        if len(batch):
+            self._steps_t = max(self._steps_t, float(batch.t_s.max()))
+        if not len(batch.vehicles):
             return
-        codes, ids = pd.factorize(rows.vehicle_id)
-        order = np.argsort(codes, kind="stable")            # each vehicle's rows, in time order
-        bounds = np.searchsorted(codes[order], np.arange(len(ids) + 1))
-        for k, vid in enumerate(ids):
-            idx = order[bounds[k]:bounds[k + 1]]
-            t, x, y, h = rows.t_s[idx], rows.x[idx], rows.y[idx], rows.heading[idx]
-            mode, yielding = rows.mode[idx], rows.yielding[idx]
-            prev = self._last.get(vid)
-            look_changed = np.empty(len(idx), dtype=bool)
-            look_changed[1:] = (mode[1:] != mode[:-1]) | (yielding[1:] != yielding[:-1])
-            look_changed[0] = prev is None or prev[3] is not mode[0] or prev[4] != yielding[0]
-            changed = look_changed.copy()
-            changed[1:] |= (x[1:] != x[:-1]) | (y[1:] != y[:-1]) | (h[1:] != h[:-1])
-            changed[0] |= prev is not None and prev[:3] != (x[0], y[0], h[0])
-            self._last[vid] = (x[-1], y[-1], h[-1], mode[-1], bool(yielding[-1]))
-            if not changed.any():
-                continue
-            # The colour of each row: that of the latest look change at or before it (the rows before
-            # this batch's first change keep the look of the vehicle's previous row).
-            turns = np.flatnonzero(look_changed)
-            rgb_at_turn = np.array([style.VEHICLE_RGB[style.VehicleLook.of(mode[j], bool(yielding[j]))]
-                                    for j in turns], dtype=np.uint8).reshape(-1, 3)
-            since = np.searchsorted(turns, np.arange(len(idx)), side="right") - 1
-            rgb = rgb_at_turn[np.maximum(since, 0)] if len(turns) else np.empty((len(idx), 3), dtype=np.uint8)
-            rgb[since < 0] = self._last_rgb.get(vid, 0)
-            self._last_rgb[vid] = rgb[-1]
-            buf = self._buffer_of(vid)
-            buf.pose_t.append(t[changed])
-            buf.pose.append(np.column_stack([x, y, h])[changed])
-            buf.rgb.append(rgb[changed])
-            for j in turns:
-                if mode[j] is Mode.PARKED:  # its plan is done
-                    buf.plan_t.append(float(t[j]))
-                    buf.plan.append(_NO_POINTS)
-
-    def _buffer_of(self, vehicle_id: str) -> _VehicleBuffer:
-        buf = self._vehicles.get(vehicle_id)
-        if buf is None:
-            buf = self._vehicles[vehicle_id] = _VehicleBuffer()
-        return buf
+        out = self._table.add(batch.vehicles)
+        self._active.append(out.active)
+        self._parked.append(out.parked)
+        ids = self._table.ids
+        self._plan_events.extend(_PlanEvent(float(t), ids[v], None)  # per vehicle that parks, not per step
+                                 for t, v in zip(out.parked_t, out.parked_vehicle))
 
     def _buffer_grid(self, batch: StepBatch) -> None:
         """The steps whose layers differ from the step before, as one code per cell (bit per layer)."""
         if not len(batch):
             return
-        layers = batch.layers.astype(np.uint8)
-        code = (layers[:, 0] | (layers[:, 1] << 1) | (layers[:, 2] << 2)).reshape(len(batch), -1)
+        code = _layer_codes(batch.layers)
+        rows = code.view(np.dtype((np.void, code.shape[1])))[:, 0]  # a step's image as one value: memcmp
         changed = np.empty(len(code), dtype=bool)
-        changed[1:] = (code[1:] != code[:-1]).any(axis=1)
+        changed[1:] = rows[1:] != rows[:-1]
         changed[0] = self._last_grid is None or not np.array_equal(code[0], self._last_grid)
         self._last_grid = code[-1].copy()
         if changed.any():
@@ -292,42 +278,62 @@ class RunRecorder:
     # ------------------------------------------------------------------ sending
 
     def _flush_vehicles(self) -> None:
-        for vid, buf in self._vehicles.items():
-            if buf.pose_t:
-                self._send_vehicle(vid, buf)
-            if buf.plan_t:
-                self._send_plan(vid, buf)
-            buf.pose_t, buf.pose, buf.rgb, buf.plan_t, buf.plan = [], [], [], [], []
+        if not self._active:
+            return
+        if not self._vehicles_styled:  # what never changes: once, static
+            self._vehicles_styled = True
+            for path in (style.VEHICLES_ACTIVE, style.VEHICLES_PARKED):
+                self._rec.log(path, [*_VEHICLE_STRIP_STYLE, *_VEHICLE_ARROW_STYLE], static=True)
+        labels = pa.array(self._table.ids, type=pa.utf8())
+        for path, parts in ((style.VEHICLES_ACTIVE, self._active), (style.VEHICLES_PARKED, self._parked)):
+            rows = ShownRows.concat(parts)
+            if len(rows.t_s):
+                self._send_vehicles(path, rows, labels)
+        self._active, self._parked = [], []
 
-    def _send_vehicle(self, vid: str, buf: _VehicleBuffer) -> None:
-        """Body outlines, heading arrows and their colours of the buffered rows."""
-        path = style.vehicle_path(vid)
-        pose = np.concatenate(buf.pose)
-        times = [rr.TimeColumn(style.TIMELINE, duration=np.concatenate(buf.pose_t))]
-        # One closed strip of 5 points per row.
-        corners = scene.closed(body_corners(pose[:, 0], pose[:, 1], pose[:, 2], self._shape))  # (n, 5, 2)
-        vectors = style.HEADING_ARROW_M * np.stack([np.cos(pose[:, 2]), np.sin(pose[:, 2])], axis=1)
-        rgb = arrow.colors(np.concatenate(buf.rgb))
-        self._rec.send_columns(path, indexes=times, columns=[
-            arrow.column(_STRIPS, arrow.strips2d(corners)), arrow.column(_ORIGINS, arrow.points2d(pose[:, :2])),
-            arrow.column(_VECTORS, arrow.points2d(vectors)), arrow.column(_STRIP_COLORS, rgb),
-            arrow.column(_ARROW_COLORS, rgb)])
-        if vid not in self._styled:  # what never changes: once, static
-            self._styled.add(vid)
-            label = arrow.batch(_LABELS, pa.array([vid], type=pa.utf8()))
-            self._rec.log(path, [*_VEHICLE_STRIP_STYLE, label, *_VEHICLE_ARROW_STYLE], static=True)
+    def _send_vehicles(self, path: str, rows: ShownRows, labels: pa.Array) -> None:
+        """Body outlines, heading arrows, colours and labels: all rows of one entity in one call."""
+        x, y, h = rows.state[:, 0], rows.state[:, 1], rows.state[:, 2]
+        corners = scene.closed(body_corners(x, y, h, self._shape))  # (M, 5, 2): one closed strip per body
+        vectors = style.HEADING_ARROW_M * np.stack([np.cos(h), np.sin(h)], axis=1)
+        rgba = pa.array(_LOOK_RGBA[rows.state[:, LOOK].astype(np.int64)], type=pa.uint32())
+        n = rows.counts
+        self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=rows.t_s)], columns=[
+            arrow.column(_STRIPS, arrow.strips2d(corners), lengths=n),
+            arrow.column(_ORIGINS, arrow.points2d(rows.state[:, :2]), lengths=n),
+            arrow.column(_VECTORS, arrow.points2d(vectors), lengths=n),
+            arrow.column(_STRIP_COLORS, rgba, lengths=n), arrow.column(_ARROW_COLORS, rgba, lengths=n),
+            arrow.column(_LABELS, labels.take(pa.array(rows.vehicle)), lengths=n)])
 
-    def _send_plan(self, vid: str, buf: _VehicleBuffer) -> None:
-        """A vehicle's plans from the times they were made; no strip from the time it parked."""
-        path = style.plan_path(vid)
-        if vid not in self._plan_styled:
-            self._plan_styled.add(vid)
-            self._rec.log(path, _PLAN_STYLE, static=True)
-        lengths = np.array([len(xy) for xy in buf.plan])
-        points = np.concatenate(buf.plan)
-        strips = arrow.strips2d(points, lengths[lengths > 0])
-        self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(buf.plan_t))],
-                               columns=[arrow.column(_STRIPS, strips, lengths=(lengths > 0).astype(np.int32))])
+    def _flush_plans(self, final: bool) -> None:
+        """One row per time a plan was made or ended, with every vehicle's current plan."""
+        due = [e for e in self._plan_events if final or e.t_s <= self._steps_t + _TIME_TOL_S]
+        if not due:
+            return
+        self._plan_events = [e for e in self._plan_events if not (final or e.t_s <= self._steps_t + _TIME_TOL_S)]
+        due.sort(key=lambda e: e.t_s)  # stable: at equal times, in the order logged
+        times: list[float] = []
+        strips: list[np.ndarray] = []
+        counts: list[int] = []
+        for i, ev in enumerate(due):  # per plan made or ended: a handful per vehicle and run
+            if ev.points is None or not len(ev.points):
+                self._plans.pop(ev.vehicle_id, None)
+            else:
+                self._plans[ev.vehicle_id] = ev.points
+            if i + 1 < len(due) and due[i + 1].t_s == ev.t_s:
+                continue  # the row shows the state after all changes at this time
+            times.append(ev.t_s)
+            strips.extend(self._plans.values())
+            counts.append(len(self._plans))
+        self._plans_sent_t = times[-1]
+        if not self._plans_styled:
+            self._plans_styled = True
+            self._rec.log(style.PLANS, _PLAN_STYLE, static=True)
+        lengths = np.array([len(xy) for xy in strips], dtype=np.int64)
+        points = np.concatenate(strips) if strips else np.zeros((0, 2))
+        self._rec.send_columns(style.PLANS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(times))],
+                               columns=[arrow.column(_STRIPS, arrow.strips2d(points, lengths),
+                                                     lengths=np.asarray(counts, dtype=np.int64))])
 
     def _flush_spots(self) -> None:
         if not self._spot_t:
@@ -349,7 +355,7 @@ class RunRecorder:
         buffer = np.concatenate(self._grid_img)
         times = np.concatenate(self._grid_t)
         self._rec.send_columns(style.GRID, indexes=[rr.TimeColumn(style.TIMELINE, duration=times)],
-                               columns=rr.SegmentationImage.columns(buffer=buffer))
+                               columns=[arrow.column(_GRID_BUFFER, arrow.blobs(buffer))])
         self._grid_t, self._grid_img = [], []
 
     def _flush_stats(self) -> None:

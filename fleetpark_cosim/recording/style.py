@@ -8,8 +8,6 @@ from __future__ import annotations
 
 from enum import Enum
 
-import rerun as rr
-
 from ..frames import Mode
 
 TIMELINE = "sim_time"  # simulation time, a duration in seconds
@@ -23,21 +21,15 @@ WALLS = f"{LOT}/walls"
 GATES = f"{LOT}/gates"
 GRID = f"{LOT}/grid"
 VEHICLES = f"{LOT}/vehicles"
-PLANS = f"{LOT}/plans"
+VEHICLES_ACTIVE = f"{VEHICLES}/active"  # the vehicles with a row at that time (recording/vehicles.py)
+VEHICLES_PARKED = f"{VEHICLES}/parked"  # the vehicles seen before without one, as last seen
+PLANS = f"{LOT}/plans"                  # every vehicle's current plan
 EVENTS = "events"
 STATS = "stats"
 STAT_OUTSIDE = f"{STATS}/counts/outside_queue"
 STAT_IN_LOT = f"{STATS}/counts/in_lot"
 STAT_PARKED = f"{STATS}/counts/parked"
 STAT_MTT = f"{STATS}/mtt/running_mtt_s"
-
-
-def vehicle_path(vehicle_id: str) -> str:
-    return f"{VEHICLES}/{rr.escape_entity_path_part(vehicle_id)}"
-
-
-def plan_path(vehicle_id: str) -> str:
-    return f"{PLANS}/{rr.escape_entity_path_part(vehicle_id)}"
 
 
 class VehicleLook(str, Enum):
