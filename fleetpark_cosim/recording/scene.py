@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import rerun as rr
 
 from ..config import VehicleConfig
 from ..geometry import VehicleShape, body_corners
 from ..layout import Lot
-from . import style
+from . import arrow, style
 
 LANE_SAMPLE_M = 0.5  # spacing of the points drawn along lane centre lines
 
@@ -38,48 +39,70 @@ def spot_colors(states: list[style.SpotState]) -> np.ndarray:
     return np.array([style.SPOT_RGB[s] for s in states], dtype=np.uint8)
 
 
-def log_scene(rec: rr.RecordingStream, lot: Lot, vehicle: VehicleConfig, spots: pd.DataFrame) -> None:
-    """Log everything that does not change during a run (static)."""
-    rec.log(style.LOT, rr.Transform3D(mat3x3=np.diag([1.0, -1.0, 1.0])), static=True)
-    rect = np.stack([spot_corners(row) for row in spots.itertuples()])
-    ids = [str(int(i)) for i in spots["spot_id"]]
-    rec.log(style.SPOTS, rr.LineStrips2D(closed(rect), radii=0.06, draw_order=style.ORDER_LOT), static=True)
-    rec.log(style.SPOTS, rr.AnyValues(spot_id=ids), static=True)
-    occupied = spots[[s is style.SpotState.INITIALLY_OCCUPIED for s in spot_states(spots)]]
-    if len(occupied):
-        shape = center_shape(vehicle)
-        cars = body_corners(occupied["x_center"].to_numpy(float), occupied["y_center"].to_numpy(float),
-                            np.full(len(occupied), np.pi / 2), shape)
-        rec.log(style.PARKED_CARS, rr.LineStrips2D(closed(cars), radii=0.08, colors=style.PARKED_CAR_RGB,
-                                                   draw_order=style.ORDER_LOT), static=True)
-    lanes = []
-    names = []
+def log_scene(rec: rr.RecordingStream, lot: Lot, vehicle: VehicleConfig, spots: pd.DataFrame,
+              grid_placement: tuple[float, float, float]) -> None:
+    """Log everything that does not change during a run (static): the lot's parts, the same for every
+    run on it, go out as component batches built once per lot; the spots and parked cars of this run."""
+    for path, batches in _lot_batches(lot, grid_placement):
+        rec.log(path, batches, static=True)
+    x, y = spots["x_center"].to_numpy(float), spots["y_center"].to_numpy(float)
+    w, d = spots["width"].to_numpy(float) / 2, spots["depth"].to_numpy(float) / 2
+    rect = np.stack([np.stack([x - w, y - d], 1), np.stack([x + w, y - d], 1), np.stack([x + w, y + d], 1),
+                     np.stack([x - w, y + d], 1)], axis=1)  # (n, 4, 2) as spot_corners
+    ids = pa.array([str(int(i)) for i in spots["spot_id"]], type=pa.utf8())
+    rec.log(style.SPOTS, [arrow.batch(_STRIPS, arrow.strips2d(closed(rect))), *_SPOT_STYLE,
+                          *rr.AnyValues(spot_id=ids).as_component_batches()], static=True)
+    occupied = np.array([s is style.SpotState.INITIALLY_OCCUPIED for s in spot_states(spots)], dtype=bool)
+    if occupied.any():
+        cars = body_corners(x[occupied], y[occupied], np.full(int(occupied.sum()), np.pi / 2), center_shape(vehicle))
+        rec.log(style.PARKED_CARS, [arrow.batch(_STRIPS, arrow.strips2d(closed(cars))), *_PARKED_CAR_STYLE],
+                static=True)
+
+
+_STRIPS = rr.LineStrips2D.descriptor_strips()
+_SPOT_STYLE = rr.LineStrips2D.from_fields(radii=0.06, draw_order=style.ORDER_LOT).as_component_batches()
+_PARKED_CAR_STYLE = rr.LineStrips2D.from_fields(radii=0.08, colors=style.PARKED_CAR_RGB,
+                                                draw_order=style.ORDER_LOT).as_component_batches()
+_LOT_CACHE: dict[int, tuple[Lot, tuple[float, float, float], list]] = {}
+
+
+def _lot_batches(lot: Lot, grid_placement: tuple[float, float, float]) -> list[tuple[str, list]]:
+    """(entity path, component batches) of the lot's static parts, built once per lot and grid."""
+    cached = _LOT_CACHE.get(id(lot))
+    if cached is not None and cached[0] is lot and cached[1] == grid_placement:
+        return cached[2]
+    lanes, names = [], []
     for path in lot.lanes:
         s = np.linspace(0.0, path.length, max(2, int(path.length / LANE_SAMPLE_M) + 1))
         x, y, _ = path.pose_at(s)
         lanes.append(np.stack([x, y], axis=1))
         names.append(f"{path.lane.value} lane")
-    rec.log(style.LANES, rr.LineStrips2D(lanes, radii=0.05, colors=style.LANE_RGB, labels=names,
-                                         show_labels=False, draw_order=style.ORDER_LOT), static=True)
-    rec.log(style.WALLS, rr.LineStrips2D([list(w) for w in lot.walls], radii=0.15, colors=style.WALL_RGB,
-                                         draw_order=style.ORDER_LOT), static=True)
-    rec.log(style.GATES, rr.LineStrips2D([list(lot.entrance), list(lot.outlet)], radii=0.25,
-                                         colors=[style.ENTRANCE_RGB, style.OUTLET_RGB],
-                                         labels=["entrance", "outlet"], show_labels=True,
-                                         draw_order=style.ORDER_LOT), static=True)
+    parts = [
+        (style.LOT, rr.Transform3D(mat3x3=np.diag([1.0, -1.0, 1.0]))),
+        (style.LANES, rr.LineStrips2D(lanes, radii=0.05, colors=style.LANE_RGB, labels=names, show_labels=False,
+                                      draw_order=style.ORDER_LOT)),
+        (style.WALLS, rr.LineStrips2D([list(w) for w in lot.walls], radii=0.15, colors=style.WALL_RGB,
+                                      draw_order=style.ORDER_LOT)),
+        (style.GATES, rr.LineStrips2D([list(lot.entrance), list(lot.outlet)], radii=0.25,
+                                      colors=[style.ENTRANCE_RGB, style.OUTLET_RGB], labels=["entrance", "outlet"],
+                                      show_labels=True, draw_order=style.ORDER_LOT)),
+    ]
+    out = [(path, list(archetype.as_component_batches())) for path, archetype in parts]
+    out.append((style.GRID, [b for a in _grid_placement(*grid_placement) for b in a.as_component_batches()]))
+    _LOT_CACHE.clear()  # one lot at a time is what a process records
+    _LOT_CACHE[id(lot)] = (lot, grid_placement, out)
+    return out
 
 
-def log_grid_placement(rec: rr.RecordingStream, origin_x: float, origin_y: float, cell_m: float) -> None:
+def _grid_placement(origin_x: float, origin_y: float, cell_m: float) -> list:
     """Place the grid image on the lot: pixel (ix, iy) covers world cell origin + cell * (ix, iy).
 
     Image row iy = 0 is drawn at the lowest y, matching the grid layers' row order.
     """
-    rec.log(style.GRID, rr.Transform3D(translation=[origin_x, origin_y, 0.0], scale=[cell_m, cell_m, 1.0]),
-            static=True)
     names = {1: "B", 2: "D", 3: "B+D", 4: "B_M", 5: "B+B_M", 6: "D+B_M", 7: "B+D+B_M", 0: "free"}
-    rec.log(style.GRID, rr.AnnotationContext([
-        rr.ClassDescription(info=rr.AnnotationInfo(id=k, label=names[k], color=rgba))
-        for k, rgba in style.GRID_RGBA.items()]), static=True)
+    return [rr.Transform3D(translation=[origin_x, origin_y, 0.0], scale=[cell_m, cell_m, 1.0]),
+            rr.AnnotationContext([rr.ClassDescription(info=rr.AnnotationInfo(id=k, label=names[k], color=rgba))
+                                  for k, rgba in style.GRID_RGBA.items()])]
 
 
 def spot_corners(row: object) -> np.ndarray:

@@ -26,7 +26,7 @@ import rerun as rr
 from ..capture import StepBatch
 from ..config import ScenarioConfig
 from ..frames import Event, EventKind, StepFrame
-from ..geometry import body_corners
+from ..geometry import VehicleShape, body_corners
 from ..layout import Lot
 from . import arrow, scene, style
 from .blueprint import build_blueprint
@@ -34,7 +34,9 @@ from .events import event_text
 from .target import RecordingError, RecordingTarget, open_stream
 from .vehicles import LOOK, LOOKS, ShownRows, VehicleTable
 
-DEFAULT_FLUSH_STEPS = 5000  # steps buffered at most between sends (500 s of simulated time at dt = 0.1 s)
+# Steps buffered at most between sends: the co-simulation's capture batch, so Rerun encodes and
+# writes one batch on its own threads while the loop computes the next
+DEFAULT_FLUSH_STEPS = 1000
 FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follows a slow run
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
@@ -73,6 +75,17 @@ def _layer_codes(layers: np.ndarray) -> np.ndarray:
         u8 = u8.view(np.uint64)
     code = u8[:, 0] | (u8[:, 1] << 1) | (u8[:, 2] << 2)
     return code.view(np.uint8).reshape(k, -1)
+
+
+def _closed_bodies(xy: np.ndarray, cos_sin: np.ndarray, shape: VehicleShape) -> np.ndarray:
+    """(M, 5, 2) float32 closed body outlines (geometry.body_corners' corners, the first again)."""
+    local = body_corners(0.0, 0.0, 0.0, shape)  # (4, 2) about the pose
+    local = np.concatenate([local, local[:1]])
+    c, s = cos_sin[:, 0, None], cos_sin[:, 1, None]
+    out = np.empty((len(xy), 5, 2), dtype=np.float32)
+    out[:, :, 0] = xy[:, 0, None] + c * local[:, 0] - s * local[:, 1]
+    out[:, :, 1] = xy[:, 1, None] + s * local[:, 0] + c * local[:, 1]
+    return out
 
 
 class RunRecorder:
@@ -126,7 +139,7 @@ class RunRecorder:
         self._done_sum_s = 0.0
         self._done_n = 0
         self._spot_row: dict[int, int] = {}
-        self._spot_states: list[style.SpotState] = []
+        self._spot_rgb = np.zeros((0, 3), dtype=np.uint8)  # each spot's colour now
         self._spot_of_vehicle: dict[str, int] = {}
         self._spot_t: list[float] = []               # times of assignments, and all spot colours after each
         self._spot_colors: list[np.ndarray] = []
@@ -142,17 +155,16 @@ class RunRecorder:
         missing = {"spot_id", "x_center", "y_center", "width", "depth", "initially_occupied"} - set(spots.columns)
         if missing:
             raise RecordingError(f"spots table: missing columns {', '.join(sorted(missing))}")
-        scene.log_scene(self._rec, self._lot, self._cfg.vehicle, spots)
-        scene.log_grid_placement(self._rec, *self._grid[:3])
+        scene.log_scene(self._rec, self._lot, self._cfg.vehicle, spots, self._grid[:3])
         self._spot_row = {int(s): i for i, s in enumerate(spots["spot_id"])}
-        self._spot_states = scene.spot_states(spots)
+        self._spot_rgb = scene.spot_colors(scene.spot_states(spots))
         if "assigned_to" in spots.columns:
             for sid, vid in zip(spots["spot_id"], spots["assigned_to"]):
                 if isinstance(vid, str) and vid:
                     self._spot_of_vehicle[vid] = int(sid)
         # Spot colours are temporal: they change as vehicles are assigned.
         self._rec.set_time(style.TIMELINE, duration=0.0)
-        self._rec.log(style.SPOTS, rr.LineStrips2D.from_fields(colors=scene.spot_colors(self._spot_states)))
+        self._rec.log(style.SPOTS, rr.LineStrips2D.from_fields(colors=self._spot_rgb))
 
     def log_plan(self, t_s: float, vehicle_id: str, path_xy: np.ndarray) -> None:
         """A vehicle's remaining plan: (M, 2) body-centre points, metres; drawn until it parks."""
@@ -271,9 +283,9 @@ class RunRecorder:
         row = self._spot_row.get(spot) if spot is not None else None
         if row is None:
             return
-        self._spot_states[row] = style.SpotState.ASSIGNED
+        self._spot_rgb[row] = style.SPOT_RGB[style.SpotState.ASSIGNED]
         self._spot_t.append(ev.t_s)
-        self._spot_colors.append(np.asarray(scene.spot_colors(self._spot_states), dtype=np.uint8))
+        self._spot_colors.append(self._spot_rgb.copy())
 
     # ------------------------------------------------------------------ sending
 
@@ -293,9 +305,10 @@ class RunRecorder:
 
     def _send_vehicles(self, path: str, rows: ShownRows, labels: pa.Array) -> None:
         """Body outlines, heading arrows, colours and labels: all rows of one entity in one call."""
-        x, y, h = rows.state[:, 0], rows.state[:, 1], rows.state[:, 2]
-        corners = scene.closed(body_corners(x, y, h, self._shape))  # (M, 5, 2): one closed strip per body
-        vectors = style.HEADING_ARROW_M * np.stack([np.cos(h), np.sin(h)], axis=1)
+        h = rows.state[:, 2]
+        cos_sin = np.stack([np.cos(h), np.sin(h)], axis=1)
+        corners = _closed_bodies(rows.state[:, :2], cos_sin, self._shape)
+        vectors = style.HEADING_ARROW_M * cos_sin
         rgba = pa.array(_LOOK_RGBA[rows.state[:, LOOK].astype(np.int64)], type=pa.uint32())
         n = rows.counts
         self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=rows.t_s)], columns=[
@@ -374,7 +387,7 @@ class RunRecorder:
     def _flush_events(self) -> None:
         if not self._event_t:
             return
-        self._rec.send_columns(style.EVENTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=self._event_t)],
+        self._rec.send_columns(style.EVENTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(self._event_t))],
                                columns=[arrow.column(_TEXT, pa.array(self._event_text, type=pa.utf8())),
                                         arrow.column(_LEVEL, pa.array(self._event_level, type=pa.utf8()))])
         self._event_t, self._event_text, self._event_level = [], [], []

@@ -107,9 +107,13 @@ class VehicleTable:
         before_present = self._present[cols]
         before_state = self._state[cols]
         was = np.vstack([before_present[None], present[:-1]])
-        was_state = np.concatenate([before_state[None], state[:-1]])
-        stayed_same = (state == was_state).all(axis=2)
-        active_changed = ((present != was) | (present & ~stayed_same)).any(axis=1)
+        # A state as one 32-byte value: a moved or restyled vehicle differs in its bytes (a vehicle
+        # that is not present compares its NaN row, and presence is compared on its own).
+        same = np.empty((n_t, n_c), dtype=bool)
+        as_bytes = state.view(np.dtype((np.void, 32)))[..., 0]
+        same[1:] = as_bytes[1:] == as_bytes[:-1]
+        same[0] = (state[0] == before_state).all(axis=1)
+        active_changed = ((present != was) | (present & ~same)).any(axis=1)
         k, c = np.nonzero(present[active_changed])
         active = ShownRows(times[active_changed], present[active_changed].sum(axis=1), cols[c],
                            values[last[active_changed][k, c]])
