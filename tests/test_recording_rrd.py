@@ -196,6 +196,20 @@ def test_streamed_and_rebuilt_show_the_same_vehicles(streamed, rebuilt, run_dir)
     assert_shows(streamed, traj, times)
 
 
+def test_the_grid_shows_each_steps_layers_as_one_code_per_cell(rebuilt, run_dir):
+    run = load_run_folder(run_dir)
+    t, images = readback.grid_images(rebuilt)
+    assert len(t) and np.all(np.diff(t) > 0)  # one image per step that changed it
+    n = run.grid.nx * run.grid.ny
+    bits = {k: np.unpackbits(run.layers[k], axis=1, count=n) for k in ("bodies", "reach", "reserved")}
+    expected = bits["bodies"] | (bits["reach"] << 1) | (bits["reserved"] << 2)  # B = 1, D = 2, B_M = 4
+    shown = np.searchsorted(t, run.occupancy_t + 1e-6, side="right") - 1
+    assert (shown >= 0).all()
+    np.testing.assert_array_equal(images[shown], expected)
+    assert len(t) < len(run.occupancy_t)  # an unchanged image is not sent again
+    assert set(np.unique(images)) > {0, 1}
+
+
 def test_record_to_other_file(run_dir, tmp_path):
     out = record_run_dir(run_dir, tmp_path / "other.rrd")
     assert out == tmp_path / "other.rrd" and out.stat().st_size > 0

@@ -8,7 +8,7 @@ import pytest
 from fleetpark_cosim.capture import VehicleRows
 from fleetpark_cosim.frames import Mode
 from fleetpark_cosim.recording import style
-from fleetpark_cosim.recording.vehicles import LOOKS, BatchRows, ShownRows, VehicleTable
+from fleetpark_cosim.recording.vehicles import LOOKS, PARKED_LOOK, BatchRows, ShownRows, VehicleTable
 
 MODES = list(Mode)
 
@@ -88,6 +88,14 @@ def test_two_entities_show_each_vehicles_latest_row_at_every_time(seed):
     outs = [table.add(rows_of(records[a:b])) for a, b in zip(cuts, cuts[1:])]
     for t in sorted({r[0] for r in records}) + [99.0]:
         assert shown_at(outs, table.ids, t) == per_vehicle(records, t), t
+    # A plan ends where a vehicle's shown look turns parked.
+    times = sorted({r[0] for r in records})
+    turns = set()
+    for vid in {r[1] for r in records}:
+        looks = [per_vehicle(records, t).get(vid, (0, 0, 0, -1.0))[3] for t in times]
+        turns |= {(t, vid) for t, a, b in zip(times, [-1.0] + looks, looks) if b == PARKED_LOOK != a}
+    got = {(round(float(t), 9), table.ids[v]) for o in outs for t, v in zip(o.parked_t, o.parked_vehicle)}
+    assert got == turns
 
 
 def test_unchanged_times_are_not_sent_again():

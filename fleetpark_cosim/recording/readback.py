@@ -103,6 +103,12 @@ def plans_at(path: Path, t_s: float) -> list[np.ndarray]:
     return [] if i < 0 else [np.asarray(strip, dtype=float) for strip in rows[i][0]]
 
 
+def grid_images(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Times and images (k, ny * nx) of the grid's temporal rows, in the order the viewer resolves them."""
+    t, rows = _entity_rows(path, f"/{style.GRID}", ("SegmentationImage:buffer",))
+    return t, np.array([row[0][0] for row in rows], dtype=np.uint8).reshape(len(t), -1)
+
+
 def entity_paths(path: Path, *, static: bool) -> set[str]:
     """Entity paths holding static (or temporal) data in the recording."""
     return {c.entity_path for c in _reader(path).stream() if c.is_static == static}

@@ -53,6 +53,7 @@ _LABELS = rr.LineStrips2D.descriptor_labels()
 _ORIGINS, _VECTORS, _ARROW_COLORS = (rr.Arrows2D.descriptor_origins(), rr.Arrows2D.descriptor_vectors(),
                                      rr.Arrows2D.descriptor_colors())
 _GRID_BUFFER = rr.SegmentationImage.descriptor_buffer()
+_SCALARS = rr.Scalars.descriptor_scalars()
 _TEXT, _LEVEL = rr.TextLog.descriptor_text(), rr.TextLog.descriptor_level()
 _LOOK_RGBA = arrow.colors(np.array([style.VEHICLE_RGB[look] for look in LOOKS])).to_numpy()  # by look code
 _TIME_TOL_S = 1e-9
@@ -68,24 +69,28 @@ class _PlanEvent:
 
 
 def _layer_codes(layers: np.ndarray) -> np.ndarray:
-    """(K, 3, ny, nx) bool -> (K, ny * nx) uint8 codes B | D << 1 | B_M << 2."""
+    """(K, 3, ny, nx) bool -> (K, w) codes B | D << 1 | B_M << 2, one byte per cell; w words of
+    eight cells (uint64: each byte is 0 or 1, so the shifts stay in their byte) where the cells
+    fill whole words, else w = ny * nx bytes (uint8)."""
     k = len(layers)
-    u8 = np.ascontiguousarray(layers).view(np.uint8).reshape(k, 3, -1)
-    if u8.shape[2] % 8 == 0:  # eight cells per uint64 word: each byte is 0 or 1, so shifts stay in their byte
-        u8 = u8.view(np.uint64)
-    code = u8[:, 0] | (u8[:, 1] << 1) | (u8[:, 2] << 2)
-    return code.view(np.uint8).reshape(k, -1)
+    u = np.ascontiguousarray(layers).view(np.uint8).reshape(k, 3, -1)
+    if u.shape[2] % 8 == 0:
+        u = u.view(np.uint64)
+    code = np.left_shift(u[:, 1], 1)
+    code |= u[:, 0]
+    code |= np.left_shift(u[:, 2], 2)
+    return code
 
 
 def _closed_bodies(xy: np.ndarray, cos_sin: np.ndarray, shape: VehicleShape) -> np.ndarray:
     """(M, 5, 2) float32 closed body outlines (geometry.body_corners' corners, the first again)."""
     local = body_corners(0.0, 0.0, 0.0, shape)  # (4, 2) about the pose
     local = np.concatenate([local, local[:1]])
-    c, s = cos_sin[:, 0, None], cos_sin[:, 1, None]
-    out = np.empty((len(xy), 5, 2), dtype=np.float32)
-    out[:, :, 0] = xy[:, 0, None] + c * local[:, 0] - s * local[:, 1]
-    out[:, :, 1] = xy[:, 1, None] + s * local[:, 0] + c * local[:, 1]
-    return out
+    # corner = xy + cos * local + sin * (local turned by 90 degrees): one (M, 2) x (2, 10) product
+    turned = np.stack([-local[:, 1], local[:, 0]], axis=1)
+    out = (cos_sin @ np.stack([local.reshape(-1), turned.reshape(-1)])).reshape(-1, 5, 2)
+    out += xy[:, None, :]
+    return out.astype(np.float32)
 
 
 class RunRecorder:
@@ -241,14 +246,13 @@ class RunRecorder:
         if not len(batch):
             return
         code = _layer_codes(batch.layers)
-        rows = code.view(np.dtype((np.void, code.shape[1])))[:, 0]  # a step's image as one value: memcmp
         changed = np.empty(len(code), dtype=bool)
-        changed[1:] = rows[1:] != rows[:-1]
+        changed[1:] = (code[1:] != code[:-1]).any(axis=1)
         changed[0] = self._last_grid is None or not np.array_equal(code[0], self._last_grid)
         self._last_grid = code[-1].copy()
         if changed.any():
             self._grid_t.append(batch.t_s[changed])
-            self._grid_img.append(code[changed])
+            self._grid_img.append(code[changed].view(np.uint8))
 
     def _buffer_stats(self, batch: StepBatch) -> None:
         """Counts per step, and the running MTT over the vehicles parked by then."""
@@ -381,7 +385,7 @@ class RunRecorder:
             keep = ~np.isnan(col)  # no running MTT before the first vehicle parks
             if keep.any():
                 self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=t[keep])],
-                                       columns=rr.Scalars.columns(scalars=col[keep]))
+                                       columns=[arrow.column(_SCALARS, pa.array(col[keep], type=pa.float64()))])
         self._stats_t, self._stats = [], []
 
     def _flush_events(self) -> None:

@@ -138,11 +138,12 @@ class VehicleTable:
         r, v = np.nonzero(shown)
         parked = ShownRows(times[held_changed], shown.sum(axis=1), v, held_state[r, v])
 
-        # Looks turning parked (a plan ends there): a parked row after a row that was not.
-        prev_at = np.vstack([np.full((1, n_c), -1), latest[:-1]])
-        prev_look = np.where(prev_at >= 0, state[np.maximum(prev_at, 0), np.arange(n_c), LOOK], before_state[:, LOOK])
-        turned = present & (state[:, :, LOOK] == PARKED_LOOK) & (prev_look != PARKED_LOOK)
-        tk, tc = np.nonzero(turned)
+        # Looks turning parked (a plan ends there): a parked row after a row that was not (few rows).
+        tk, tc = np.nonzero(state[:, :, LOOK] == PARKED_LOOK)
+        prev_at = np.where(tk > 0, latest[np.maximum(tk - 1, 0), tc], -1)
+        prev_look = np.where(prev_at >= 0, state[np.maximum(prev_at, 0), tc, LOOK], before_state[tc, LOOK])
+        turned = prev_look != PARKED_LOOK
+        tk, tc = tk[turned], tc[turned]
 
         end = latest[-1]
         has = end >= 0
