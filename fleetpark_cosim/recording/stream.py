@@ -41,6 +41,7 @@ FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follow
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
 _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
+_STAT_SERIES = [rr.SeriesLines(names=name).as_component_batches() for name in _STAT_NAMES]
 # What never changes on the vehicle and plan entities, sent once (static) with prebuilt batches;
 # labels shown always, as the viewer did for one vehicle per entity
 _VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE,
@@ -66,6 +67,13 @@ class _PlanEvent:
     t_s: float
     vehicle_id: str
     points: np.ndarray | None
+
+
+def _sim_time(t_s: "np.ndarray | list[float]") -> rr.TimeColumn:
+    """The sim_time column of `t_s` seconds, rounded to the nanosecond (TimeColumn truncates a numpy
+    array: 32.3 s would become 32.299999999 s, and a list of floats is converted row by row)."""
+    ns = np.round(np.asarray(t_s, dtype=float) * 1e9).astype("timedelta64[ns]")
+    return rr.TimeColumn(style.TIMELINE, duration=ns)
 
 
 def _layer_codes(layers: np.ndarray) -> np.ndarray:
@@ -115,8 +123,8 @@ class RunRecorder:
         self._flush_steps = flush_steps
         self._rec = open_stream(target, run_name, build_blueprint(lot))
         self._rec.send_recording_name(run_name)
-        for path, name in zip(_STAT_PATHS, _STAT_NAMES):
-            self._rec.log(path, rr.SeriesLines(names=name), static=True)
+        for path, series in zip(_STAT_PATHS, _STAT_SERIES):
+            self._rec.log(path, series, static=True)
         self._closed = False
         self._steps_buffered = 0
         self._last_flush = time.monotonic()
@@ -315,7 +323,7 @@ class RunRecorder:
         vectors = style.HEADING_ARROW_M * cos_sin
         rgba = pa.array(_LOOK_RGBA[rows.state[:, LOOK].astype(np.int64)], type=pa.uint32())
         n = rows.counts
-        self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=rows.t_s)], columns=[
+        self._rec.send_columns(path, indexes=[_sim_time(rows.t_s)], columns=[
             arrow.column(_STRIPS, arrow.strips2d(corners), lengths=n),
             arrow.column(_ORIGINS, arrow.points2d(rows.state[:, :2]), lengths=n),
             arrow.column(_VECTORS, arrow.points2d(vectors), lengths=n),
@@ -348,7 +356,7 @@ class RunRecorder:
             self._rec.log(style.PLANS, _PLAN_STYLE, static=True)
         lengths = np.array([len(xy) for xy in strips], dtype=np.int64)
         points = np.concatenate(strips) if strips else np.zeros((0, 2))
-        self._rec.send_columns(style.PLANS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(times))],
+        self._rec.send_columns(style.PLANS, indexes=[_sim_time(times)],
                                columns=[arrow.column(_STRIPS, arrow.strips2d(points, lengths),
                                                      lengths=np.asarray(counts, dtype=np.int64))])
 
@@ -356,7 +364,7 @@ class RunRecorder:
         if not self._spot_t:
             return
         rgb = arrow.colors(np.concatenate(self._spot_colors))
-        self._rec.send_columns(style.SPOTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(self._spot_t))],
+        self._rec.send_columns(style.SPOTS, indexes=[_sim_time(self._spot_t)],
                                columns=[arrow.column(_STRIP_COLORS, rgb, lengths=[len(c) for c in self._spot_colors])])
         self._spot_t, self._spot_colors = [], []
 
@@ -371,7 +379,7 @@ class RunRecorder:
             self._grid_format_sent = True
         buffer = np.concatenate(self._grid_img)
         times = np.concatenate(self._grid_t)
-        self._rec.send_columns(style.GRID, indexes=[rr.TimeColumn(style.TIMELINE, duration=times)],
+        self._rec.send_columns(style.GRID, indexes=[_sim_time(times)],
                                columns=[arrow.column(_GRID_BUFFER, arrow.blobs(buffer))])
         self._grid_t, self._grid_img = [], []
 
@@ -384,14 +392,14 @@ class RunRecorder:
             col = values[:, i]
             keep = ~np.isnan(col)  # no running MTT before the first vehicle parks
             if keep.any():
-                self._rec.send_columns(path, indexes=[rr.TimeColumn(style.TIMELINE, duration=t[keep])],
+                self._rec.send_columns(path, indexes=[_sim_time(t[keep])],
                                        columns=[arrow.column(_SCALARS, pa.array(col[keep], type=pa.float64()))])
         self._stats_t, self._stats = [], []
 
     def _flush_events(self) -> None:
         if not self._event_t:
             return
-        self._rec.send_columns(style.EVENTS, indexes=[rr.TimeColumn(style.TIMELINE, duration=np.asarray(self._event_t))],
+        self._rec.send_columns(style.EVENTS, indexes=[_sim_time(self._event_t)],
                                columns=[arrow.column(_TEXT, pa.array(self._event_text, type=pa.utf8())),
                                         arrow.column(_LEVEL, pa.array(self._event_level, type=pa.utf8()))])
         self._event_t, self._event_text, self._event_level = [], [], []
