@@ -210,6 +210,19 @@ def test_the_grid_shows_each_steps_layers_as_one_code_per_cell(rebuilt, run_dir)
     assert set(np.unique(images)) > {0, 1}
 
 
+def test_series_draw_the_counts_of_every_step(streamed, synthetic):
+    steps = np.array([f.t_s for f in synthetic.frames])
+    for path, counts in ((style.STAT_OUTSIDE, [f.outside_queue for f in synthetic.frames]),
+                         (style.STAT_IN_LOT, [f.in_lot for f in synthetic.frames]),
+                         (style.STAT_PARKED, [f.parked for f in synthetic.frames])):
+        t, v = readback.series(streamed, path)
+        # the line through the points sent passes through every step's count ...
+        np.testing.assert_allclose(np.interp(steps, t, v), counts, err_msg=path)
+        assert t[0] == pytest.approx(steps[0]) and t[-1] == pytest.approx(steps[-1])
+        # ... and a point inside a run of equal counts is not sent
+        assert len(t) < len(steps) / 2, path
+
+
 def test_record_to_other_file(run_dir, tmp_path):
     out = record_run_dir(run_dir, tmp_path / "other.rrd")
     assert out == tmp_path / "other.rrd" and out.stat().st_size > 0

@@ -109,6 +109,12 @@ def grid_images(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return t, np.array([row[0][0] for row in rows], dtype=np.uint8).reshape(len(t), -1)
 
 
+def series(path: Path, entity: str) -> tuple[np.ndarray, np.ndarray]:
+    """Times and values of a time series entity (e.g. style.STAT_PARKED), in time order."""
+    t, rows = _entity_rows(path, f"/{entity}", ("Scalars:scalars",))
+    return t, np.array([row[0][0] for row in rows], dtype=float)
+
+
 def entity_paths(path: Path, *, static: bool) -> set[str]:
     """Entity paths holding static (or temporal) data in the recording."""
     return {c.entity_path for c in _reader(path).stream() if c.is_static == static}

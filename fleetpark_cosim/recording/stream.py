@@ -76,6 +76,16 @@ def _sim_time(t_s: "np.ndarray | list[float]") -> rr.TimeColumn:
     return rr.TimeColumn(style.TIMELINE, duration=ns)
 
 
+def _line_points(v: np.ndarray) -> np.ndarray:
+    """Which points of a series the plotted line needs: the first and last, and each end of a run of
+    equal values (the points inside a run lie on the line between its ends, so the line is the same)."""
+    need = np.ones(len(v), dtype=bool)
+    if len(v) > 2:
+        step = v[1:] != v[:-1]
+        need[1:-1] = step[:-1] | step[1:]
+    return need
+
+
 def _layer_codes(layers: np.ndarray) -> np.ndarray:
     """(K, 3, ny, nx) bool -> (K, w) codes B | D << 1 | B_M << 2, one byte per cell; w words of
     eight cells (uint64: each byte is 0 or 1, so the shifts stay in their byte) where the cells
@@ -391,6 +401,7 @@ class RunRecorder:
         for i, path in enumerate(_STAT_PATHS):
             col = values[:, i]
             keep = ~np.isnan(col)  # no running MTT before the first vehicle parks
+            keep[keep] = _line_points(col[keep])
             if keep.any():
                 self._rec.send_columns(path, indexes=[_sim_time(t[keep])],
                                        columns=[arrow.column(_SCALARS, pa.array(col[keep], type=pa.float64()))])
