@@ -1,7 +1,7 @@
 """Rerun component columns built straight from numpy arrays as Arrow arrays.
 
 Rerun's archetype `columns()` builders convert their input row by row in Python; a flush sends
-thousands of rows per vehicle, and these helpers build the same Arrow layouts (the types are
+thousands of rows per entity, and these helpers build the same Arrow layouts (the types are
 taken from Rerun's own component batches) in a few vectorised calls.
 """
 

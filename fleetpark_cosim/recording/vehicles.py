@@ -8,8 +8,8 @@ whatever the fleet size:
 - PARKED: every vehicle seen before that has no row at that time, at its last row's pose and look
   (in a co-simulated run: the vehicles parked by then).
 
-Together they show every vehicle seen so far at its latest row, which is what one entity per
-vehicle showed. A row of an entity is sent only at a time its content (which vehicles, their
+Together they show every vehicle seen so far at its latest row: the picture one entity per
+vehicle would give. A row of an entity is sent only at a time its content (which vehicles, their
 poses and looks) differs from the time before. Instances are in the order the vehicles were first
 seen.
 """
