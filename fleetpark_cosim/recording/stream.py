@@ -43,7 +43,7 @@ _STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.S
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
 _STAT_SERIES = [rr.SeriesLines(names=name).as_component_batches() for name in _STAT_NAMES]
 # What never changes on the vehicle and plan entities, sent once (static) with prebuilt batches;
-# labels shown always, as the viewer did for one vehicle per entity
+# the ids' labels shown whatever the number of vehicles in the entity
 _VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE,
                                                    show_labels=True).as_component_batches()
 _VEHICLE_ARROW_STYLE = rr.Arrows2D.from_fields(draw_order=style.ORDER_VEHICLE).as_component_batches()
