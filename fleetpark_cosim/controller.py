@@ -193,15 +193,7 @@ class Agent:
 
     def command(self) -> VehicleCommand:
         """What the simulator must do with this vehicle after the step."""
-        # tuple.__new__ with every field: a NamedTuple's own __new__ costs twice as much, and this
-        # runs for every vehicle in every step
-        if self.mode is _QUEUING:
-            return _new_tuple(VehicleCommand, (self.vehicle_id, _ON_LANE, self.lane_path, self.s, -self.ref_offset,
-                                               self.moved_m, None, 0))
-        plan = self.plan
-        assert plan is not None
-        return _new_tuple(VehicleCommand, (self.vehicle_id, _AT_POSE if self.mode is _MANEUVERING else _PARKED_CMD,
-                                           None, 0.0, 0.0, 0.0, plan.poses, plan.k))
+        return commands_of([self])[0]
 
 
 @dataclass(slots=True)
@@ -281,7 +273,7 @@ class Controller:
             if not step_order(self, self._order, t_s, out):
                 self._order = None
                 self._end_deadlock()
-            out.commands = [a.command() for a in agents] + [a.command() for a in out.parked]
+            out.commands = commands_of(agents) + commands_of(out.parked)
             return out
         preview_m = self.preview_m
         bodies = [0] * n
@@ -344,7 +336,7 @@ class Controller:
         if not any(go):
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
-            out.commands = [a.command() for a in agents]
+            out.commands = commands_of(agents)
             return out
         if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
             self._end_deadlock()
@@ -362,9 +354,9 @@ class Controller:
                 self._advance(a, t_s, out)
         for a in out.parked:
             agents.remove(a)
-        commands = [a.command() for a in agents]
+        commands = commands_of(agents)
         if out.parked:
-            commands += [a.command() for a in out.parked]
+            commands += commands_of(out.parked)
         out.commands = commands
         return out
 
@@ -587,6 +579,23 @@ class Controller:
 
     def stuck_vehicles(self) -> list[str]:
         return [a.vehicle_id for a in self.agents]
+
+
+def commands_of(agents: list[Agent]) -> list[VehicleCommand]:
+    """`Agent.command` of each vehicle, built inline: this runs for every vehicle in every step.
+    tuple.__new__ with every field: a NamedTuple's own __new__ costs twice as much."""
+    new, command = _new_tuple, VehicleCommand
+    out = []
+    append = out.append
+    for a in agents:
+        mode = a.mode
+        if mode is _QUEUING:
+            append(new(command, (a.vehicle_id, _ON_LANE, a.lane_path, a.s, -a.ref_offset, a.moved_m, None, 0)))
+        else:
+            plan = a.plan
+            append(new(command, (a.vehicle_id, _AT_POSE if mode is _MANEUVERING else _PARKED_CMD, None, 0.0, 0.0,
+                                 0.0, plan.poses, plan.k)))
+    return out
 
 
 def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:

@@ -26,7 +26,7 @@ from .context import LotContext, context_for
 from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
-from .geometry import rear_axle_to_center
+from .geometry import Pose2D, rear_axle_to_center
 from .layout import LaneId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
@@ -165,9 +165,9 @@ class CoSimulation:
         keeps_cruising = bridge.keeps_cruising
         placements = self._placements
         released = self._released
+        mirror = self._mirror_lot
         for cmd in commands:
-            vid = cmd.vehicle_id
-            kind = cmd.kind
+            vid, kind, path, s, ahead_m, moved_m, poses, k = cmd  # unpacked at once: cheaper than attributes
             if kind is _PARKED:
                 placements.pop(vid, None)
                 if vid in released:
@@ -175,17 +175,16 @@ class CoSimulation:
                 else:
                     bridge.remove(vid)
                 continue
-            if not self._mirror_lot and (vid in released or self._release(cmd)):
+            if not mirror and (vid in released or self._release(cmd)):
                 continue
             if kind is _ON_LANE:
-                if not keeps_cruising(vid, cmd.moved_m):
-                    bridge.place(vid, cmd.pose(), on_lane=True)
+                if not keeps_cruising(vid, moved_m):
+                    bridge.place(vid, Pose2D(*path.pose_ahead_scalar(s, ahead_m)), on_lane=True)
                 continue
-            poses = cmd.poses
             cached = placements.get(vid)
             if cached is None or cached[0] is not poses:  # a new maneuver: its SUMO placements at once
                 cached = placements[vid] = (poses, bridge.exact_placements(poses))
-            bridge.place_exact(vid, cached[1][cmd.k])
+            bridge.place_exact(vid, cached[1][k])
 
     def _release(self, cmd: VehicleCommand) -> bool:
         """sumo.mirror_lot = false: take a vehicle out of SUMO if no vehicle SUMO drives can meet it
