@@ -47,7 +47,7 @@ def main() -> None:
           f"{core_s / 3600:.2f} core-hours, {core_s / 3600 / args.workers:.2f} h with {args.workers} workers")
     base = load_sweep_config(args.config).load_base()
     sample = df.sort_values("run_index").groupby("setting_key").head(args.alone_runs)
-    alone, cosim = [], []
+    alone, cosim, calm = [], [], []
     for row in sample.itertuples():
         cfg = base.with_overrides(policy={"name": row.policy, "dp": int(row.dp) if row.dp == row.dp else 0,
                                           "lanes": int(row.lanes)},
@@ -58,8 +58,13 @@ def main() -> None:
         run_sumo_alone(cfg, ctx.lot, net, make_arrivals(cfg, run_streams(cfg.run.seed)), cfg.run.seed)
         alone.append(time.perf_counter() - t0)
         cosim.append(row.worker_wall_s)
-    print(f"{len(sample)} runs ({args.alone_runs} per setting): mean worker time {np.mean(cosim):.3f} s, SUMO alone "
-          f"{np.mean(alone):.3f} s on the same arrivals: ratio {np.mean(cosim) / np.mean(alone):.2f}")
+        calm.append(row.deadlocks == 0)
+    cosim, alone, calm = np.array(cosim), np.array(alone), np.array(calm)
+    print(f"{len(sample)} runs ({args.alone_runs} per setting): mean worker time {cosim.mean():.3f} s, SUMO alone "
+          f"{alone.mean():.3f} s on the same arrivals: ratio {cosim.mean() / alone.mean():.2f}; median of the "
+          f"per-run ratios {np.median(cosim / alone):.2f}; the {int(calm.sum())} runs without a deadlock "
+          f"{cosim[calm].mean() / alone[calm].mean():.2f}, the {int((~calm).sum())} with one "
+          f"{cosim[~calm].mean() / alone[~calm].mean():.2f}")
 
 
 if __name__ == "__main__":
