@@ -95,7 +95,8 @@ class CoSimulation:
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoAdapter | None = None
-        self._placements: dict[str, tuple] = {}  # vehicle -> (its maneuver plan, the plan's SUMO placements)
+        self._placements: dict[str, tuple] = {}
+        self._maneuver_centres: dict[tuple, np.ndarray] = {}  # the recorder's plan points per maneuver  # vehicle -> (its maneuver plan, the plan's SUMO placements)
         # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
         self._mirror_lot = cfg.sumo.mirror_lot
         self._released: set[str] = set()
@@ -233,14 +234,15 @@ class CoSimulation:
     def _plan_xy(self, agent: Agent) -> np.ndarray:
         """Body-centre points of a vehicle's remaining plan: its lane up to the maneuver start, then the maneuver."""
         if agent.plan is not None:
-            poses = agent.plan.poses[agent.plan.k:]
-        else:
-            s = np.append(np.arange(agent.s, agent.s_start, 0.5), agent.s_start)
-            lane_poses = np.column_stack(agent.lane_path.pose_ahead(s, -agent.ref_offset))
-            maneuver, _ = self.ctx.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)
-            poses = np.vstack([lane_poses, maneuver])
-        cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], self.shape)
-        return np.column_stack([cx, cy])
+            return _centres(agent.plan.poses[agent.plan.k:], self.shape)
+        s = np.append(np.arange(agent.s, agent.s_start, 0.5), agent.s_start)
+        x, y, _ = agent.lane_path.pose_ahead(s, self.shape.center_offset_m - agent.ref_offset)
+        key = (agent.spot.spot_id, agent.lane, agent.pose_choice)
+        maneuver = self._maneuver_centres.get(key)
+        if maneuver is None:  # a library maneuver's centres, once per run and case
+            poses, _ = self.ctx.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)
+            maneuver = self._maneuver_centres[key] = _centres(poses, self.shape)
+        return np.concatenate([np.column_stack([x, y]), maneuver])
 
     def _capture_poses(self, t: float) -> None:
         """Every vehicle's pose before this step's move, as SUMO shows it: those SUMO drives (by
@@ -327,6 +329,12 @@ class CoSimulation:
             "sumo_emergency_braking": self.sumo_counters.emergency_braking if self.sumo_counters else None,
         }
         return {"settings": settings, "results": results}
+
+
+def _centres(poses: np.ndarray, shape) -> np.ndarray:
+    """Body-centre points (M, 2) of rear-axle poses (M, 3)."""
+    cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], shape)
+    return np.column_stack([cx, cy])
 
 
 def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:
