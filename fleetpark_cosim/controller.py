@@ -585,17 +585,11 @@ def commands_of(agents: list[Agent]) -> list[VehicleCommand]:
     """`Agent.command` of each vehicle, built inline: this runs for every vehicle in every step.
     tuple.__new__ with every field: a NamedTuple's own __new__ costs twice as much."""
     new, command = _new_tuple, VehicleCommand
-    out = []
-    append = out.append
-    for a in agents:
-        mode = a.mode
-        if mode is _QUEUING:
-            append(new(command, (a.vehicle_id, _ON_LANE, a.lane_path, a.s, -a.ref_offset, a.moved_m, None, 0)))
-        else:
-            plan = a.plan
-            append(new(command, (a.vehicle_id, _AT_POSE if mode is _MANEUVERING else _PARKED_CMD, None, 0.0, 0.0,
-                                 0.0, plan.poses, plan.k)))
-    return out
+    return [new(command, (a.vehicle_id, _ON_LANE, a.lane_path, a.s, -a.ref_offset, a.moved_m, None, 0))
+            if a.mode is _QUEUING else
+            new(command, (a.vehicle_id, _AT_POSE if a.mode is _MANEUVERING else _PARKED_CMD, None, 0.0, 0.0, 0.0,
+                          a.plan.poses, a.plan.k))
+            for a in agents]
 
 
 def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:

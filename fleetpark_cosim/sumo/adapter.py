@@ -61,6 +61,10 @@ class VehicleState(Enum):
     REMOVING = "removing"        # removed right after the next step (a moveToXY is pending)
     REMOVED = "removed"          # off SUMO's road (removed, or SUMO ended its route)
 
+    # Members are singletons: hashing by identity spares Enum's Python-level __hash__ in the state
+    # checks that placing runs for every vehicle in every step.
+    __hash__ = object.__hash__
+
 
 class Verb(Enum):
     INSERT = "insert"
