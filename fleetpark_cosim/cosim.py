@@ -95,8 +95,8 @@ class CoSimulation:
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoAdapter | None = None
-        self._placements: dict[str, tuple] = {}
-        self._maneuver_centres: dict[tuple, np.ndarray] = {}  # the recorder's plan points per maneuver  # vehicle -> (its maneuver plan, the plan's SUMO placements)
+        self._placements: dict[str, tuple] = {}  # vehicle -> (its plan's poses, their SUMO placements)
+        self._maneuver_centres: dict[tuple, np.ndarray] = {}  # the recorder's plan points per maneuver
         # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
         self._mirror_lot = cfg.sumo.mirror_lot
         self._released: set[str] = set()
