@@ -2,17 +2,19 @@
 
 The controller returns a `VehicleCommand` for every vehicle in the lot after each step (in
 priority order); the co-simulation loop forwards them to SUMO, and a vehicle the controller
-does not name is SUMO's. The values are read-only views of the step's outcome: a command holds
-the plan a maneuvering vehicle replays (so that a simulator can convert a whole plan once) and
-the lane position of a vehicle on its lane (its pose is computed only when asked for: SUMO
-moves a vehicle that cruises along a straight lane by itself).
+does not name is SUMO's. A command holds the plan a maneuvering vehicle replays (so that a
+simulator can convert a whole plan once) and the lane position of a vehicle on its lane (its
+pose is computed only when asked for: SUMO moves a vehicle that cruises along a straight lane by
+itself).
+
+The controller keeps one command per vehicle and sets it anew in every step, so that the
+per-step loop allocates nothing per vehicle (a new object per vehicle and step cost the paper run
+about 5% of its time): a command describes the step it was returned in; `copy()` keeps it.
 """
 
 from __future__ import annotations
 
 from enum import Enum
-from typing import NamedTuple
-
 import numpy as np
 
 from .geometry import Pose2D
@@ -25,17 +27,29 @@ class CommandKind(Enum):
     PARKED = "parked"        # in its spot at the plan's last pose: it leaves the simulator's road
 
 
-class VehicleCommand(NamedTuple):
+class VehicleCommand:
     """One vehicle's command of one step (rear-axle poses, world frame)."""
 
-    vehicle_id: str
-    kind: CommandKind
-    path: LanePath | None = None       # ON_LANE: the lane path
-    s: float = 0.0                     # ON_LANE: arc length of the reference point
-    ahead_m: float = 0.0               # ON_LANE: rear axle relative to the reference point (m, < 0)
-    moved_m: float = 0.0               # ON_LANE: how far it moved along the lane in this step
-    poses: np.ndarray | None = None    # AT_POSE, PARKED: the plan's (M, 3) rear-axle poses
-    k: int = 0                         # AT_POSE, PARKED: the plan's current sample
+    __slots__ = ("vehicle_id", "kind", "path", "s", "ahead_m", "moved_m", "poses", "k")
+
+    def __init__(self, vehicle_id: str, kind: CommandKind, path: LanePath | None = None, s: float = 0.0,
+                 ahead_m: float = 0.0, moved_m: float = 0.0, poses: np.ndarray | None = None, k: int = 0) -> None:
+        self.vehicle_id = vehicle_id
+        self.kind = kind
+        self.path = path          # ON_LANE: the lane path
+        self.s = s                # ON_LANE: arc length of the reference point
+        self.ahead_m = ahead_m    # ON_LANE: rear axle relative to the reference point (m, < 0)
+        self.moved_m = moved_m    # ON_LANE: how far it moved along the lane in this step
+        self.poses = poses        # AT_POSE, PARKED: the plan's (M, 3) rear-axle poses
+        self.k = k                # AT_POSE, PARKED: the plan's current sample
+
+    def copy(self) -> "VehicleCommand":
+        return VehicleCommand(self.vehicle_id, self.kind, self.path, self.s, self.ahead_m, self.moved_m,
+                              self.poses, self.k)
+
+    def __repr__(self) -> str:
+        where = f"s={self.s:.3f}" if self.kind is CommandKind.ON_LANE else f"k={self.k}"
+        return f"VehicleCommand({self.vehicle_id!r}, {self.kind.name}, {where})"
 
     def pose(self) -> Pose2D:
         """The rear-axle pose the vehicle has after the step."""

@@ -41,7 +41,6 @@ OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FOR
 # Plain values of the hot loop (an Enum's .value is a descriptor call).
 _QUEUING, _MANEUVERING, _PARKED = Mode.QUEUING, Mode.MANEUVERING, Mode.PARKED
 _ON_LANE, _AT_POSE, _PARKED_CMD = CommandKind.ON_LANE, CommandKind.AT_POSE, CommandKind.PARKED
-_new_tuple = tuple.__new__
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
 RESOLUTIONS = ("proceed", "alternative", "replan", "central")  # the values deadlock.resolve may list
@@ -158,6 +157,7 @@ class Agent:
     moved_m: float = 0.0         # how far it moved along its lane in the last step (0 while yielding)
     legs: tuple[Leg, ...] = ()
     leg_index: int = 0
+    cmd: VehicleCommand | None = None  # its command, set anew every step (commands.py)
     _pose_cache: tuple[float, Pose2D] | None = None
     # (s, B, D) of the queuing body at s: a vehicle that yields keeps its cells for many steps
     _cells_cache: tuple[float, int, int] | None = None
@@ -194,6 +194,9 @@ class Agent:
     def command(self) -> VehicleCommand:
         """What the simulator must do with this vehicle after the step."""
         return commands_of([self])[0]
+
+    def __post_init__(self) -> None:
+        self.cmd = VehicleCommand(self.vehicle_id, _ON_LANE, self.lane_path, self.s, -self.ref_offset)
 
 
 @dataclass(slots=True)
@@ -582,14 +585,20 @@ class Controller:
 
 
 def commands_of(agents: list[Agent]) -> list[VehicleCommand]:
-    """`Agent.command` of each vehicle, built inline: this runs for every vehicle in every step.
-    tuple.__new__ with every field: a NamedTuple's own __new__ costs twice as much."""
-    new, command = _new_tuple, VehicleCommand
-    return [new(command, (a.vehicle_id, _ON_LANE, a.lane_path, a.s, -a.ref_offset, a.moved_m, None, 0))
-            if a.mode is _QUEUING else
-            new(command, (a.vehicle_id, _AT_POSE if a.mode is _MANEUVERING else _PARKED_CMD, None, 0.0, 0.0, 0.0,
-                          a.plan.poses, a.plan.k))
-            for a in agents]
+    """Each vehicle's command for the step just done, set in its own command object."""
+    out = []
+    append = out.append
+    for a in agents:
+        c = a.cmd
+        mode = a.mode
+        if mode is _QUEUING:
+            c.kind, c.path, c.s, c.moved_m = _ON_LANE, a.lane_path, a.s, a.moved_m
+        else:
+            plan = a.plan
+            c.kind = _AT_POSE if mode is _MANEUVERING else _PARKED_CMD
+            c.poses, c.k = plan.poses, plan.k
+        append(c)
+    return out
 
 
 def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:

@@ -168,7 +168,7 @@ class CoSimulation:
         released = self._released
         mirror = self._mirror_lot
         for cmd in commands:
-            vid, kind, path, s, ahead_m, moved_m, poses, k = cmd  # unpacked at once: cheaper than attributes
+            vid, kind = cmd.vehicle_id, cmd.kind
             if kind is _PARKED:
                 placements.pop(vid, None)
                 if vid in released:
@@ -179,13 +179,14 @@ class CoSimulation:
             if not mirror and (vid in released or self._release(cmd)):
                 continue
             if kind is _ON_LANE:
-                if not keeps_cruising(vid, moved_m):
-                    bridge.place(vid, Pose2D(*path.pose_ahead_scalar(s, ahead_m)), on_lane=True)
+                if not keeps_cruising(vid, cmd.moved_m):
+                    bridge.place(vid, Pose2D(*cmd.path.pose_ahead_scalar(cmd.s, cmd.ahead_m)), on_lane=True)
                 continue
+            poses = cmd.poses
             cached = placements.get(vid)
             if cached is None or cached[0] is not poses:  # a new maneuver: its SUMO placements at once
                 cached = placements[vid] = (poses, bridge.exact_placements(poses))
-            bridge.place_exact(vid, cached[1][k])
+            bridge.place_exact(vid, cached[1][cmd.k])
 
     def _release(self, cmd: VehicleCommand) -> bool:
         """sumo.mirror_lot = false: take a vehicle out of SUMO if no vehicle SUMO drives can meet it
