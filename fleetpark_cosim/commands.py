@@ -8,13 +8,15 @@ pose is computed only when asked for: SUMO moves a vehicle that cruises along a 
 itself).
 
 The controller keeps one command per vehicle and sets it anew in every step, so that the
-per-step loop allocates nothing per vehicle (a new object per vehicle and step cost the paper run
-about 5% of its time): a command describes the step it was returned in; `copy()` keeps it.
+per-step loop allocates nothing per vehicle (a new object per vehicle and step would cost the
+paper run about 5% of its time): a command describes the step it was returned in; `copy()`
+keeps it.
 """
 
 from __future__ import annotations
 
 from enum import Enum
+
 import numpy as np
 
 from .geometry import Pose2D

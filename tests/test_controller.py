@@ -491,3 +491,15 @@ def test_central_order_moves_nobody_when_no_single_back_out_frees_a_path(world):
     assert stalled
     assert any(d.startswith("central order") for d in failed)
     assert [(a.vehicle_id, a.s, a.plan.k if a.plan else None) for a in ctl.agents] == before
+
+
+def test_a_copied_command_keeps_its_step_while_the_vehicles_own_one_moves_on(world):
+    _, lot, _, _ = world
+    ctl, _ = make_controller(world, {"a": near_spot(lot, 19.5)})
+    ctl.admit("a", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
+    first = ctl.step(0.0).commands[0]
+    kept = first.copy()
+    second = ctl.step(0.1).commands[0]
+    assert second is first  # the vehicle's one command, set anew
+    assert second.s == pytest.approx(kept.s + 0.4) and kept.kind is CommandKind.ON_LANE
+    assert kept.pose() != second.pose()
