@@ -347,6 +347,11 @@ def _positive(key: str, value: float) -> None:
 ROW_SIDES = ("left", "right")  # a row's side in its aisle's driving direction; its index is the row Y
 
 
+def aisle_direction(index: int) -> int:
+    """+1 if the index-th aisle drives +x (the first does, from the gate), -1 if it drives back."""
+    return 1 if index % 2 == 0 else -1
+
+
 def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
     """Aisles and turns that join into one driving path, with rows that do not overlap."""
     if not lot.aisles:
@@ -371,7 +376,7 @@ def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
         gap = abs(b.center_y_m - a.center_y_m)
         # the rows facing each other across the gap between the two aisles' centre lines
         up = b.center_y_m > a.center_y_m
-        direction = 1 if i % 2 == 0 else -1
+        direction = aisle_direction(i)
         # the side of each aisle that faces the other: the same side, as b drives the other way
         side = "left" if up == (direction > 0) else "right"
         need = 2 * w + depth * ((side in a.rows) + (side in b.rows))

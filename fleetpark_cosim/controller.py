@@ -191,10 +191,6 @@ class Agent:
         self._pose_cache = (self.s, pose)
         return pose
 
-    def command(self) -> VehicleCommand:
-        """What the simulator must do with this vehicle after the step."""
-        return commands_of([self])[0]
-
     def __post_init__(self) -> None:
         self.cmd = VehicleCommand(self.vehicle_id, _ON_LANE, self.lane_path, self.s, -self.ref_offset)
 

@@ -27,7 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .config import ROW_SIDES, LotConfig, SpotRef, TurnConfig
+from .config import ROW_SIDES, LotConfig, SpotRef, TurnConfig, aisle_direction
 from .geometry import Rect
 
 
@@ -257,7 +257,7 @@ class LanePath:
 
     def s_of_x_in_aisle(self, aisle: Aisle, world_x: float) -> float:
         """Arc length at which the lane, inside `aisle`, passes world x (aisles are straight)."""
-        i = dict(self.aisle_pieces)[aisle.section]
+        i = self._piece_of[aisle.section]
         line = self.pieces[i]
         assert isinstance(line, Line)
         start = float(self._starts[i])
@@ -266,8 +266,12 @@ class LanePath:
 
     def aisle_span(self, section: str) -> tuple[float, float]:
         """The arc lengths (s0, s1) of the lane's straight piece in the aisle `section`."""
-        i = dict(self.aisle_pieces)[section]
+        i = self._piece_of[section]
         return float(self._starts[i]), float(self._starts[i + 1])
+
+    @cached_property
+    def _piece_of(self) -> dict[str, int]:
+        return dict(self.aisle_pieces)
 
 
 @dataclass(frozen=True)
@@ -322,10 +326,6 @@ class Lot:
         """A lane's name in the outputs and in policy.one_lane (lot.lane_names)."""
         return self.config.lane_names[0 if lane is LaneId.LEFT else 1]
 
-    def lane_named(self, name: str) -> LaneId:
-        """The lane with this name in lot.lane_names."""
-        return LaneId.LEFT if name == self.config.lane_names[0] else LaneId.RIGHT
-
     def spot_local_x(self, spot: Spot) -> float:
         """The spot centre's x in its aisle's local frame."""
         lx, _, _ = self.aisle(spot.section).to_local(spot.x_center, spot.y_center, 0.0)
@@ -352,7 +352,7 @@ def build_aisles(cfg: LotConfig) -> tuple[Aisle, ...]:
     aisles = []
     x = cfg.x_start_m
     for i, a in enumerate(cfg.aisles):
-        d = 1 if i % 2 == 0 else -1
+        d = aisle_direction(i)
         x_end = x + d * a.columns * cfg.spot_width_m
         rows = tuple(sorted(ROW_SIDES.index(side) for side in a.rows))
         aisles.append(Aisle(a.name, a.center_y_m, d, cfg.lane_width_m, x, x_end, a.columns, rows))
