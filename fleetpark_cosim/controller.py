@@ -159,8 +159,9 @@ class Agent:
     leg_index: int = 0
     cmd: VehicleCommand | None = None  # its command, set anew every step (commands.py)
     _pose_cache: tuple[float, Pose2D] | None = None
-    # (s, B, D) of the queuing body at s: a vehicle that yields keeps its cells for many steps
-    _cells_cache: tuple[float, int, int] | None = None
+    # (B, D) of the queuing body at s = _cells_s: a vehicle that yields keeps its cells for many steps
+    _cells_s: float = math.nan
+    _cells: tuple[int, int] = (0, 0)
 
     def body_bits(self) -> int:
         if self.mode is _MANEUVERING:
@@ -172,13 +173,12 @@ class Agent:
         """(B, D) of a queuing vehicle: its body, and its body swept over the next preview_m of its
         lane, capped at the maneuver start (eq. 5)."""
         s = self.s
-        cached = self._cells_cache
-        if cached is not None and cached[0] == s:
-            return cached[1], cached[2]
+        if s == self._cells_s:
+            return self._cells
         end = s + preview_m
-        body, reach = self.path.body_and_reach(s, end if end < self.s_start else self.s_start)
-        self._cells_cache = (s, body, reach)
-        return body, reach
+        cells = self.path.body_and_reach(s, end if end < self.s_start else self.s_start)
+        self._cells_s, self._cells = s, cells
+        return cells
 
     def pose(self) -> Pose2D:
         """The rear-axle pose (world frame)."""
@@ -297,7 +297,17 @@ class Controller:
         reach = 0
         reserve_all = self._reserve_all
         for i, a in enumerate(agents):
-            if a.mode is _MANEUVERING:
+            mode = a.mode
+            if mode is _QUEUING:
+                d = queue_reach[i]
+                reach |= d
+                if d & others[i]:
+                    why = _QUEUE_BODY
+                elif d & reserved:
+                    why = _QUEUE_MANEUVER
+                else:
+                    why = ""
+            elif mode is _MANEUVERING:
                 plan = a.plan
                 assert plan is not None
                 dm = plan.footprints.remaining[plan.k]
@@ -310,15 +320,6 @@ class Controller:
                     why = ""
                 if not why or reserve_all:
                     reserved |= dm
-            elif a.mode is _QUEUING:
-                d = queue_reach[i]
-                reach |= d
-                if d & others[i]:
-                    why = _QUEUE_BODY
-                elif d & reserved:
-                    why = _QUEUE_MANEUVER
-                else:
-                    why = ""
             else:
                 continue
             if not why:
@@ -340,22 +341,30 @@ class Controller:
         if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
             self._end_deadlock()
 
+        # Each vehicle waits or moves, and its command is set in the same pass: its kind and lane or
+        # plan change only with its leg or plan, so one that waits, or drives on along its lane leg,
+        # gets only its move; one that went through `_advance` gets its whole command.
         step_m = self.step_m
+        commands = []
         for i, a in enumerate(agents):
+            c = a.cmd
             if not go[i]:
                 a.wait_steps += 1
-                a.moved_m = 0.0
+                a.moved_m = c.moved_m = 0.0
             elif a.mode is _QUEUING and a.s + step_m < a.s_start - 1e-9:
                 before = a.s  # eq. (1), short of the maneuver start: _advance without its checks
-                a.s = before + step_m
-                a.moved_m = a.s - before
+                a.s = c.s = before + step_m
+                a.moved_m = c.moved_m = a.s - before
             else:
                 self._advance(a, t_s, out)
-        for a in out.parked:
-            agents.remove(a)
-        commands = commands_of(agents)
+                _set_command(a)
+                if a.mode is _PARKED:
+                    continue  # its command goes after those of the vehicles still active
+            commands.append(c)
         if out.parked:
-            commands += commands_of(out.parked)
+            for a in out.parked:
+                agents.remove(a)
+            commands += [a.cmd for a in out.parked]
         out.commands = commands
         return out
 
@@ -581,20 +590,22 @@ class Controller:
 
 
 def commands_of(agents: list[Agent]) -> list[VehicleCommand]:
-    """Each vehicle's command for the step just done, set in its own command object."""
-    out = []
-    append = out.append
+    """Each vehicle's command for the step just done, set whole in its own command object (the
+    steps that resolve a deadlock or run the central order, where any vehicle's plan may change)."""
     for a in agents:
-        c = a.cmd
-        mode = a.mode
-        if mode is _QUEUING:
-            c.kind, c.path, c.s, c.moved_m = _ON_LANE, a.lane_path, a.s, a.moved_m
-        else:
-            plan = a.plan
-            c.kind = _AT_POSE if mode is _MANEUVERING else _PARKED_CMD
-            c.poses, c.k = plan.poses, plan.k
-        append(c)
-    return out
+        _set_command(a)
+    return [a.cmd for a in agents]
+
+
+def _set_command(a: Agent) -> None:
+    """A vehicle's whole command from its state after the step."""
+    c = a.cmd
+    if a.mode is _QUEUING:
+        c.kind, c.path, c.s, c.moved_m = _ON_LANE, a.lane_path, a.s, a.moved_m
+    else:
+        plan = a.plan
+        c.kind = _AT_POSE if a.mode is _MANEUVERING else _PARKED_CMD
+        c.poses, c.k = plan.poses, plan.k
 
 
 def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:

@@ -74,18 +74,15 @@ def union_prefix(bits: Sequence[int]) -> list[int]:
 
 def union_except(bits: Sequence[int]) -> list[int]:
     """out[k] = the union of every bits[j] but bits[k] (e.g. the bodies of all other vehicles,
-    eqs. 5a, 6a), in O(n) ORs: a suffix union, then a running prefix union."""
-    n = len(bits)
-    out = [0] * n
-    acc = 0
-    for k in range(n - 1, 0, -1):  # out[k - 1] = bits[k] | ... | bits[-1], for now
-        acc |= bits[k]
-        out[k - 1] = acc
-    acc = 0
-    for k in range(1, n):
-        acc |= bits[k - 1]
-        out[k] |= acc
-    return out
+    eqs. 5a, 6a), in one pass: a cell is in out[k] if it is in some bits[j] and not in bits[k], or
+    in bits[k] and in another bits[j] too (`shared`, empty while the bodies do not overlap)."""
+    union = shared = 0
+    for b in bits:
+        shared |= union & b
+        union |= b
+    if shared:
+        return [(union ^ b) | (shared & b) for b in bits]
+    return [union ^ b for b in bits]
 
 
 def cells_of_bits(bits: int) -> np.ndarray:
@@ -325,6 +322,10 @@ class PathFootprints:
         self._bodies = _swept_bodies(grid, path, shape, self.s - self.ds / 2, self.s + self.ds / 2)
         self._levels = _sparse_table(self._bodies)
         self._direct_span = 1 << len(self._levels)  # spans below this are two lookups
+        # per span below _direct_span: the level whose two entries cover it, and the second's offset
+        self._span_rows: list[tuple[list[int], int]] = [(self._levels[0], 0)] + [
+            (self._levels[span.bit_length() - 1], (1 << (span.bit_length() - 1)) - 1)
+            for span in range(1, self._direct_span)]
 
     def __len__(self) -> int:
         return self.n
@@ -365,17 +366,17 @@ class PathFootprints:
     def body_and_reach(self, s: float, end: float) -> tuple[int, int]:
         """(body(index(s)), reach(index(s), index(end))) for end >= s in one call: the per-step
         lookup of a queuing vehicle, without the method calls of the three."""
-        inv, s0, n = self._inv_ds, self.s_min, self.n
-        k = (s - s0) * inv + 0.5
-        i = 0 if k < 1.0 else (n - 1 if k >= n else int(k))  # int() of NaN raises
-        k = (end - s0) * inv + 0.5
-        j = 0 if k < 1.0 else (n - 1 if k >= n else int(k))
-        span = j - i + 1
-        if 0 < span < self._direct_span:
-            level = span.bit_length() - 1
-            row = self._levels[level]
-            return self._bodies[i], row[i] | row[j - (1 << level) + 1]
-        return self._bodies[i], self.reach(i, j)
+        s0, inv = self.s_min, self._inv_ds
+        ks = (s - s0) * inv + 0.5
+        ke = (end - s0) * inv + 0.5
+        if 1.0 <= ks and ke < self.n:  # both inside the table, no clipping (NaN fails the test)
+            i, j = int(ks), int(ke)
+            span = j - i + 1
+            if 0 < span < self._direct_span:
+                row, back = self._span_rows[span]
+                return self._bodies[i], row[i] | row[j - back]
+        i = self.index(s)
+        return self._bodies[i], self.reach(i, self.index(end))
 
     def queue_reach(self, s: float, horizon_m: float, s_end: float) -> int:
         """D of eq. (5): the cells the body covers moving from s to min(s + horizon_m, s_end) (m)."""

@@ -185,6 +185,13 @@ def test_union_prefix_and_except_match_naive():
             e |= b if j != k else 0
         assert pre[k] == p and exc[k] == e
     assert union_except([5]) == [0] and union_except([]) == [] and union_prefix([]) == []
+    # bodies that share cells: a cell of k's own is in out[k] only if another body has it too
+    overlapping = [int(b) for b in rng.integers(1, 1 << 40, size=9)]
+    for k, e in enumerate(union_except(overlapping)):
+        naive = 0
+        for j, b in enumerate(overlapping):
+            naive |= b if j != k else 0
+        assert e == naive
 
 
 # --------------------------------------------------------------------------- rasterising
@@ -370,6 +377,8 @@ def test_body_and_reach_is_body_and_reach_of_the_indices(cfg, lot, grid, shape):
                                                                         rng.choice([0.0, 0.04, 6.0, 30.0], 200))]:
             i, j = t.index(s), t.index(s + length)
             assert t.body_and_reach(s, s + length) == (t.body(i), t.reach(i, j)), (s, length)
+        with pytest.raises(GridError, match="nan"):
+            t.body_and_reach(float("nan"), 0.0)
 
 
 def test_path_table_rejects_bad_ranges(lot, grid, shape):
