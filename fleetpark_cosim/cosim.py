@@ -26,7 +26,7 @@ from .context import LotContext, context_for
 from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
-from .geometry import Pose2D, rear_axle_to_center
+from .geometry import rear_axle_to_center
 from .layout import LaneId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
@@ -180,7 +180,7 @@ class CoSimulation:
                 continue
             if kind is _ON_LANE:
                 if not keeps_cruising(vid, cmd.moved_m):
-                    bridge.place(vid, Pose2D(*cmd.path.pose_ahead_scalar(cmd.s, cmd.ahead_m)), on_lane=True)
+                    bridge.place(vid, cmd.pose(), on_lane=True)
                 continue
             poses = cmd.poses
             cached = placements.get(vid)

@@ -11,11 +11,11 @@ import pytest
 
 from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.commands import CommandKind
+from fleetpark_cosim.commands import CommandKind, VehicleCommand
 from fleetpark_cosim.controller import (Controller, LaneLeg, ManeuverLeg, Replanned, StandLeg, maneuver_start_s,
                                         queue_shape)
 from fleetpark_cosim.frames import EventKind, Mode
-from fleetpark_cosim.geometry import body_corners, polygons_overlap
+from fleetpark_cosim.geometry import Pose2D, body_corners, polygons_overlap
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
 from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
@@ -503,3 +503,17 @@ def test_a_copied_command_keeps_its_step_while_the_vehicles_own_one_moves_on(wor
     assert second is first  # the vehicle's one command, set anew
     assert second.s == pytest.approx(kept.s + 0.4) and kept.kind is CommandKind.ON_LANE
     assert kept.pose() != second.pose()
+
+
+def test_an_on_lane_commands_pose_follows_its_lane_and_position(world):
+    """The pose of an on-lane command is made once per position (a waiting vehicle keeps it), and
+    anew when its lane path or position changes."""
+    _, lot, _, _ = world
+    left, right = lot.lane(LaneId.LEFT), lot.lane(LaneId.RIGHT)
+    c = VehicleCommand("a", CommandKind.ON_LANE, left, 40.0, -1.5)
+    first = c.pose()
+    assert first == Pose2D(*left.pose_ahead_scalar(40.0, -1.5)) and c.pose() is first
+    c.path = right  # the same arc length on the other lane
+    assert c.pose() == Pose2D(*right.pose_ahead_scalar(40.0, -1.5)) != first
+    c.s = 40.4
+    assert c.pose() == Pose2D(*right.pose_ahead_scalar(40.4, -1.5))

@@ -245,7 +245,7 @@ class VehicleRecord:
     seen: ApproachVehicle | None = None  # DRIVEN: last answer, reused while it stands
     piece: StraightPiece | None = None  # ON_LANE, CRUISING: its straight piece ...
     piece_pos_m: float = 0.0           # ... and its front's lane position there after the last placement
-    placements: int = 0                # placements on that piece in a row
+    placements: int = 0                # placements on that piece in a row (cruising steps without one not counted)
     speed_mps: float = 0.0             # CRUISING: the speed SUMO moves it at
     moved_step: int = -1               # the step whose moveToXY is pending (applied by the next step)
     own_type: str = ""                 # taken over: what hand_back restores
@@ -302,9 +302,12 @@ class SumoAdapter:
         self._get_distance = veh.getDistance
         self._move_to = veh.moveTo
         self._set_speed = veh.setSpeed
-        self._step = api.simulationStep
-        self._departed = api.simulation.getDepartedIDList
-        self._arrived = api.simulation.getArrivedIDList
+        # once per step each (libsumo's simulationStep adds only step listeners, which are not used)
+        sim = api.simulation
+        self._step = getattr(ext, "simulation_step", api.simulationStep)
+        self._get_time = getattr(ext, "simulation_getTime", sim.getTime)
+        self._departed = getattr(ext, "simulation_getDepartedIDList", sim.getDepartedIDList)
+        self._arrived = getattr(ext, "simulation_getArrivedIDList", sim.getArrivedIDList)
         self._lane_ids = api.lane.getLastStepVehicleIDs
         self._pieces = StraightPieces(road.pieces)
         self._gate_edge, self._gate_pos = road.gate.edge_id, road.gate.pos_m
@@ -392,7 +395,7 @@ class SumoAdapter:
         self._step()
         self._steps += 1
         # read once per step (callers ask often), without the float noise of repeated dt additions
-        self._time_s = round(self._api.simulation.getTime(), 9)
+        self._time_s = round(self._get_time(), 9)
         if self._leaving:
             for rec in self._leaving:
                 self._api.vehicle.remove(rec.vehicle_id, REMOVE_PARKING)
@@ -606,7 +609,6 @@ class SumoAdapter:
         if pos > rec.piece.end_m - 1e-6:
             return False  # it may leave the piece: let `place` locate it
         rec.piece_pos_m = pos
-        rec.placements += 1
         return True
 
     def hand_back(self, vehicle_id: str) -> None:
