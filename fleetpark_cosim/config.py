@@ -232,6 +232,49 @@ class RunConfig:
 
 
 @dataclass(frozen=True)
+class DemandConfig:
+    """Arrivals over a day and how long each vehicle stays (docs/model.md, "A day in the lot").
+
+    profile "constant" is the paper's Poisson process (arrivals.vehicles vehicles at the mean headway
+    arrivals.mean_headway_s); "piecewise" a non-homogeneous Poisson process whose rate is rates_per_h[i]
+    from times_s[i] to the next time (the last piece ends at end_s), drawn piece by piece.
+    """
+
+    profile: Literal["constant", "piecewise"] = "constant"
+    times_s: tuple[float, ...] = ()      # piecewise: start of each piece (s); the first is 0, increasing
+    rates_per_h: tuple[float, ...] = ()  # piecewise: arrivals per hour in each piece, >= 0
+    end_s: float = 0.0                   # piecewise: end of the last piece (s); no arrival after it
+    # each arrival's stay in its spot (parked to the request to leave): none (the paper: it never
+    # leaves), a fixed time, exponential or lognormal times of mean stay_mean_s, or a CSV of stays
+    stay: Literal["none", "fixed", "exponential", "lognormal", "csv"] = "none"
+    stay_mean_s: float = 3600.0          # fixed, exponential, lognormal: the mean stay (s)
+    stay_sigma: float = 0.5              # lognormal: standard deviation of the stay's logarithm
+    stay_csv: str = ""                   # csv: columns vehicle_id, stay_s (relative to the config file)
+    # vehicles parked at the start (lot.initially_free spots are free; the others, chosen at random from
+    # the run seed, are parked): none (they never leave), their remaining stay drawn uniformly from
+    # [0, initial_stay_max_s], or from the stay distribution
+    initial_departures: Literal["none", "uniform", "stay"] = "none"
+    initial_stay_max_s: float = 3600.0
+
+
+@dataclass(frozen=True)
+class DeparturesConfig:
+    """How a vehicle leaves: its exit maneuver, its lane, and its right of way (docs/model.md)."""
+
+    exit_library: str = "auto"           # the exit maneuvers (relative to the config file), or "auto": the
+                                         # cache's file for this geometry (maneuvers.cache_dir), built on first use
+    exit_offset_m: float = 6.0           # an exit ends with the rear axle this far past the spot centre, on the
+                                         # lane centre line, heading along the lane
+    exit_lane: Literal["own", "arrival"] = "own"  # own: the lane next to the spot's row; arrival: the lane it
+                                         # arrived on (vehicles parked at the start: their own)
+    # who goes first where a leaving and an arriving vehicle want the same cells (eqs. 5b, 6b): the
+    # leaving vehicle, as in ParkSim and AutoValetParking (it frees a spot and clears the aisle), or the arriving one
+    priority: Literal["leaving", "arriving"] = "leaving"
+    requests_until_s: float = 0.0        # no vehicle asks to leave at or after this time (s; the end of the
+                                         # day); 0: until timing.max_sim_time_s
+
+
+@dataclass(frozen=True)
 class ScenarioConfig:
     lot: LotConfig = field(default_factory=LotConfig)
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)
@@ -244,7 +287,14 @@ class ScenarioConfig:
     rules: RulesConfig = field(default_factory=RulesConfig)
     sumo: SumoConfig = field(default_factory=SumoConfig)
     run: RunConfig = field(default_factory=RunConfig)
+    demand: DemandConfig = field(default_factory=DemandConfig)
+    departures: DeparturesConfig = field(default_factory=DeparturesConfig)
     base_dir: str = "."                  # folder of the config file; set by the loader
+
+    @property
+    def has_departures(self) -> bool:
+        """Whether vehicles leave in this scenario (the paper's: no)."""
+        return self.demand.stay != "none" or self.demand.initial_departures != "none"
 
     def resolve_path(self, value: str) -> Path:
         """A config path made absolute against the config file's folder."""
@@ -394,6 +444,52 @@ def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
                               f"{turn.area_width_m} m turning area")
 
 
+def validate_demand(cfg: ScenarioConfig) -> None:
+    """The [demand] and [departures] sections: a rate profile that is a profile, stays that are stays."""
+    dem = cfg.demand
+    if dem.profile == "piecewise":
+        if not dem.times_s:
+            raise ConfigError("demand.times_s: a piecewise profile needs at least one piece")
+        if len(dem.rates_per_h) != len(dem.times_s):
+            raise ConfigError(f"demand.rates_per_h: {len(dem.rates_per_h)} rates for {len(dem.times_s)} "
+                              f"times (demand.times_s): need one rate per piece")
+        if dem.times_s[0] != 0.0:
+            raise ConfigError(f"demand.times_s[0]: the first piece must start at 0, got {dem.times_s[0]:g}")
+        for i, (a, b) in enumerate(zip(dem.times_s, dem.times_s[1:])):
+            if not b > a:
+                raise ConfigError(f"demand.times_s[{i + 1}]: {b:g} s is not after {a:g} s (times must increase)")
+        for i, r in enumerate(dem.rates_per_h):
+            if r < 0:
+                raise ConfigError(f"demand.rates_per_h[{i}]: must be >= 0, got {r:g}")
+        if not dem.end_s > dem.times_s[-1]:
+            raise ConfigError(f"demand.end_s: {dem.end_s:g} s is not after the last piece's start "
+                              f"({dem.times_s[-1]:g} s)")
+        if not any(r > 0 for r in dem.rates_per_h):
+            raise ConfigError("demand.rates_per_h: every rate is 0: no vehicle would arrive")
+    elif dem.times_s or dem.rates_per_h:
+        raise ConfigError("demand.times_s: a rate profile needs demand.profile = \"piecewise\"")
+    if dem.stay in ("fixed", "exponential", "lognormal") or dem.initial_departures == "stay":
+        if not dem.stay_mean_s > 0:
+            raise ConfigError(f"demand.stay_mean_s: must be positive, got {dem.stay_mean_s:g}")
+    if dem.stay == "lognormal" and not dem.stay_sigma > 0:
+        raise ConfigError(f"demand.stay_sigma: must be positive, got {dem.stay_sigma:g}")
+    if dem.stay == "csv":
+        if not dem.stay_csv:
+            raise ConfigError("demand.stay_csv: stay = \"csv\" needs the file of stays")
+        from .demand import read_stays_csv  # reads the file: its numbers, and (constant rate) every vehicle
+
+        ids = [f"v{i:03d}" for i in range(cfg.arrivals.vehicles)] if dem.profile == "constant" else []
+        read_stays_csv(cfg.resolve_path(dem.stay_csv), ids)
+    if dem.initial_departures == "stay" and dem.stay in ("none", "csv"):
+        raise ConfigError(f"demand.initial_departures: \"stay\" draws from the stay distribution, but "
+                          f"demand.stay is {dem.stay!r}")
+    if dem.initial_departures == "uniform" and not dem.initial_stay_max_s > 0:
+        raise ConfigError(f"demand.initial_stay_max_s: must be positive, got {dem.initial_stay_max_s:g}")
+    _positive("departures.exit_offset_m", cfg.departures.exit_offset_m)
+    if cfg.departures.requests_until_s < 0:
+        raise ConfigError(f"departures.requests_until_s: must be >= 0, got {cfg.departures.requests_until_s:g}")
+
+
 def validate(cfg: ScenarioConfig) -> None:
     """Reject impossible settings with a message naming the key."""
     lot, veh = cfg.lot, cfg.vehicle
@@ -447,7 +543,8 @@ def validate(cfg: ScenarioConfig) -> None:
     arr = cfg.arrivals
     if arr.vehicles < 1:
         raise ConfigError(f"arrivals.vehicles: must be at least 1, got {arr.vehicles}")
-    if arr.vehicles > lot.initially_free:
+    validate_demand(cfg)
+    if arr.vehicles > lot.initially_free and cfg.demand.profile == "constant" and not cfg.has_departures:
         raise ConfigError(f"arrivals.vehicles: {arr.vehicles} vehicles but only "
                           f"{lot.initially_free} free spots (lot.initially_free)")
     _positive("arrivals.mean_headway_s", arr.mean_headway_s)
@@ -493,7 +590,7 @@ def validate(cfg: ScenarioConfig) -> None:
 
 
 __all__ = [
-    "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "MAX_SEED",
+    "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "DemandConfig", "DeparturesConfig", "GridConfig", "LotConfig", "MAX_SEED",
     "ManeuverConfig",
     "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
     "TurnConfig", "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",

@@ -1,4 +1,4 @@
-"""`fleetpark maneuvers build | check | export`: the library's command line."""
+"""`fleetpark maneuvers build | check | build-exits | check-exits | export`: the libraries' command line."""
 
 from __future__ import annotations
 
@@ -54,6 +54,42 @@ def check_handler(args: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
+def build_exits_handler(args: argparse.Namespace) -> int:
+    """Solve every exit case, print the check table, write the exit library only if every check passes."""
+    from .exits import build_exits, exit_library_path
+
+    cfg = load_config(args.config)
+    t0 = time.perf_counter()
+    lib = build_exits(cfg)
+    print(_HEADER)
+    for m in lib:
+        print(_row(m, m.info.checks))
+    failed = lib.failed_cases()
+    if failed:
+        raise LibraryError(f"exit maneuver build failed its checks for {', '.join(c.name for c in failed)}; "
+                           f"library not written")
+    path = exit_library_path(cfg)
+    lib.save(path)
+    print(f"wrote {path} (exit library {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+def check_exits_handler(args: argparse.Namespace) -> int:
+    """Re-run every check on the stored exit library; exit 1 if any fails."""
+    from .exits import check_exit, load_exits
+
+    cfg = load_config(args.config)
+    lib = load_exits(cfg)
+    print(_HEADER)
+    ok = True
+    for m in lib:
+        report = check_exit(cfg, m)
+        ok &= report.passed
+        print(_row(m, report))
+    print(f"exit library {lib.library_id}: {'all checks passed' if ok else 'CHECKS FAILED'}")
+    return 0 if ok else 1
+
+
 def export_handler(args: argparse.Namespace) -> int:
     """Write one CSV per maneuver (maneuver frame) into OUT_DIR."""
     out_dir = ensure_writable_dir(Path(args.out_dir).expanduser().resolve(), "OUT_DIR")
@@ -70,6 +106,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sub = p.add_subparsers(dest="maneuvers_command", required=True)
     for name, handler, text in (("build", build_handler, "solve every maneuver and write the library"),
                                 ("check", check_handler, "re-run every check on the stored library"),
+                                ("build-exits", build_exits_handler,
+                                 "solve every exit maneuver (spot to lane) and write the exit library"),
+                                ("check-exits", check_exits_handler, "re-run every check on the exit library"),
                                 ("export", export_handler, "write one CSV per maneuver")):
         q = sub.add_parser(name, help=text)
         if name == "export":

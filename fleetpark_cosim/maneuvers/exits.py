@@ -1,0 +1,143 @@
+"""Exit maneuvers: from a parked pose in a spot out onto a lane, optimised and checked like the parking ones.
+
+An exit case is a parking case read the other way: `ManeuverCase(lane, row, pose)` names the lane the
+vehicle drives out onto, the row of its spot seen from that lane, and how it stands in the spot (a
+forward-parked car reverses out, a reverse-parked one drives out forward). In the maneuver frame
+(cases.py) the exit starts at the case's parked pose and ends on the lane's centre line at the lane's
+heading, `exit_offset_m` past the spot centre in the driving direction, standing.
+
+Each case is solved from scratch as the parking cases are (Hybrid A* warm start, the OBCA problem
+with IPOPT, the same checks: bounds, clearance between samples, start and end pose), and the eight
+exits are stored as a library file of their own (the same format as the parking library), so the
+parking library and its runs stay as they are. Its geometry hash adds the exit setting to the parking
+library's.
+"""
+
+from __future__ import annotations
+
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from ..config import ScenarioConfig
+from ..geometry import Pose2D
+from ..layout import geometry_hash
+from .cases import ALL_CASES, FrameGeometry, ManeuverCase
+from .checks import CheckReport, run_checks
+from .library import (AUTO, LibraryError, Maneuver, ManeuverInfo, ManeuverLibrary, _build_lock,
+                      _geometry_payload, _metadata)
+from .problem import Limits
+from .scene import optimization_scene
+from .solve import SearchFailed, solve_from
+
+EXIT_KIND = "exit"
+
+
+def exit_start_pose(geo: FrameGeometry, case: ManeuverCase) -> Pose2D:
+    """Where an exit starts: the case's parked pose in its spot."""
+    return geo.end_pose_of_case(case)
+
+
+def exit_end_pose(geo: FrameGeometry, case: ManeuverCase, exit_offset_m: float) -> Pose2D:
+    """Where an exit ends: on the lane centre line, exit_offset_m past the spot centre, at the lane heading."""
+    return Pose2D(exit_offset_m, geo.lane_y(case.lane), 0.0)
+
+
+def exit_geometry_hash(cfg: ScenarioConfig) -> str:
+    """Hash of every setting an exit maneuver depends on."""
+    return geometry_hash({**_geometry_payload(cfg), "kind": EXIT_KIND,
+                          "exit_offset_m": cfg.departures.exit_offset_m})
+
+
+def build_exit_case(cfg: ScenarioConfig, case: ManeuverCase) -> Maneuver:
+    """Solve one exit case (warm-start search, optimization, checks); raises LibraryError."""
+    geo = FrameGeometry.from_config(cfg)
+    start, goal = exit_start_pose(geo, case), exit_end_pose(geo, case, cfg.departures.exit_offset_m)
+    try:
+        sol = solve_from(cfg, geo, start, goal, case.row_sign, optimization_scene(geo, case.row_sign))
+    except SearchFailed as exc:
+        raise LibraryError(f"exit maneuver {case.name}: the warm-start search failed ({exc})") from None
+    ocp = sol.ocp
+    n = len(ocp.controls)
+    t = ocp.h * np.arange(n + 1)
+    steer = np.concatenate([ocp.controls[:, 0], ocp.controls[-1:, 0]])
+    accel = np.concatenate([ocp.controls[:, 1], [0.0]])
+    s = ocp.states
+    info = ManeuverInfo(ocp.status, ocp.success, ocp.iterations, ocp.solve_time_s, ocp.objective,
+                        sol.warm_start_time_s, sol.warm.path.expansions, sol.warm.path.gear_changes,
+                        sol.tightening_m, sol.boundary_m, sol.checks)
+    return Maneuver(case, t, s[:, 0].copy(), s[:, 1].copy(), s[:, 2].copy(), s[:, 3].copy(), steer, accel, info)
+
+
+def check_exit(cfg: ScenarioConfig, m: Maneuver) -> CheckReport:
+    """Re-run every check on a stored exit maneuver's samples."""
+    geo = FrameGeometry.from_config(cfg)
+    return run_checks(m.states, m.controls, m.sample_time_s, exit_start_pose(geo, m.case),
+                      exit_end_pose(geo, m.case, cfg.departures.exit_offset_m), m.case.row_sign, geo,
+                      Limits.from_vehicle(cfg.vehicle), m.info.solver_success)
+
+
+def _worker(args: tuple[ScenarioConfig, str]) -> Maneuver:
+    cfg, name = args
+    return build_exit_case(cfg, ManeuverCase.from_name(name))
+
+
+def build_exits(cfg: ScenarioConfig, processes: int | None = None) -> ManeuverLibrary:
+    """Solve the 8 exit cases (in parallel processes) into a library of exits."""
+    n = processes if processes is not None else cfg.maneuvers.build_processes
+    if n < 1:
+        raise LibraryError(f"maneuvers.build_processes: must be at least 1, got {n}")
+    jobs = [(cfg, c.name) for c in ALL_CASES]
+    if n == 1:
+        built = [_worker(j) for j in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork")) as pool:
+            built = list(pool.map(_worker, jobs))
+    meta = _metadata(cfg)
+    meta["kind"] = EXIT_KIND
+    meta["exit_offset_m"] = cfg.departures.exit_offset_m
+    meta["frame"] = ("maneuver frame of the spot the vehicle leaves (docs/maneuvers.md); an exit starts at the "
+                     "case's parked pose and ends on the lane centre line at exit_offset_m, heading 0")
+    return ManeuverLibrary({m.case: m for m in built}, exit_geometry_hash(cfg), meta)
+
+
+def exit_library_path(cfg: ScenarioConfig) -> Path:
+    """The exit library a config uses: departures.exit_library, or with "auto" the cache's file."""
+    if cfg.departures.exit_library == AUTO:
+        return cfg.resolve_path(cfg.maneuvers.cache_dir) / f"exits_{exit_geometry_hash(cfg)}.json"
+    return cfg.resolve_path(cfg.departures.exit_library)
+
+
+def load_exits(cfg: ScenarioConfig) -> ManeuverLibrary:
+    """The exit library of cfg, refused unless built for its geometry ("auto": built on first use)."""
+    path = exit_library_path(cfg)
+    if cfg.departures.exit_library == AUTO and not path.is_file():
+        with _build_lock(path):
+            if not path.is_file():
+                print(f"building the exit maneuvers for geometry {exit_geometry_hash(cfg)} into {path}",
+                      file=sys.stderr)
+                built = build_exits(cfg)
+                failed = built.failed_cases()
+                if failed:
+                    raise LibraryError(f"exit maneuver build failed its checks for "
+                                       f"{', '.join(c.name for c in failed)}; library not written")
+                built.save(path)
+    lib = ManeuverLibrary.read(path)
+    expected = exit_geometry_hash(cfg)
+    if lib.metadata.get("kind") != EXIT_KIND:
+        raise LibraryError(f"{path}: not an exit maneuver library; run `fleetpark maneuvers build-exits`")
+    if lib.geometry_hash != expected:
+        raise LibraryError(f"{path}: built for geometry {lib.geometry_hash}, the config has {expected}; "
+                           f"run `fleetpark maneuvers build-exits` to rebuild it")
+    missing = [c.name for c in ALL_CASES if c not in lib.maneuvers]
+    if missing:
+        raise LibraryError(f"{path}: missing exit cases {', '.join(missing)}; run `fleetpark maneuvers build-exits`")
+    return lib
+
+
+__all__ = ["build_exit_case", "build_exits", "check_exit", "exit_end_pose", "exit_geometry_hash",
+           "exit_library_path", "exit_start_pose", "load_exits", "replace"]
