@@ -13,12 +13,15 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .controller import Replanned, maneuver_start_s, queue_reference_offset, queue_shape
-from .config import ArrivalConfig, ConfigError, DeadlockConfig, PolicyConfig, RunConfig, ScenarioConfig
+from .config import (ArrivalConfig, ConfigError, DeadlockConfig, DemandConfig, PolicyConfig, RunConfig,
+                     ScenarioConfig)
 from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot, build_lot
 from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
 from .playback import playback_poses
+from .departures import ExitManeuvers, check_exitable_spots, leaving_tail_m
+from .maneuvers.exits import load_exits
 
 
 @dataclass
@@ -60,6 +63,7 @@ class LotContext:
     grid: Grid
     paths: dict[LaneId, PathFootprints]
     maneuvers: LibraryManeuvers
+    exits: ExitManeuvers | None = None   # only in scenarios where vehicles leave (departures.py)
 
     @property
     def library_id(self) -> str:
@@ -70,7 +74,8 @@ def context_for(cfg: ScenarioConfig) -> LotContext:
     """The shared context of cfg's lot, built on first use in this process."""
     # Only the lot-level settings key the cache: runs differing in policy, arrivals or seed share it.
     key = replace(cfg, run=RunConfig(), arrivals=ArrivalConfig(), policy=PolicyConfig(),
-                  deadlock=DeadlockConfig())
+                  deadlock=DeadlockConfig(),
+                  demand=DemandConfig(stay="fixed") if cfg.has_departures else DemandConfig())
     return _cached_context(key)
 
 
@@ -87,14 +92,20 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
     if cfg.grid.footprint_s_min_m > takeover_s:
         raise ConfigError(f"grid.footprint_s_min_m: {cfg.grid.footprint_s_min_m} m starts after the takeover "
                           f"pose (rear axle at s = {takeover_s:.2f} m)")
-    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m, lot.lane(lane).length,
-                                  cfg.grid.footprint_ds_m)
+    # leaving vehicles drive on past the outlet until their rear has left the lot
+    tail = leaving_tail_m(cfg) if cfg.has_departures else 0.0
+    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m,
+                                  lot.lane(lane).length + tail, cfg.grid.footprint_ds_m)
              for lane in LaneId}
     check_reachable_spots(cfg, lot)
     library = ManeuverLibrary.load(cfg)
     maneuvers = LibraryManeuvers(cfg, lot, grid, library)
     check_takeover_line(cfg, lot, grid, maneuvers)
-    return LotContext(lot, grid, paths, maneuvers)
+    exits = None
+    if cfg.has_departures:
+        check_exitable_spots(cfg, lot)
+        exits = ExitManeuvers(cfg, lot, grid, load_exits(cfg))
+    return LotContext(lot, grid, paths, maneuvers, exits)
 
 
 def check_reachable_spots(cfg: ScenarioConfig, lot: Lot) -> None:

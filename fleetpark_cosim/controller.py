@@ -117,7 +117,23 @@ class StandLeg:
     spot: Spot
 
 
-Leg = LaneLeg | ManeuverLeg | StandLeg
+@dataclass(frozen=True, slots=True)
+class ExitLeg:
+    """Replay the exit maneuver out of `spot` onto the lane (departures.py); the spot is free for
+    allocation from sample `free_k` on, the first at which the body is out of the spot."""
+
+    spot: Spot
+    poses: np.ndarray
+    footprints: ManeuverFootprints
+    free_k: int
+
+
+@dataclass(frozen=True, slots=True)
+class OutletLeg:
+    """Past the outlet: the vehicle leaves the lot (the simulator drives it on)."""
+
+
+Leg = LaneLeg | ManeuverLeg | StandLeg | ExitLeg | OutletLeg
 
 
 def parking_legs(lane_path: LanePath, footprints: PathFootprints, s0: float, s_start: float,
@@ -158,6 +174,9 @@ class Agent:
     legs: tuple[Leg, ...] = ()
     leg_index: int = 0
     cmd: VehicleCommand | None = None  # its command, set anew every step (commands.py)
+    leaving: bool = False        # on its way out of the lot (departures.py)
+    free_k: int = -1             # leaving: the exit sample from which its spot is free
+    exit_start_s: float | None = None  # leaving: when its exit maneuver first moved
     _pose_cache: tuple[float, Pose2D] | None = None
     # (s, B, D) of the queuing body at s: a vehicle that yields keeps its cells for many steps
     _cells_cache: tuple[float, int, int] | None = None
@@ -201,6 +220,7 @@ class StepOutcome:
 
     events: list[Event] = field(default_factory=list)
     parked: list[Agent] = field(default_factory=list)
+    left: list[Agent] = field(default_factory=list)   # vehicles that passed the outlet in this step
     # one per vehicle in the lot: those still active in priority order, then those that parked
     commands: list[VehicleCommand] = field(default_factory=list)
     deadlock: bool = False
@@ -353,6 +373,8 @@ class Controller:
                 self._advance(a, t_s, out)
         for a in out.parked:
             agents.remove(a)
+        for a in out.left:
+            agents.remove(a)
         commands = commands_of(agents)
         if out.parked:
             commands += commands_of(out.parked)
@@ -375,8 +397,31 @@ class Controller:
             return
         assert a.plan is not None
         a.plan.k += 1
+        if a.leaving:
+            self._exit_progress(a, t_s, out)
         if a.plan.finished:
             self._next_leg(a, t_next, out)
+
+    def _exit_progress(self, a: Agent, t_s: float, out: StepOutcome) -> None:
+        """A leaving vehicle's exit moved: note its start, and free its spot once its body is out."""
+        assert a.plan is not None
+        if a.exit_start_s is None:
+            a.exit_start_s = round(t_s, 9)
+            out.events.append(Event(a.exit_start_s, a.vehicle_id, EventKind.EXIT_START,
+                                    f"pose={a.pose_choice.value} samples={len(a.plan.poses)}"))
+        if a.free_k >= 0 and a.plan.k >= a.free_k:
+            a.free_k = -1
+            self.lot_state.release(a.spot)
+            out.events.append(Event(round(t_s + self.cfg.timing.dt_s, 9), a.vehicle_id, EventKind.SPOT_FREED,
+                                    f"spot={a.spot.spot_id}"))
+
+    def request_departure(self, agent: Agent, t_s: float) -> Event:
+        """A parked vehicle asks to leave: it enters the active set on its exit leg, which starts (by the
+        rules of eqs. 6a, 6b) once its remaining exit maneuver is clear (departures.leaving_agent)."""
+        self.agents.append(agent)
+        self.agents.sort(key=_by_priority)
+        return Event(t_s, agent.vehicle_id, EventKind.DEPARTURE_REQUESTED,
+                     f"spot={agent.spot.spot_id} lane={self.lot.lane_name(agent.lane)} pose={agent.pose_choice.value}")
 
     def back_to_lane_leg(self, a: Agent) -> None:
         """A maneuvering vehicle that backed out of its maneuver onto its lane (deadlock/central.py)
@@ -388,6 +433,16 @@ class Controller:
         a.lane_path, a.path, a.s, a.s_start = leg.path, leg.footprints, leg.s_to, leg.s_to
         a.plan = None
 
+    def back_to_exit_leg(self, a: Agent) -> None:
+        """A leaving vehicle that backed from its lane into its exit maneuver (deadlock/central.py) is on
+        its exit leg again (at the sample the caller sets)."""
+        a.leg_index -= 1
+        leg = a.legs[a.leg_index]
+        assert isinstance(leg, ExitLeg), leg
+        a.mode = Mode.MANEUVERING
+        a.s = a.s_start = a.legs[a.leg_index + 1].s_from
+        a.plan = ManeuverPlan(leg.poses, leg.footprints)
+
     def _next_leg(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         """The current leg is done at t_s: begin the next one."""
         a.leg_index += 1
@@ -398,6 +453,12 @@ class Controller:
             a.plan = None
         elif isinstance(leg, ManeuverLeg):
             self._start_maneuver(a, t_s, out)
+        elif isinstance(leg, ExitLeg):
+            a.plan = ManeuverPlan(leg.poses, leg.footprints)
+            a.mode = Mode.MANEUVERING
+        elif isinstance(leg, OutletLeg):
+            out.left.append(a)
+            out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.LEFT, ""))
         else:
             a.mode = Mode.PARKED
             out.parked.append(a)
@@ -513,6 +574,8 @@ class Controller:
     def _apply_resolution(self, how: str, a: Agent) -> tuple[bool, str]:
         """Try one resolution on one vehicle: (applied, what happened)."""
         assert a.plan is not None
+        if a.leaving:
+            return False, ""  # an exit has no alternative and is not re-planned: "central" moves it
         if how == "alternative":
             # The library's alternative starts where this one did: only possible before the vehicle moved.
             if a.alternative_used or a.plan.k != 0:

@@ -23,6 +23,9 @@ from .arrivals import Arrival, make_arrivals, run_streams
 from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
+from .day import DayLog
+from .demand import arrival_stays, demand_streams, make_demand_arrivals, parked_at_start
+from .departures import DepartureSchedule, leaving_agent
 from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
@@ -32,12 +35,14 @@ from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_f
                       vehicles_frame, write_run_folder)
 from .sumo.adapter import SumoAdapter
 from .sumo.bridge import open_lot_sumo
-from .sumo.network import ensure_network, unreachable_past_gate_m
+from .sumo.network import EXIT_EDGE, ensure_network, sumo_lane_index, unreachable_past_gate_m
 
 
-_OUTSIDE, _QUEUING = Mode.OUTSIDE, Mode.QUEUING  # plain values for the per-step loops
+_OUTSIDE, _QUEUING, _MANEUVERING = Mode.OUTSIDE, Mode.QUEUING, Mode.MANEUVERING  # plain values for the loops
+_EXITING, _LEAVING = Mode.EXITING, Mode.LEAVING
 _ON_LANE, _PARKED = CommandKind.ON_LANE, CommandKind.PARKED
 CAPTURE_BATCH_STEPS = 1000  # steps captured before they go to the run folder's buffers and the recorder
+EXIT_ROUTE_ID = "fleet_exit"  # SUMO route of a vehicle that left the lot: the exit road alone
 
 
 class RunStatus(str, Enum):
@@ -68,7 +73,8 @@ class CoSimulation:
         self.ctx = ctx
         streams = run_streams(cfg.run.seed)
         self.occupied = initial_occupancy(ctx.lot, cfg.lot.initially_free, streams["occupancy"])
-        self.arrivals: list[Arrival] = make_arrivals(cfg, streams)
+        dstreams = demand_streams(cfg.run.seed)
+        self.arrivals: list[Arrival] = make_demand_arrivals(cfg, streams, dstreams)
         self.by_id = {a.vehicle_id: a for a in self.arrivals}
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
@@ -76,6 +82,13 @@ class CoSimulation:
         records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, ctx.lot.lane_name(a.lane), a.pose.value)
                    for a in self.arrivals}
         self.log = RunLog(records, detailed)
+        # Vehicles that leave (docs/model.md, "A day in the lot"); None in the paper's scenarios.
+        self.day: DayLog | None = None
+        self.schedule: DepartureSchedule | None = None
+        self._leaving: set[str] = set()        # vehicles that asked to leave (SUMO does not see them in the lot)
+        self._held: list[tuple[str, Pose2D]] = []  # at the takeover line, waiting for a free spot
+        if cfg.has_departures:
+            self._setup_departures(dstreams)
         if detailed:
             g = ctx.grid
             self.log.occupancy = OccupancyBuffer(g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny)
@@ -113,7 +126,8 @@ class CoSimulation:
         try:
             n = len(self.arrivals)
             max_t = self.cfg.timing.max_sim_time_s
-            while self.n_parked < n:
+            schedule = self.schedule
+            while self.n_parked < n or (schedule is not None and schedule.open):
                 if self.bridge.time_s >= max_t - 1e-9:
                     self.status = RunStatus.TIMEOUT
                     break
@@ -138,6 +152,9 @@ class CoSimulation:
         t = bridge.time_s
         events: list[Event] = []
         self._note_arrivals(t, events)
+        if self.schedule is not None:
+            self._request_departures(t, events)
+            self._admit_held(t, events)
         self._take_over(t, events)
         in_lot = None
         if self.capture is not None:
@@ -154,6 +171,8 @@ class CoSimulation:
         self._forward_to_sumo(outcome.commands)
         for agent in outcome.parked:
             self._record_parked(agent)
+        if self.schedule is not None:
+            self._departure_step(t, outcome, events)
         if self.capture is not None:
             self._log_step(t, in_lot, outcome, events)
         return outcome.stalled
@@ -167,8 +186,11 @@ class CoSimulation:
         placements = self._placements
         released = self._released
         mirror = self._mirror_lot
+        leaving = self._leaving
         for cmd in commands:
             vid, kind = cmd.vehicle_id, cmd.kind
+            if leaving and vid in leaving:
+                continue  # in the lot SUMO does not see it; it enters SUMO at the outlet (_departure_step)
             if kind is _PARKED:
                 placements.pop(vid, None)
                 if vid in released:
@@ -209,21 +231,29 @@ class CoSimulation:
         """Allocation mode for vehicles at the takeover line."""
         line_m = self.takeover_m + 1e-9
         for av in self.bridge.due_for_takeover(line_m):
-            arrival = self.by_id[av.vehicle_id]
             self.bridge.take_over(av.vehicle_id)
-            lane_path = self.ctx.lot.lane(arrival.lane)
-            s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)
-            agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
-                                                 s0, t)
-            self.entered.add(av.vehicle_id)
-            rec = self.log.records[av.vehicle_id]
-            rec.enter_lot_s = t
-            rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section, agent.spot.X, agent.spot.Y,
-                                                      agent.spot.spot_id)
-            events.append(event)
-            if self.recorder is not None:
-                self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
+            if self.schedule is not None and (self._held or not self.lot_state.has_free_spot()):
+                self._held.append((av.vehicle_id, av.pose))  # the lot is full: it waits at the line
+                self.bridge.place(av.vehicle_id, av.pose, on_lane=True)
+                continue
+            self._admit(av.vehicle_id, av.pose, t, events)
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
+        """Allocation mode for one vehicle at the takeover line, rear axle at `pose`."""
+        arrival = self.by_id[vehicle_id]
+        lane_path = self.ctx.lot.lane(arrival.lane)
+        s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, pose.x + self.controller.ref_offset)
+        agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
+                                             s0, t)
+        self.entered.add(vehicle_id)
+        rec = self.log.records[vehicle_id]
+        rec.enter_lot_s = t
+        rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section, agent.spot.X, agent.spot.Y,
+                                                  agent.spot.spot_id)
+        events.append(event)
+        if self.recorder is not None:
+            self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
 
     def _note_arrivals(self, t: float, events: list[Event]) -> None:
         """Arrival at the system (t0): joining the outside queue, or the gate if there is none."""
@@ -231,6 +261,78 @@ class CoSimulation:
             a = self.arrivals[self.n_arrived]
             events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
             self.n_arrived += 1
+
+    # ------------------------------------------------------------------ departures (docs/model.md)
+    def _setup_departures(self, dstreams: dict) -> None:
+        """Stays, the vehicles parked at the start, the schedule of requests, the day's log."""
+        cfg = self.cfg
+        until = cfg.departures.requests_until_s or cfg.timing.max_sim_time_s
+        self.schedule = DepartureSchedule(until)
+        self.stays = arrival_stays(cfg, self.arrivals, dstreams)
+        initial = parked_at_start(cfg, self.ctx.lot, self.occupied, dstreams)
+        self.day = DayLog(initial, cfg.timing.dt_s)
+        self._parked_info: dict[str, tuple] = {}   # parked vehicle -> (spot, pose, lane it arrived on)
+        lot = self.ctx.lot
+        for p in initial:
+            spot = lot.spots[p.spot_id]
+            rec = VehicleRecord(p.vehicle_id, None, "", p.pose.value, section=spot.section, X=spot.X, Y=spot.Y,
+                                spot_id=spot.spot_id, parked_at_start=True, stay_s=p.departure_s)
+            self.log.records[p.vehicle_id] = rec
+            self._parked_info[p.vehicle_id] = (spot, p.pose, None)
+            self.schedule.schedule(p.vehicle_id, p.departure_s)
+        for vid, stay in self.stays.items():
+            self.log.records[vid].stay_s = round(stay, 6)
+        self._request_order = 0
+
+    def _request_departures(self, t: float, events: list[Event]) -> None:
+        """Parked vehicles whose time has come ask to leave."""
+        for vid in self.schedule.due(t):
+            spot, pose, lane = self._parked_info.pop(vid)
+            agent = leaving_agent(self.controller, self.ctx.exits, self.ctx.paths, vid, spot, pose, lane,
+                                  self._request_order)
+            self._request_order += 1
+            self._leaving.add(vid)
+            events.append(self.controller.request_departure(agent, t))
+            rec = self.log.records[vid]
+            rec.request_s = t
+            rec.exit_lane = self.ctx.lot.lane_name(agent.lane)
+            if self.recorder is not None:
+                self.recorder.log_plan(t, vid, _centres(agent.plan.poses, self.shape))
+
+    def _admit_held(self, t: float, events: list[Event]) -> None:
+        """Vehicles waiting at the takeover line enter, in arrival order, as spots become free."""
+        while self._held and self.lot_state.has_free_spot():
+            vid, pose = self._held.pop(0)
+            self._admit(vid, pose, t, events)
+        for vid, pose in self._held:
+            self.bridge.place(vid, pose, on_lane=True)
+
+    def _departure_step(self, t: float, outcome: StepOutcome, events: list[Event]) -> None:
+        """After the controller's step: vehicles that parked get their departure time, those past the
+        outlet enter SUMO on the exit road, and the day's counts are sampled."""
+        dt = self.cfg.timing.dt_s
+        for agent in outcome.parked:
+            vid = agent.vehicle_id
+            self._parked_info[vid] = (agent.spot, agent.pose_choice, agent.lane)
+            stay = self.stays.get(vid)
+            if stay is not None:
+                step = math.ceil((self.log.records[vid].parked_s + stay) / dt - 1e-9)
+                self.schedule.schedule(vid, round(step * dt, 9))
+        for e in outcome.events:
+            if e.kind is EventKind.SPOT_FREED:
+                self.log.records[e.vehicle_id].spot_freed_s = e.t_s
+        for agent in outcome.left:
+            rec = self.log.records[agent.vehicle_id]
+            rec.outlet_s = round(t + dt, 9)
+            rec.exit_start_s = agent.exit_start_s
+            rec.time_to_leave_s = round(rec.outlet_s - rec.request_s, 9)
+            rec.wait_s = round(rec.wait_s + agent.wait_steps * dt, 9)
+            self.schedule.left += 1
+            lane_length = agent.lane_path.length
+            front_m = agent.s - agent.ref_offset + self.shape.front_m - lane_length
+            self.bridge.reenter(agent.vehicle_id, EXIT_ROUTE_ID, [EXIT_EDGE], sumo_lane_index(agent.lane),
+                                front_m, agent.moved_m / dt)
+        self.day.sample(t, self.lot_state, len(self.ctx.lot.always_occupied))
 
     def _plan_xy(self, agent: Agent) -> np.ndarray:
         """Body-centre points of a vehicle's remaining plan: its lane up to the maneuver start, then the maneuver."""
@@ -260,8 +362,14 @@ class CoSimulation:
             else:  # past the gate and still driven by SUMO
                 rows.append((t, vid, _OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
         cap.yielding.extend([False] * len(outside))
+        for vid, pose in self._held:  # standing at the takeover line
+            rows.append((t, vid, _OUTSIDE, pose, EXPLICIT, 0.0))
+            cap.yielding.append(False)
         for a in self.controller.agents:
-            if a.mode is _QUEUING:
+            if a.leaving:
+                rows.append((t, a.vehicle_id, _EXITING if a.mode is _MANEUVERING else _LEAVING, a.pose(),
+                             EXPLICIT, 0.0))
+            elif a.mode is _QUEUING:
                 rows.append((t, a.vehicle_id, _QUEUING, None, lane_of[a.vehicle_id], a.s))
             else:
                 rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
@@ -280,6 +388,8 @@ class CoSimulation:
         cap = self.capture
         assert cap is not None
         self.log.events.extend(events)
+        if self.day is not None:
+            self.day.event_leaving.extend(e.vehicle_id in self._leaving for e in events)
         rows = cap.rows
         cap.yielding.extend([a.yielding for a in in_lot])
         bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
@@ -329,6 +439,9 @@ class CoSimulation:
             "sumo_teleports": self.sumo_counters.teleports if self.sumo_counters else None,
             "sumo_emergency_braking": self.sumo_counters.emergency_braking if self.sumo_counters else None,
         }
+        if self.day is not None:
+            settings["demand"] = to_dict(cfg.demand)
+            results.update(self.day.results(self.log.records, self.sim_time_s, self.schedule))
         return {"settings": settings, "results": results}
 
 
@@ -369,7 +482,11 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) 
     if out_dir is not None:
         log = sim.log
         records = [log.records[a.vehicle_id] for a in sim.arrivals]
-        write_run_folder(Path(out_dir), summary, vehicles_frame(records),
+        day = sim.day
+        if day is not None:
+            records += [log.records[p.vehicle_id] for p in day.parked_at_start]
+        write_run_folder(Path(out_dir), summary, vehicles_frame(records, departures=day is not None),
                          spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                         log.trajectories.to_frame(), events_frame(log.events), log.occupancy)
+                         log.trajectories.to_frame(),
+                         events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
     return summary

@@ -20,6 +20,8 @@ class Mode(str, Enum):
     QUEUING = "queuing"          # in the lot on its lane, eq. (1)
     MANEUVERING = "maneuvering"  # replaying its parking maneuver
     PARKED = "parked"
+    EXITING = "exiting"          # replaying its exit maneuver out of its spot (a leaving vehicle)
+    LEAVING = "leaving"          # on its lane to the outlet (a leaving vehicle)
 
 
 class EventKind(str, Enum):
@@ -33,6 +35,10 @@ class EventKind(str, Enum):
     RESOLUTION_FAILED = "resolution_failed"  # a resolution could not be applied (detail says why)
     UNRESOLVED = "unresolved"    # the resolution failed; the run ends stalled
     PARKED = "parked"
+    DEPARTURE_REQUESTED = "departure_requested"  # a parked vehicle asks to leave
+    EXIT_START = "exit_start"    # its exit maneuver moves for the first time
+    SPOT_FREED = "spot_freed"    # its body is out of its spot: the spot is free for allocation
+    LEFT = "left"                # it passed the outlet: handed to SUMO on the exit road
 
 
 class Rule(str, Enum):

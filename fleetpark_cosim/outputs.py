@@ -21,9 +21,13 @@ from .layout import Lot
 
 VEHICLE_COLUMNS = ["vehicle_id", "arrival_s", "enter_lot_s", "maneuver_start_s", "parked_s", "lane",
                    "section", "X", "Y", "spot_id", "pose", "wait_s"]
+# vehicles.csv of a scenario where vehicles leave also has these (docs/model.md, "A day in the lot")
+DEPARTURE_VEHICLE_COLUMNS = ["parked_at_start", "stay_s", "request_s", "exit_start_s", "spot_freed_s", "outlet_s",
+                             "time_to_leave_s", "exit_lane"]
 SPOT_COLUMNS = ["spot_id", "section", "X", "Y", "x_center", "y_center", "width", "depth",
                 "initially_occupied", "assigned_to"]
 EVENT_COLUMNS = ["t_s", "vehicle_id", "kind", "detail", "other_vehicle_id", "rule"]
+DEPARTURE_EVENT_COLUMNS = ["leaving"]   # events.csv where vehicles leave: the event's vehicle was leaving
 TRAJECTORY_COLUMNS = ["t_s", "vehicle_id", "x", "y", "heading", "mode", "yielding"]
 FLOAT_FORMAT = "%.6f"
 
@@ -44,6 +48,14 @@ class VehicleRecord:
     Y: int | None = None
     spot_id: int | None = None
     wait_s: float = 0.0
+    parked_at_start: bool = False        # the columns of DEPARTURE_VEHICLE_COLUMNS
+    stay_s: float | None = None
+    request_s: float | None = None
+    exit_start_s: float | None = None
+    spot_freed_s: float | None = None
+    outlet_s: float | None = None
+    time_to_leave_s: float | None = None
+    exit_lane: str | None = None
 
 
 class TrajectoryBuffer:
@@ -102,17 +114,22 @@ def spots_frame(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[
     return pd.DataFrame(rows, columns=SPOT_COLUMNS)
 
 
-def vehicles_frame(records: list[VehicleRecord]) -> pd.DataFrame:
-    df = pd.DataFrame([{f.name: getattr(r, f.name) for f in fields(r)} for r in records], columns=VEHICLE_COLUMNS)
+def vehicles_frame(records: list[VehicleRecord], departures: bool = False) -> pd.DataFrame:
+    columns = VEHICLE_COLUMNS + (DEPARTURE_VEHICLE_COLUMNS if departures else [])
+    df = pd.DataFrame([{f.name: getattr(r, f.name) for f in fields(r)} for r in records], columns=columns)
     for col in ("X", "Y", "spot_id"):
         df[col] = df[col].astype("Int64")
     return df
 
 
-def events_frame(events: list[Event]) -> pd.DataFrame:
-    return pd.DataFrame([{"t_s": e.t_s, "vehicle_id": e.vehicle_id, "kind": e.kind.value, "detail": e.detail,
-                          "other_vehicle_id": e.other_vehicle_id, "rule": e.rule} for e in events],
-                        columns=EVENT_COLUMNS)
+def events_frame(events: list[Event], leaving: list[bool] | None = None) -> pd.DataFrame:
+    """events.csv; with `leaving` (one flag per event, scenarios where vehicles leave) its column too."""
+    df = pd.DataFrame([{"t_s": e.t_s, "vehicle_id": e.vehicle_id, "kind": e.kind.value, "detail": e.detail,
+                        "other_vehicle_id": e.other_vehicle_id, "rule": e.rule} for e in events],
+                      columns=EVENT_COLUMNS)
+    if leaving is not None:
+        df["leaving"] = pd.Series(leaving, dtype=bool)
+    return df
 
 
 def write_run_folder(out_dir: Path, summary: dict, vehicles: pd.DataFrame, spots: pd.DataFrame,

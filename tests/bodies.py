@@ -47,23 +47,38 @@ def overlapping_pairs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def overlaps_in_run(out: Path) -> tuple[list[str], int]:
     """Every overlap of two bodies at any step (moving with moving, moving with a parked car), and how
-    many close pairs were checked."""
+    many close pairs were checked. Where vehicles leave (vehicles.csv has request_s), a parked car
+    stands from its parking (or the start) until its request, after which it has moving rows."""
     traj = pd.read_parquet(out / "trajectories.parquet")
     spots = pd.read_csv(out / "spots.csv")
     vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
     fixed = spots[spots["initially_occupied"].astype(bool)]
     static = rectangles(fixed["x_center"].to_numpy(float), fixed["y_center"].to_numpy(float),
                         np.full(len(fixed), np.pi / 2))
+    # where vehicles leave, a parked car stands until it asks to leave (then it is a moving row)
+    never = np.inf
+    leaves = "request_s" in vehicles.columns
+    static_until = np.full(len(fixed), never)
+    if leaves:
+        start = vehicles[vehicles["parked_at_start"].astype(bool)]
+        request_by_spot = dict(zip(start["spot_id"].astype(int), start["request_s"].astype(float)))
+        static_until = np.array([request_by_spot.get(int(i), never) for i in fixed["spot_id"]], dtype=float)
+        static_until[np.isnan(static_until)] = never
     final = traj[traj["mode"] == "parked"].drop_duplicates("vehicle_id", keep="last").set_index("vehicle_id")
     final_rects = rectangles(final["x"].to_numpy(float), final["y"].to_numpy(float), final["heading"].to_numpy(float))
     parked_at = vehicles.loc[final.index, "parked_s"].to_numpy(float)
+    parked_until = np.full(len(final), never)
+    if leaves:
+        parked_until = vehicles.loc[final.index, "request_s"].to_numpy(float).copy()
+        parked_until[np.isnan(parked_until)] = never
     found: list[str] = []
     checked = 0
     for t, step in traj.groupby("t_s", sort=True):
         moving = step[step["mode"] != "parked"]
         ids = moving["vehicle_id"].to_numpy()
         r = rectangles(moving["x"].to_numpy(float), moving["y"].to_numpy(float), moving["heading"].to_numpy(float))
-        others = np.concatenate([static, final_rects[parked_at < t - 1e-9]])
+        others = np.concatenate([static[t < static_until - 1e-9],
+                                 final_rects[(parked_at < t - 1e-9) & (t < parked_until - 1e-9)]])
         centres, ocentres = r.mean(axis=1), others.mean(axis=1)
         near = np.linalg.norm(centres[:, None] - centres[None], axis=-1) < 5.2
         near &= np.triu(np.ones_like(near), 1).astype(bool)

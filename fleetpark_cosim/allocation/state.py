@@ -43,6 +43,7 @@ class LotState:
         self.last_assigned: Spot | None = None
         self._taken: set[int] = set(self.initially_occupied)
         self._vehicles: set[str] = set()
+        self.released: list[tuple[int, str]] = []  # (spot id, vehicle that held it) in the order freed
 
     def is_taken(self, spot_id: int) -> bool:
         """Whether the spot is initially occupied or already assigned to a vehicle."""
@@ -71,6 +72,24 @@ class LotState:
         self._vehicles.add(vehicle_id)
         self.assigned_to[spot.spot_id] = vehicle_id
         self.last_assigned = spot
+
+    def release(self, spot: Spot) -> None:
+        """The spot's vehicle has driven out of it: free for allocation again.
+
+        Raises AllocationError if the spot is not taken or is one of lot.always_occupied."""
+        if spot.spot_id not in self._taken or spot.spot_id in self.lot.always_occupied:
+            raise AllocationError(f"release: spot {spot.spot_id} ({spot.section} X={spot.X} Y={spot.Y}) "
+                                  f"is not held by a vehicle that can leave")
+        self._taken.discard(spot.spot_id)
+        owner = self.assigned_to.pop(spot.spot_id, None)
+        if owner is not None:
+            self._vehicles.discard(owner)
+            self.released.append((spot.spot_id, owner))
+        else:
+            self.released.append((spot.spot_id, ""))
+
+    def has_free_spot(self) -> bool:
+        return len(self._taken) < len(self.lot.spots)
 
 
 def initial_occupancy(lot: Lot, n_free: int, rng: np.random.Generator) -> frozenset[int]:

@@ -105,7 +105,7 @@ def step_order(ctl: "Controller", order: CentralOrder, t_s: float, out: "StepOut
         ctl._advance(mover, t_s, out)
     for a in ctl.agents:  # the grid's bodies, for the run folder's occupancy layers
         out.body_bits |= a.body_bits()
-    if mover in out.parked:
+    if mover in out.parked or mover in out.left:
         ctl.agents.remove(mover)
         return False
     return True
@@ -137,6 +137,9 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
     against it bounds the way back), b's rear stays SUMO_MARGIN_M ahead of the takeover line."""
     states: list[tuple[int, float]] = []
     s = b.s
+    if b.leaving and b.mode is Mode.MANEUVERING:  # back into its spot, where it came from
+        assert b.plan is not None
+        return [(j, b.s_start) for j in range(b.plan.k - 1, -1, -1)]
     if b.mode is Mode.MANEUVERING:
         assert b.plan is not None
         states = [(j, b.s_start) for j in range(b.plan.k - 1, -1, -1)]
@@ -148,6 +151,15 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
     s_min = -ctl.cfg.lot.takeover_before_gate_m + ctl.cfg.vehicle.shape.rear_m + b.ref_offset + SUMO_MARGIN_M
     if any(o is not b and o.mode is Mode.QUEUING and o.lane is b.lane and o.s < s for o in ctl.agents):
         s_min = -math.inf
+    if b.leaving:  # a leaving vehicle joined its lane at the end of its exit: back to there, then the exit
+        s_from = b.legs[b.leg_index].s_from
+        while s - ctl.step_m >= s_from and len(states) < MAX_BACK_STEPS:
+            s -= ctl.step_m
+            states.append((-1, s))
+        if s > s_from + 1e-9:
+            states.append((-1, s_from))
+        exit_poses = b.legs[1].poses
+        return states + [(j, s_from) for j in range(len(exit_poses) - 2, -1, -1)]
     s_min = max(s_min, ctl.cfg.grid.footprint_s_min_m)  # the lane's footprint table starts there
     while s - ctl.step_m >= s_min and len(states) < MAX_BACK_STEPS:
         s -= ctl.step_m
@@ -158,6 +170,8 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
 def _state_pose(ctl: "Controller", b: "Agent", state: tuple[int, float]) -> np.ndarray:
     k, s = state
     if k >= 0:
+        if b.leaving:  # its exit's samples, also while it is on its lane leg after the exit
+            return np.asarray(b.legs[1].poses[k], dtype=float)
         assert b.plan is not None
         return np.asarray(b.plan.poses[k], dtype=float)
     return _lane_pose(b, s)
@@ -168,6 +182,8 @@ def _set_state(ctl: "Controller", b: "Agent", state: tuple[int, float]) -> None:
     (its library maneuver starts anew when it reaches the maneuver start)."""
     k, s = state
     if k >= 0:
+        if b.leaving and b.mode is Mode.QUEUING:
+            ctl.back_to_exit_leg(b)
         assert b.plan is not None
         b.plan.k = k
         return
@@ -190,10 +206,15 @@ def remaining_path(ctl: "Controller", a: "Agent") -> np.ndarray:
     """Rear-axle poses (P, 3) the vehicle goes through until parked, motion between samples included."""
     if a.mode is Mode.MANEUVERING:
         assert a.plan is not None
-        return _subsample(np.asarray(a.plan.poses[a.plan.k:], dtype=float))
-    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)
+        plan = _subsample(np.asarray(a.plan.poses[a.plan.k:], dtype=float))
+        if not a.leaving:
+            return plan
+        return np.concatenate([plan, _lane_poses(a, a.s_start, _leaving_end(a))])
     s = np.append(np.arange(a.s, a.s_start, LANE_DS_M), a.s_start)
     lane = np.stack(a.lane_path.pose_ahead(s, -a.ref_offset), axis=1)
+    if a.leaving:  # on its lane to the outlet: nothing after
+        return lane
+    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)
     return np.concatenate([lane, _subsample(np.asarray(poses, dtype=float))])
 
 
@@ -205,10 +226,23 @@ def _next_poses(ctl: "Controller", a: "Agent") -> np.ndarray:
         return _subsample(np.asarray(a.plan.poses[k:k + 2], dtype=float))
     end = min(a.s + ctl.step_m, a.s_start)
     lane = np.stack([_lane_pose(a, s) for s in np.linspace(a.s, end, SUBSAMPLES + 1)])
-    if end < a.s_start - 1e-9:
+    if end < a.s_start - 1e-9 or a.leaving:
         return lane
     poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)  # it starts its maneuver this step
     return np.concatenate([lane, np.asarray(poses[:1], dtype=float)])
+
+
+def _leaving_end(a: "Agent") -> float:
+    """The arc length at which a leaving vehicle on its exit leg hands over past the outlet."""
+    leg = a.legs[a.leg_index + 1]
+    return leg.s_to
+
+
+def _lane_poses(a: "Agent", s0: float, s1: float) -> np.ndarray:
+    """Rear-axle poses along the vehicle's lane from s0 to s1 (the lane of its next leg)."""
+    leg = a.legs[a.leg_index + 1]
+    s = np.append(np.arange(s0, s1, LANE_DS_M), s1)
+    return np.stack(leg.path.pose_ahead(s, -a.ref_offset), axis=1)
 
 
 def _hits(path: np.ndarray, body: np.ndarray, shape: VehicleShape) -> bool:

@@ -40,6 +40,8 @@ class VehicleLook(str, Enum):
     MANEUVERING = "maneuvering"
     YIELDING = "yielding"
     PARKED = "parked"
+    EXITING = "exiting"          # a leaving vehicle on its exit maneuver
+    LEAVING = "leaving"          # a leaving vehicle on its lane to the outlet
 
     @staticmethod
     def of(mode: Mode, yielding: bool) -> "VehicleLook":
@@ -54,6 +56,8 @@ VEHICLE_RGB: dict[VehicleLook, tuple[int, int, int]] = {
     VehicleLook.MANEUVERING: (255, 210, 60),
     VehicleLook.YIELDING: (240, 60, 60),
     VehicleLook.PARKED: (90, 200, 110),
+    VehicleLook.EXITING: (255, 120, 220),
+    VehicleLook.LEAVING: (190, 90, 255),
 }
 
 

@@ -320,6 +320,7 @@ class SumoAdapter:
         # first step it could reach the line driving at its top speed (docs/sumo.md, "Takeover from the route").
         self._checks: list[tuple[int, int, VehicleRecord]] = []
         self._line_m = math.nan
+        self._routes: set[str] = set()   # routes added by `reenter`
 
     # ------------------------------------------------------------------ records
     @property
@@ -608,6 +609,25 @@ class SumoAdapter:
         rec.piece_pos_m = pos
         rec.placements += 1
         return True
+
+    def reenter(self, vehicle_id: str, route_id: str, edges: Sequence[str], lane_index: int, pos_m: float,
+                speed_mps: float) -> None:
+        """A vehicle that is not on SUMO's road (it left it, or never was there) enters it now on a route of
+        its own (added on first use) at a front-bumper lane position and speed, and SUMO drives it until
+        its route ends. It never reaches the gate, so it is never due for takeover."""
+        rec = self._records.get(vehicle_id)
+        if rec is not None and rec.state is not _S.REMOVED:
+            check_transition(vehicle_id, rec.state, Verb.INSERT)
+        if route_id not in self._routes:
+            self._api.route.add(route_id, list(edges))
+            self._routes.add(route_id)
+        veh = self._api.vehicle
+        veh.add(vehicle_id, route_id, typeID=self._road.driven_type, depart="now", departLane=str(lane_index),
+                departPos=repr(float(pos_m)), departSpeed=repr(float(speed_mps)))
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
+        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records), planned_pos_m=float(pos_m))
+        self._records[vehicle_id] = rec
+        self._inserting[vehicle_id] = rec
 
     def hand_back(self, vehicle_id: str) -> None:
         """SUMO drives this vehicle again, with the type, speed mode and lane-change mode it had
