@@ -119,7 +119,11 @@ def summary_line(summary: dict, out: Path | None) -> str:
     r = summary["results"]
     mtt = "n/a" if r["mtt_s"] is None else f"{r['mtt_s']:.2f} s"
     where = f" | {out}" if out is not None else ""
-    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | "
+    left = ""
+    if "n_left" in r:  # a scenario where vehicles leave
+        ttl = "n/a" if r["mean_time_to_leave_s"] is None else f"{r['mean_time_to_leave_s']:.2f} s"
+        left = f"left {r['n_left']}/{r['n_departure_requests']} (time to leave {ttl}) | "
+    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | {left}"
             f"deadlocks {r['deadlocks']} ({_resolved_by(r)}{r['deadlocks_unresolved']} unresolved) | "
             f"status {r['status']} | "
             f"wall {r['wall_time_s']:.2f} s{where}")

@@ -25,7 +25,7 @@ from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .day import DayLog
 from .demand import arrival_stays, demand_streams, make_demand_arrivals, parked_at_start
-from .departures import DepartureSchedule, leaving_agent
+from .departures import DepartureSchedule, exit_lane, leaving_agent
 from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
@@ -87,6 +87,7 @@ class CoSimulation:
         self.schedule: DepartureSchedule | None = None
         self._leaving: set[str] = set()        # vehicles that asked to leave (SUMO does not see them in the lot)
         self._held: list[tuple[str, Pose2D]] = []  # at the takeover line, waiting for a free spot
+        self._first_capture = True
         if cfg.has_departures:
             self._setup_departures(dstreams)
         if detailed:
@@ -122,7 +123,9 @@ class CoSimulation:
     def run(self, net) -> None:
         self.bridge = open_lot_sumo(self.cfg, self.ctx.lot, net, self.arrivals, self.cfg.run.seed)
         if self.recorder is not None:
-            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+            # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
+            drawn = {p.spot_id for p in self.day.parked_at_start} if self.day is not None else set()
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied - drawn, {}))
         try:
             n = len(self.arrivals)
             max_t = self.cfg.timing.max_sim_time_s
@@ -284,6 +287,12 @@ class CoSimulation:
             self.log.records[vid].stay_s = round(stay, 6)
         self._request_order = 0
 
+    def _start_pose(self, p) -> Pose2D:
+        """Where a vehicle parked at the start stands: its exit's first pose."""
+        spot = self.ctx.lot.spots[p.spot_id]
+        poses = self.ctx.exits.placed(spot, exit_lane(self.cfg, spot, None), p.pose)[0]
+        return Pose2D(*(float(v) for v in poses[0]))
+
     def _request_departures(self, t: float, events: list[Event]) -> None:
         """Parked vehicles whose time has come ask to leave."""
         for vid in self.schedule.due(t):
@@ -362,6 +371,11 @@ class CoSimulation:
             else:  # past the gate and still driven by SUMO
                 rows.append((t, vid, _OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
         cap.yielding.extend([False] * len(outside))
+        if self._first_capture and self.day is not None:  # the vehicles parked at the start, once
+            self._first_capture = False
+            for p in self.day.parked_at_start:
+                rows.append((t, p.vehicle_id, Mode.PARKED, self._start_pose(p), EXPLICIT, 0.0))
+                cap.yielding.append(False)
         for vid, pose in self._held:  # standing at the takeover line
             rows.append((t, vid, _OUTSIDE, pose, EXPLICIT, 0.0))
             cap.yielding.append(False)

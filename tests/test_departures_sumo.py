@@ -53,6 +53,23 @@ def test_a_vehicle_parks_leaves_and_the_next_arrival_gets_its_spot(tmp_path: Pat
     after = mine[mine["t_s"] > first["outlet_s"] + 0.05]
     assert len(after) > 10 and np.all(np.diff(after["x"].to_numpy()) < 0) and after["x"].max() < -33.0
     assert overlaps_in_run(out)[0] == []
+    # the day report: occupancy and time to leave over the run, from the run folder
+    from fleetpark_cosim.cli import main
+    assert main(["report", str(out)]) == 0
+    occupancy = pd.read_csv(out / "report" / "occupancy.csv")
+    assert list(occupancy["spots_held"]) == r["occupancy"]["spots_held"]
+    assert occupancy["spots_held"].iloc[0] == 79 and occupancy["spots_held"].max() == 80 and (out / "report" / "day.png").stat().st_size > 10_000
+    leave = pd.read_csv(out / "report" / "time_to_leave.csv")
+    assert list(leave["vehicle_id"]) == ["v000"] and leave["time_to_leave_s"].iloc[0] == first["time_to_leave_s"]
+    # the snapshot while it exits shows it in the exiting colour
+    from matplotlib.image import imread
+    from fleetpark_cosim.recording import style
+    from fleetpark_cosim.recording.snapshot import draw_snapshot
+    def pink_pixels(t: float) -> int:
+        pixels = (imread(draw_snapshot(out, t, tmp_path / f"at{t}.png"))[:, :, :3] * 255).round()
+        return int((np.abs(pixels - np.array(style.VEHICLE_RGB[style.VehicleLook.EXITING])).max(axis=-1) < 40).sum())
+    # a 4.7 m x 2 m body is hundreds of pixels; the legend's marker is the same at both times
+    assert pink_pixels(float(first["exit_start_s"]) + 1.0) > pink_pixels(float(first["parked_s"]) + 1.0) + 200
 
 
 def _busy_day() -> object:

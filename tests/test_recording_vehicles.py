@@ -52,13 +52,17 @@ def shown_at(outs: list[BatchRows], ids: list[str], t: float) -> dict[str, tuple
 
 
 def per_vehicle(records: list[tuple], t: float) -> dict[str, tuple]:
-    """What one entity per vehicle showed at t: each vehicle's latest row at or before t."""
+    """What one entity per vehicle showed at t: each vehicle's latest row at or before t, but not a
+    vehicle without a row at t whose latest row was outside the lot (it has left the road)."""
     out = {}
+    last_t = max((rt for rt, *_ in records if rt <= t), default=None)
+    now = {vid for rt, vid, *_ in records if rt == last_t}
     for rt, vid, x, mode, yielding in records:  # in log order: a later row at the same time wins
         if rt <= t:
             look = LOOKS.index(style.VehicleLook.of(mode, yielding))
             out[vid] = (x, 0.5 * x, 0.1 * x, float(look))
-    return out
+    outside = float(LOOKS.index(style.VehicleLook.OUTSIDE))
+    return {vid: v for vid, v in out.items() if vid in now or v[3] != outside}
 
 
 def random_run(rng: np.random.Generator, n_steps: int, n_vehicles: int) -> list[tuple]:

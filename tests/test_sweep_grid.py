@@ -160,3 +160,32 @@ def test_sweep_with_flags_alone_runs_the_paper_scenario(tmp_path: Path, capsys: 
     df = read_results(out)
     assert list(df["setting_key"]) == ["is-dp4-1L-h2-per_step"] and list(df["status"]) == ["ok"]
     assert df["n_parked"].iloc[0] == 48
+
+
+def test_the_day_sweep_crosses_its_axes_into_the_run_configs() -> None:
+    sweep = load_sweep_config(CONFIG_DIR / "day_sweep.toml")
+    base = sweep.load_base()
+    settings = sweep.grid.settings()
+    assert len(settings) == 3 * 2 * 2 * 2   # policies x lanes x peak rates x mean stays
+    assert len({s.key for s in settings}) == len(settings)
+    specs = sweep.grid.run_specs(base)
+    seen = {(tuple(s.config().demand.rates_per_h), s.config().demand.stay_mean_s) for s in specs}
+    assert seen == {((40.0, 70.0, 40.0, 30.0), 1800.0), ((40.0, 70.0, 40.0, 30.0), 3600.0),
+                    ((40.0, 110.0, 40.0, 30.0), 1800.0), ((40.0, 110.0, 40.0, 30.0), 3600.0)}
+    one = next(s for s in specs if "rates_per_h40_110_40_30-stay_mean_s3600" in s.key)
+    assert one.config().demand.rates_per_h[1] == 110.0 and one.config().policy.name == one.setting.policy.value
+    from fleetpark_cosim.sweep.rows import base_row
+    assert base_row(one)["axes"] == '{"demand.rates_per_h": [40.0, 110.0, 40.0, 30.0], "demand.stay_mean_s": 3600.0}'
+    assert "axes" in sweep.grid.to_dict() and "axes" not in SweepGrid().to_dict()
+
+
+@pytest.mark.parametrize("axes, message", [
+    ({"demand.stay_mean_s": [-1.0]}, r"axes: demand.stay_mean_s: must be positive, got -1"),
+    ({"stay_mean_s": [60.0]}, r"axes: 'stay_mean_s' is not 'section.field'"),
+    ({"policy.dp": [1, 2]}, r"axes: 'policy.dp' is a grid list of its own \(dp\)"),
+    ({"demand.stay_mean_s": []}, r"axes.demand.stay_mean_s: the list is empty"),
+])
+def test_bad_axes_name_the_value(axes, message) -> None:
+    base = load_config(CONFIG_DIR / "day.toml")
+    with pytest.raises(SweepError, match=message):
+        SweepGrid.from_dict({"axes": axes}).run_specs(base)

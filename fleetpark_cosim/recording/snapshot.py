@@ -28,7 +28,8 @@ from .target import RecordingError  # noqa: E402
 
 def busiest_time(run: RunFolder) -> float:
     """The first time with the most vehicles in the lot (queuing or maneuvering)."""
-    active = run.trajectories[run.trajectories["mode"].isin([Mode.QUEUING.value, Mode.MANEUVERING.value])]
+    active = run.trajectories[run.trajectories["mode"].isin([Mode.QUEUING.value, Mode.MANEUVERING.value,
+                                                             Mode.EXITING.value, Mode.LEAVING.value])]
     if active.empty:
         raise RecordingError(f"{run.path}: no vehicle was ever in the lot")
     counts = active.groupby("t_s").size()
@@ -70,6 +71,9 @@ def draw_snapshot(run_dir: Path, t_s: float | None, out_png: Path) -> Path:
     ax.add_collection(PolyCollection(rects, facecolors="none", linewidths=0.8,
                                      edgecolors=[_rgb(style.SPOT_RGB[s]) for s in states], zorder=1))
     occ = spots[[s is style.SpotState.INITIALLY_OCCUPIED for s in scene.spot_states(spots)]]
+    if "parked_at_start" in run.vehicles.columns:  # vehicles parked at the start that may leave: drawn by their rows
+        start = run.vehicles[run.vehicles["parked_at_start"].astype(bool)]
+        occ = occ[~occ["spot_id"].isin(start["spot_id"].astype(int))]
     shape = scene.center_shape(run.cfg.vehicle)
     cars = body_corners(occ["x_center"].to_numpy(float), occ["y_center"].to_numpy(float),
                         np.full(len(occ), np.pi / 2), shape)
@@ -84,6 +88,8 @@ def draw_snapshot(run_dir: Path, t_s: float | None, out_png: Path) -> Path:
         ax.text(x0 - 0.8, (y0 + y1) / 2, name, color=_rgb(color), ha="right", va="center", fontsize=8)
     # Vehicles at t: the latest row of each vehicle at or before t (parked ones stay in their spot).
     upto = traj[traj["t_s"] <= t + TIME_TOL_S].sort_values("t_s").groupby("vehicle_id").tail(1)
+    # a vehicle whose rows ended before t without parking has left the road (past the outlet)
+    upto = upto[(upto["mode"] == Mode.PARKED.value) | (upto["t_s"] >= t - 2 * run.cfg.timing.dt_s)]
     for row in upto.itertuples():
         look = style.VehicleLook.of(Mode(row.mode), bool(row.yielding))
         future = traj[(traj["vehicle_id"] == row.vehicle_id) & (traj["t_s"] >= t - TIME_TOL_S)

@@ -28,6 +28,7 @@ from . import style
 LOOKS: tuple[style.VehicleLook, ...] = tuple(style.VehicleLook)  # a look's code is its index here
 _LOOK_CODE = {look: i for i, look in enumerate(LOOKS)}
 PARKED_LOOK = _LOOK_CODE[style.VehicleLook.PARKED]
+OUTSIDE_LOOK = _LOOK_CODE[style.VehicleLook.OUTSIDE]
 X, Y, HEADING, LOOK = range(4)  # columns of a state row
 
 
@@ -135,6 +136,9 @@ class VehicleTable:
         i, j = np.nonzero(at >= 0)
         sub[i, j] = state[at[i, j], j]
         held_state[:, cols] = sub
+        # a vehicle last seen outside the lot and without a row now has left the road (a leaving vehicle
+        # at the exit road's end): it is not held
+        shown &= held_state[:, :, LOOK] != OUTSIDE_LOOK
         r, v = np.nonzero(shown)
         parked = ShownRows(times[held_changed], shown.sum(axis=1), v, held_state[r, v])
 

@@ -12,6 +12,7 @@ from ..sweep.errors import SweepError
 from ..sweep.rows import COLUMNS
 from ..sweep.store import read_results
 from . import figures
+from .axes import has_axes, write_axes_report
 from .markdown import write_report
 from .stats import METRICS, BootstrapSettings, improvements, setting_stats
 
@@ -53,6 +54,9 @@ def report_from_table(df: pd.DataFrame, out_dir: Path, boot: BootstrapSettings =
     df = df.sort_values(["policy", "lanes", "mean_headway_s", "playback", "dp", "run_index"],
                         na_position="first", kind="stable").reset_index(drop=True)
     out_dir.mkdir(parents=True, exist_ok=True)
+    if has_axes(df):  # further grid axes: one table of the settings, no per-dp figures
+        md, axes_table = write_axes_report(df, out_dir, source)
+        return Report(out_dir, md, (), axes_table, pd.DataFrame())
     stats = setting_stats(df)
     stats.to_csv(out_dir / "settings.csv", index=False)
     impr = pd.concat([improvements(df, stats, m, boot) for m in METRICS], ignore_index=True)

@@ -1,4 +1,4 @@
-"""`fleetpark report DIR`: figures, CSVs and report.md from a sweep folder's results."""
+"""`fleetpark report DIR`: figures, CSVs and report.md from a sweep folder's results (or a day's run folder)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ def register(subparsers: Any) -> None:
     p: argparse.ArgumentParser = subparsers.add_parser(
         "report", help="figures and report.md from a sweep folder",
         description="Write the sweep's figures (PNG, with the CSV behind each) and report.md.")
-    p.add_argument("dir", type=Path, help="sweep folder (the --out of fleetpark sweep)")
+    p.add_argument("dir", type=Path, help="sweep folder (the --out of fleetpark sweep), or the run folder of a "
+                                          "scenario where vehicles leave (its day report)")
     p.add_argument("--out", type=Path, help="report folder (default: DIR/report)")
     p.add_argument("--bootstrap", type=int, default=BootstrapSettings.resamples,
                    help="bootstrap resamples per confidence interval")
@@ -29,6 +30,11 @@ def main(args: argparse.Namespace) -> int:
         raise ReportError(f"--bootstrap: at least 100 resamples, got {args.bootstrap}")
     if args.seed < 0:
         raise ReportError(f"--seed: must be >= 0, got {args.seed}")
+    from .day import is_day_run, make_day_report
+
+    if is_day_run(args.dir):  # a run folder where vehicles leave: its day report
+        print(make_day_report(args.dir, args.out))
+        return 0
     report = make_report(args.dir, args.out, BootstrapSettings(resamples=args.bootstrap, seed=args.seed))
     print(f"{report.report_md} ({len(report.figures)} figures)")
     return 0

@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
 
-from ..config import MAX_SEED, ScenarioConfig
+from ..config import MAX_SEED, ConfigError, ScenarioConfig
 from .errors import SweepError
 from .seeds import run_seed
 from .spec import Playback, Policy, RunSpec, Setting
@@ -29,6 +29,9 @@ class SweepGrid:
     rs_runs: int = 2200
     playback: tuple[Playback, ...] = (Playback.PER_STEP,)
     seed: int = 0                                           # root seed of every run's seed
+    # further axes: ("section.field" of the scenario config, its values), e.g. ("demand.stay_mean_s",
+    # (1800.0, 3600.0)) or ("demand.rates_per_h", ((40.0, 70.0), (40.0, 100.0))); [grid.axes] in TOML
+    axes: tuple[tuple[str, tuple[Any, ...]], ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("policies", "headways_s", "lanes", "dp", "playback"):
@@ -51,6 +54,15 @@ class SweepGrid:
                 raise SweepError(f"{name}: must be at least 1, got {getattr(self, name)}")
         if not 0 <= self.seed <= MAX_SEED:
             raise SweepError(f"seed: {self.seed} is not in [0, 2**63 - 1]")
+        for name, values in self.axes:
+            if name.count(".") != 1 or not all(name.split(".")):
+                raise SweepError(f"axes: '{name}' is not 'section.field' of the scenario config")
+            if name in FIXED_AXES:
+                raise SweepError(f"axes: '{name}' is a grid list of its own ({FIXED_AXES[name]})")
+            if not values:
+                raise SweepError(f"axes.{name}: the list is empty")
+            if len(set(values)) != len(values):
+                raise SweepError(f"axes.{name}: repeated values")
 
     def settings(self) -> list[Setting]:
         """Every setting of the grid, in a stable order."""
@@ -62,8 +74,16 @@ class SweepGrid:
                     dps: Sequence[int | None] = self.dp if policy.uses_dp else (None,)
                     for pb in playbacks:
                         for d in dps:
-                            out.append(Setting(policy, lanes, float(h), d, pb))
+                            for extra in self._axis_points():
+                                out.append(Setting(policy, lanes, float(h), d, pb, extra))
         return out
+
+    def _axis_points(self) -> list[tuple[tuple[str, Any], ...]]:
+        """Every combination of the further axes' values (one empty point without axes)."""
+        points: list[tuple[tuple[str, Any], ...]] = [()]
+        for name, values in self.axes:
+            points = [p + ((name, v),) for p in points for v in values]
+        return points
 
     def runs_of(self, setting: Setting) -> int:
         return self.rs_runs if setting.policy is Policy.RS else self.runs
@@ -75,6 +95,12 @@ class SweepGrid:
         for d in self.dp:
             if d >= columns and any(s.policy.uses_dp for s in settings):
                 raise SweepError(f"dp: {d} is not below the lot's {columns} columns")
+        for point in self._axis_points():  # every axis value must make a valid scenario
+            if point:
+                try:
+                    base.with_overrides(**Setting(Policy.RS, 1, 1.0, None, None, point).overrides(0))
+                except ConfigError as exc:
+                    raise SweepError(f"axes: {exc}") from None
         specs: list[RunSpec] = []
         longest = max(self.runs_of(s) for s in settings)
         for r in range(longest):
@@ -86,7 +112,10 @@ class SweepGrid:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values (JSON-able), the form saved in the sweep folder."""
+        axes = {"axes": {name: [list(v) if isinstance(v, tuple) else v for v in values]
+                         for name, values in self.axes}} if self.axes else {}
         return {
+            **axes,
             "policies": [p.value for p in self.policies],
             "headways_s": [float(h) for h in self.headways_s],
             "lanes": list(self.lanes),
@@ -100,7 +129,7 @@ class SweepGrid:
     @classmethod
     def from_dict(cls, data: dict[str, Any], where: str = "sweep") -> "SweepGrid":
         """Build from TOML/JSON values; unknown keys and wrong types raise SweepError."""
-        known = set(cls().to_dict())
+        known = set(cls().to_dict()) | {"axes"}
         for key in data:
             if key not in known:
                 raise SweepError(f"{where}: unknown key '{key}'")
@@ -120,6 +149,12 @@ class SweepGrid:
         for name in ("runs", "rs_runs", "seed"):
             if name in data:
                 kwargs[name] = _integer(data[name], name)
+        if "axes" in data:
+            axes = data["axes"]
+            if not isinstance(axes, dict):
+                raise SweepError(f"{where}: axes must be a table of 'section.field' = [values], got {axes!r}")
+            kwargs["axes"] = tuple((str(k), tuple(_hashable(v) for v in _list(vals, f"axes.{k}")))
+                                   for k, vals in axes.items())
         return cls(**kwargs)
 
 
@@ -204,6 +239,16 @@ def _number(value: Any, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SweepError(f"{name}: expected a number, got {value!r}")
     return float(value)
+
+
+# scenario fields that are grid lists of their own
+FIXED_AXES = {"policy.name": "policies", "policy.dp": "dp", "policy.lanes": "lanes",
+              "arrivals.mean_headway_s": "headways_s", "timing.playback": "playback", "run.seed": "seed"}
+
+
+def _hashable(value: Any) -> Any:
+    """A TOML value as a grid value: lists become tuples."""
+    return tuple(_hashable(v) for v in value) if isinstance(value, list) else value
 
 
 def _plain(value: Any) -> Any:

@@ -6,6 +6,7 @@ The schema is fixed so that every Parquet file of the dataset has the same colum
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any, Mapping
 
@@ -32,6 +33,14 @@ RESULT_FIELDS: tuple[tuple[str, pa.DataType], ...] = (
     ("sumo_teleports", pa.int64()),
 )
 
+# the departure results of scenarios where vehicles leave (docs/model.md, "A day in the lot")
+DEPARTURE_FIELDS: tuple[tuple[str, pa.DataType], ...] = (
+    ("n_departure_requests", pa.int64()),
+    ("n_left", pa.int64()),
+    ("mean_time_to_leave_s", pa.float64()),
+    ("p95_time_to_leave_s", pa.float64()),
+)
+
 SCHEMA = pa.schema(
     [
         ("run_key", pa.string()),
@@ -53,6 +62,8 @@ SCHEMA = pa.schema(
         ("worker_wall_s", pa.float64()),   # wall time of the run in its worker, setup included
         ("attempts", pa.int64()),          # 2 when the first worker died under the run
         ("worker", pa.string()),           # host:pid that ran it
+        ("axes", pa.string()),             # the further grid axes' values (JSON), null without axes
+        *DEPARTURE_FIELDS,                 # null where vehicles do not leave
     ]
 )
 COLUMNS: tuple[str, ...] = tuple(SCHEMA.names)
@@ -82,6 +93,7 @@ def base_row(spec: RunSpec) -> dict[str, Any]:
         seed=spec.seed,
         root_seed=spec.root_seed,
         attempts=1,
+        axes=json.dumps({k: list(v) if isinstance(v, tuple) else v for k, v in s.extra}) if s.extra else None,
     )
     return row
 
@@ -92,7 +104,7 @@ def row_from_summary(spec: RunSpec, summary: Mapping[str, Any]) -> dict[str, Any
     results = summary.get("results")
     if not isinstance(results, Mapping):
         return failed_row(spec, "summary has no 'results' table")
-    for name, dtype in RESULT_FIELDS:
+    for name, dtype in RESULT_FIELDS + DEPARTURE_FIELDS:
         row[name] = _as(dtype, results.get(name))
     settings = summary.get("settings", {})
     if isinstance(settings, Mapping):

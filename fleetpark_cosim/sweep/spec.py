@@ -56,6 +56,8 @@ class Setting:
     mean_headway_s: float
     dp: int | None
     playback: Playback | None
+    # further grid axes (SweepGrid.axes): ("section.field", value) pairs, lists as tuples
+    extra: tuple[tuple[str, Any], ...] = ()
 
     @property
     def key(self) -> str:
@@ -67,6 +69,8 @@ class Setting:
         parts.append(f"h{self.mean_headway_s:g}")
         if self.playback is not None:
             parts.append(self.playback.value)
+        for name, value in self.extra:
+            parts.append(f"{name.split('.')[-1]}{_value_text(value)}")
         return "-".join(parts)
 
     def overrides(self, seed: int) -> dict[str, dict[str, Any]]:
@@ -87,7 +91,17 @@ class Setting:
         }
         if self.playback is not None:
             sections["timing"] = {"playback": self.playback.value}
+        for name, value in self.extra:
+            section, key = name.split(".")
+            sections.setdefault(section, {})[key] = list(value) if isinstance(value, tuple) else value
         return sections
+
+
+def _value_text(value: Any) -> str:
+    """A setting value in a setting key: 1800 for 1800.0, 40_70_40 for a list."""
+    if isinstance(value, tuple):
+        return "_".join(_value_text(v) for v in value)
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 @dataclass(frozen=True)
