@@ -81,8 +81,10 @@ def scenario_from_args(args: argparse.Namespace) -> ScenarioConfig:
 def default_run_dir(cfg: ScenarioConfig) -> Path:
     p = cfg.policy
     dp = f"-dp{p.dp}" if p.name in ("is", "fs") else ""
-    name = (f"{p.name.replace(':', '_').replace('.', '_')}{dp}_{p.lanes}L_h{cfg.arrivals.mean_headway_s:g}"
-            f"_n{cfg.arrivals.vehicles}_seed{cfg.run.seed}")
+    # a rate profile has neither one headway nor a fixed number of vehicles
+    demand = ("day" if cfg.demand.profile == "piecewise" else
+              f"h{cfg.arrivals.mean_headway_s:g}_n{cfg.arrivals.vehicles}")
+    name = f"{p.name.replace(':', '_').replace('.', '_')}{dp}_{p.lanes}L_{demand}_seed{cfg.run.seed}"
     return cfg.resolve_path(cfg.run.out_dir) / name
 
 

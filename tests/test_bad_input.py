@@ -169,3 +169,45 @@ def test_a_recording_of_a_baseline_run_folder(tmp_path: Path, capsys: pytest.Cap
     for command in ("record", "replay"):
         line = _error_line([command, str(run_dir)], capsys)
         assert f"{run_dir}: a run of policy sumo (SUMO's own parking) has no grid layers" in line
+
+
+def _day_config(tmp_path: Path, old: str, new: str) -> Path:
+    """configs/day.toml with one setting replaced (paths made absolute), in tmp_path."""
+    text = (CONFIG_DIR / "day.toml").read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    assert old in text
+    path = tmp_path / "day.toml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("times_s = [0.0, 3600.0, 7200.0, 10800.0]", "times_s = [0.0, 3600.0, 3600.0, 10800.0]",
+     "demand.times_s[2]: 3600 s is not after 3600 s (times must increase)"),
+    ("times_s = [0.0, 3600.0, 7200.0, 10800.0]", "times_s = [-600.0, 3600.0, 7200.0, 10800.0]",
+     "demand.times_s[0]: the first piece must start at 0, got -600"),
+    ("rates_per_h = [40.0, 70.0, 40.0, 30.0]", "rates_per_h = [40.0, -70.0, 40.0, 30.0]",
+     "demand.rates_per_h[1]: must be >= 0, got -70"),
+    ("stay_sigma = 0.5", "stay_sigma = -0.5", "demand.stay_sigma: must be positive, got -0.5"),
+    ('stay = "lognormal"', 'stay = "weibull"', "demand.stay: 'weibull' is not one of"),
+])
+def test_a_bad_day_setting_is_one_line(tmp_path: Path, old: str, new: str, message: str,
+                                      capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["run", "--config", str(_day_config(tmp_path, old, new)), "--out", str(tmp_path / "o")], capsys)
+    assert message in line
+
+
+@pytest.mark.parametrize("stays, message", [
+    ("vehicle_id,stay_s\nv000,60\nv001,abc\n", "line 3: stay_s 'abc' is not a number"),
+    ("vehicle_id,stay_s\nv000,60\nv001,-1\n", "line 3: stay_s '-1' must be a finite number >= 0"),
+    ("vehicle_id,stay_s\nv000,60\n", "has no stay for vehicle v001 and 46 more"),
+])
+def test_a_bad_stays_csv_is_one_line(tmp_path: Path, stays: str, message: str,
+                                     capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "stays.csv").write_text(stays)
+    config = _day_config(tmp_path, 'profile = "piecewise"', 'profile = "constant"')
+    text = config.read_text()
+    for line in ("times_s = [0.0, 3600.0, 7200.0, 10800.0]\n", "rates_per_h = [40.0, 70.0, 40.0, 30.0]\n"):
+        text = text.replace(line, "")
+    config.write_text(text.replace('stay = "lognormal"', f'stay = "csv"\nstay_csv = "{tmp_path / "stays.csv"}"'))
+    line = _error_line(["run", "--config", str(config), "--out", str(tmp_path / "o")], capsys)
+    assert f"demand.stay_csv: {tmp_path / 'stays.csv'}" in line and message in line
