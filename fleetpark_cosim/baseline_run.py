@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 from .arrivals import make_arrivals, run_streams
-from .config import ScenarioConfig, to_dict
+from .config import ConfigError, ScenarioConfig, to_dict
 from .controller import RESOLUTIONS
 from .layout import Lot, ParkPose, build_lot
 from .outputs import VEHICLE_COLUMNS, events_frame, spots_frame, write_run_folder
@@ -25,6 +25,9 @@ BASELINE_VEHICLE_COLUMNS = [*VEHICLE_COLUMNS, "depart_s", "parking_area"]
 
 def run_baseline(cfg: ScenarioConfig, out_dir: Path | None = None) -> dict:
     """The baseline's summary.json dict (same keys as a co-simulated run's); its run folder if out_dir."""
+    if cfg.has_departures or cfg.demand.profile != "constant":
+        raise ConfigError("policy sumo (SUMO's own parking, the baseline) models arrivals at a constant rate only: "
+                          "no [demand] profile, stays or departures")
     lot = build_lot(cfg.lot)
     net = ensure_network(cfg, lot)
     arrivals = make_arrivals(cfg, run_streams(cfg.run.seed))

@@ -567,6 +567,9 @@ def validate(cfg: ScenarioConfig) -> None:
                           f"({', '.join(lot.lane_names)}, lot.lane_names)")
     if pol.lanes not in (1, 2):
         raise ConfigError(f"policy.lanes: must be 1 or 2, got {pol.lanes}")
+    if pol.name == "sumo" and (cfg.has_departures or cfg.demand.profile != "constant"):
+        raise ConfigError("policy.name: 'sumo' (SUMO's own parking, the baseline) models arrivals at a constant "
+                          "rate only: no [demand] profile, stays or departures")
     man = cfg.maneuvers
     _positive("maneuvers.start_offset_m", man.start_offset_m)
     if man.replan_max_iter < 1:

@@ -211,3 +211,8 @@ def test_a_bad_stays_csv_is_one_line(tmp_path: Path, stays: str, message: str,
     config.write_text(text.replace('stay = "lognormal"', f'stay = "csv"\nstay_csv = "{tmp_path / "stays.csv"}"'))
     line = _error_line(["run", "--config", str(config), "--out", str(tmp_path / "o")], capsys)
     assert f"demand.stay_csv: {tmp_path / 'stays.csv'}" in line and message in line
+
+
+def test_the_sumo_baseline_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["run", "--config", str(CONFIG_DIR / "day.toml"), "--policy", "sumo"], capsys)
+    assert "policy.name: 'sumo' (SUMO's own parking, the baseline) models arrivals at a constant rate only" in line

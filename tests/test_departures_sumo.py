@@ -102,3 +102,19 @@ def test_the_busy_day_lets_every_vehicle_leave_without_overlaps_and_repeats_itse
     run_scenario(cfg, b)
     for f in FILES:
         assert hashlib.sha256((a / f).read_bytes()).digest() == hashlib.sha256((b / f).read_bytes()).digest(), f
+
+
+def test_a_leaving_vehicle_backs_into_its_exit_for_the_central_order(tmp_path: Path) -> None:
+    """FS under 1L, seed 1: a leaving vehicle just out of its exit and a vehicle maneuvering across its
+    lane hold each other, and re-plans fail; the central order backs the leaving vehicle into its exit
+    (without that back-out the run stalled)."""
+    cfg = _busy_day().with_overrides(policy={"name": "fs", "lanes": 1}, run={"seed": 1})
+    out = tmp_path / "run"
+    r = run_scenario(cfg, out)["results"]
+    assert r["status"] == "completed" and r["deadlocks_central"] >= 1 and r["n_left"] == r["n_departure_requests"]
+    events = pd.read_csv(out / "events.csv").fillna("")
+    leaving = set(pd.read_csv(out / "vehicles.csv").query("request_s == request_s")["vehicle_id"])
+    orders = events[(events["kind"] == "resolved") & events["detail"].str.startswith("central order")]
+    backers = {d.split("after ")[1].split(" ")[0] for d in orders["detail"] if "backs out" in d}
+    assert backers & leaving
+    assert overlaps_in_run(out)[0] == []

@@ -189,3 +189,9 @@ def test_bad_axes_name_the_value(axes, message) -> None:
     base = load_config(CONFIG_DIR / "day.toml")
     with pytest.raises(SweepError, match=message):
         SweepGrid.from_dict({"axes": axes}).run_specs(base)
+
+
+def test_a_day_sweep_refuses_sumos_own_parking() -> None:
+    base = load_config(CONFIG_DIR / "day.toml")
+    with pytest.raises(SweepError, match="policies: sumo"):
+        SweepGrid.from_dict({"policies": ["is", "sumo"], "dp": [4]}).run_specs(base)

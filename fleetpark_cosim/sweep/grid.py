@@ -95,6 +95,9 @@ class SweepGrid:
         for d in self.dp:
             if d >= columns and any(s.policy.uses_dp for s in settings):
                 raise SweepError(f"dp: {d} is not below the lot's {columns} columns")
+        if Policy.SUMO in self.policies and (base.has_departures or base.demand.profile != "constant"):
+            raise SweepError("policies: sumo (SUMO's own parking) models arrivals at a constant rate only; the base "
+                             "scenario has a [demand] profile, stays or departures")
         for point in self._axis_points():  # every axis value must make a valid scenario
             if point:
                 try:
