@@ -111,3 +111,12 @@ def test_a_stays_csv_must_name_every_vehicle_with_a_number(tmp_path) -> None:
 def test_bad_demand_settings_name_the_value(day, demand, message) -> None:
     with pytest.raises(ConfigError, match=message):
         day.with_overrides(demand=demand)
+
+
+def test_vehicles_parked_at_start_can_draw_their_stays_from_the_stay_distribution(day) -> None:
+    cfg = day.with_overrides(demand={"initial_departures": "stay", "stay": "fixed", "stay_mean_s": 600.0})
+    lot = build_lot(cfg.lot)
+    occupied = initial_occupancy(lot, cfg.lot.initially_free, run_streams(2)["occupancy"])
+    assert {p.departure_s for p in parked_at_start(cfg, lot, occupied, demand_streams(2))} == {600.0}
+    none = day.with_overrides(demand={"initial_departures": "none"})
+    assert parked_at_start(none, lot, occupied, demand_streams(2)) == []

@@ -96,3 +96,25 @@ def test_a_leaving_vehicle_alone_exits_frees_its_spot_and_passes_the_outlet(cfg)
     assert not ctl.lot_state.is_taken(spot.spot_id)
     assert Mode.MANEUVERING in modes and Mode.QUEUING in modes
     assert agent.s == pytest.approx(handover_s(cfg, ctx.lot, LaneId.RIGHT))
+
+
+def test_the_exit_lane_is_the_rows_own_or_the_arrival_lane(cfg) -> None:
+    from fleetpark_cosim.departures import exit_lane
+
+    lot = build_lot(cfg.lot)
+    right_row = lot.spot_at("far", 5, 1)
+    assert exit_lane(cfg, right_row, LaneId.LEFT) is LaneId.RIGHT            # "own": next to the row
+    arrival = cfg.with_overrides(departures={"exit_lane": "arrival"})
+    assert exit_lane(arrival, right_row, LaneId.LEFT) is LaneId.LEFT         # the lane it came in on
+    assert exit_lane(arrival, right_row, None) is LaneId.RIGHT               # parked at the start: own
+
+
+def test_spots_whose_exit_would_end_in_the_u_turn_must_stay_occupied(cfg) -> None:
+    from fleetpark_cosim.config import ConfigError
+    from fleetpark_cosim.departures import check_exitable_spots
+
+    check_exitable_spots(cfg, build_lot(cfg.lot))  # configs/day.toml lists them
+    fewer = cfg.with_overrides(lot={"always_occupied": [dict(section="far", X=x, Y=y) for x in (20, 21)
+                                                         for y in (0, 1)]})
+    with pytest.raises(ConfigError, match=r"4 spots cannot be left .* section = \"near\", X = 0, Y = 0"):
+        check_exitable_spots(fewer, build_lot(fewer.lot))
