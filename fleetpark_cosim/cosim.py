@@ -2,9 +2,13 @@
 
 One `step()` per 0.1 s, always in this order:
 1. SUMO advances (inserting arrivals, moving the outside queue, applying last step's poses);
-2. vehicles whose front bumper reached the takeover line are taken over and allocated;
+2. where vehicles leave, parked vehicles whose time has come ask to leave, and vehicles waiting at
+   the takeover line for a free spot are allocated one if there is one;
+   vehicles whose front bumper reached the takeover line are taken over and allocated (or wait
+   there while the lot is full);
 3. the controller applies the yield rules and deadlock handling and moves its vehicles;
-4. the new poses go back to SUMO; parked vehicles leave SUMO's road;
+4. the new poses go back to SUMO; parked vehicles leave SUMO's road; vehicles past the outlet enter
+   SUMO's exit road;
 5. the step's state goes to the run log (and the recording, if any).
 """
 
@@ -19,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .allocation import LotState, initial_occupancy, make_policy
-from .arrivals import Arrival, make_arrivals, run_streams
+from .arrivals import Arrival, run_streams
 from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
@@ -88,6 +92,8 @@ class CoSimulation:
         self._leaving: set[str] = set()        # vehicles that asked to leave (SUMO does not see them in the lot)
         self._held: list[tuple[str, Pose2D]] = []  # at the takeover line, waiting for a free spot
         self._first_capture = True
+        # more arrivals than free spots are possible: an arrival then waits at the takeover line
+        self._may_fill = cfg.has_departures or cfg.demand.profile != "constant"
         if cfg.has_departures:
             self._setup_departures(dstreams)
         if detailed:
@@ -157,6 +163,7 @@ class CoSimulation:
         self._note_arrivals(t, events)
         if self.schedule is not None:
             self._request_departures(t, events)
+        if self._may_fill:
             self._admit_held(t, events)
         self._take_over(t, events)
         in_lot = None
@@ -235,7 +242,7 @@ class CoSimulation:
         line_m = self.takeover_m + 1e-9
         for av in self.bridge.due_for_takeover(line_m):
             self.bridge.take_over(av.vehicle_id)
-            if self.schedule is not None and (self._held or not self.lot_state.has_free_spot()):
+            if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
                 self._held.append((av.vehicle_id, av.pose))  # the lot is full: it waits at the line
                 self.bridge.place(av.vehicle_id, av.pose, on_lane=True)
                 continue

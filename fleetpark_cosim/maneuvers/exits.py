@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import sys
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -140,4 +139,4 @@ def load_exits(cfg: ScenarioConfig) -> ManeuverLibrary:
 
 
 __all__ = ["build_exit_case", "build_exits", "check_exit", "exit_end_pose", "exit_geometry_hash",
-           "exit_library_path", "exit_start_pose", "load_exits", "replace"]
+           "exit_library_path", "exit_start_pose", "load_exits"]
