@@ -153,7 +153,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     if args.repeats < 1:
         raise UsageError(f"--repeats: must be at least 1, got {args.repeats}")
-    for line in run_benchmark(load_config(args.config), args.repeats, with_recording=args.record):
+    cfg = load_config(args.config)
+    if cfg.has_departures or cfg.demand.profile != "constant":
+        raise UsageError(f"--config: {args.config} is a day (a rate profile or vehicles that leave); fleetpark bench "
+                         f"times the paper run against SUMO alone: time a day with benchmarks/bench_day.py")
+    for line in run_benchmark(cfg, args.repeats, with_recording=args.record):
         print(line, flush=True)
     return 0
 

@@ -216,3 +216,8 @@ def test_a_bad_stays_csv_is_one_line(tmp_path: Path, stays: str, message: str,
 def test_the_sumo_baseline_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> None:
     line = _error_line(["run", "--config", str(CONFIG_DIR / "day.toml"), "--policy", "sumo"], capsys)
     assert "policy.name: 'sumo' (SUMO's own parking, the baseline) models arrivals at a constant rate only" in line
+
+
+def test_bench_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _error_line(["bench", "--config", str(CONFIG_DIR / "day.toml")], capsys)
+    assert "is a day (a rate profile or vehicles that leave)" in line and "benchmarks/bench_day.py" in line
