@@ -17,7 +17,6 @@ import argparse
 import time
 
 import numpy as np
-import pandas as pd
 
 from fleetpark_cosim.arrivals import make_arrivals, run_streams
 from fleetpark_cosim.context import context_for

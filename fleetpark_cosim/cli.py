@@ -81,8 +81,10 @@ def scenario_from_args(args: argparse.Namespace) -> ScenarioConfig:
 def default_run_dir(cfg: ScenarioConfig) -> Path:
     p = cfg.policy
     dp = f"-dp{p.dp}" if p.name in ("is", "fs") else ""
-    name = (f"{p.name.replace(':', '_').replace('.', '_')}{dp}_{p.lanes}L_h{cfg.arrivals.mean_headway_s:g}"
-            f"_n{cfg.arrivals.vehicles}_seed{cfg.run.seed}")
+    # a rate profile has neither one headway nor a fixed number of vehicles
+    demand = ("day" if cfg.demand.profile == "piecewise" else
+              f"h{cfg.arrivals.mean_headway_s:g}_n{cfg.arrivals.vehicles}")
+    name = f"{p.name.replace(':', '_').replace('.', '_')}{dp}_{p.lanes}L_{demand}_seed{cfg.run.seed}"
     return cfg.resolve_path(cfg.run.out_dir) / name
 
 
@@ -119,7 +121,11 @@ def summary_line(summary: dict, out: Path | None) -> str:
     r = summary["results"]
     mtt = "n/a" if r["mtt_s"] is None else f"{r['mtt_s']:.2f} s"
     where = f" | {out}" if out is not None else ""
-    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | "
+    left = ""
+    if "n_left" in r:  # a scenario where vehicles leave
+        ttl = "n/a" if r["mean_time_to_leave_s"] is None else f"{r['mean_time_to_leave_s']:.2f} s"
+        left = f"left {r['n_left']}/{r['n_departure_requests']} (time to leave {ttl}) | "
+    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | {left}"
             f"deadlocks {r['deadlocks']} ({_resolved_by(r)}{r['deadlocks_unresolved']} unresolved) | "
             f"status {r['status']} | "
             f"wall {r['wall_time_s']:.2f} s{where}")
@@ -147,7 +153,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     if args.repeats < 1:
         raise UsageError(f"--repeats: must be at least 1, got {args.repeats}")
-    for line in run_benchmark(load_config(args.config), args.repeats, with_recording=args.record):
+    cfg = load_config(args.config)
+    if cfg.has_departures or cfg.demand.profile != "constant":
+        raise UsageError(f"--config: {args.config} is a day (a rate profile or vehicles that leave); fleetpark bench "
+                         f"times the paper run against SUMO alone: time a day with benchmarks/bench_day.py")
+    for line in run_benchmark(cfg, args.repeats, with_recording=args.record):
         print(line, flush=True)
     return 0
 

@@ -14,7 +14,7 @@ from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.recording import RecordingTarget, readback, record_run_dir, style
 
-from test_recording_rrd import POSE_ATOL, assert_shows, rerun_binary
+from test_recording_rrd import assert_shows, rerun_binary
 
 pytestmark = pytest.mark.sumo
 
