@@ -93,6 +93,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record", action="store_true", help="also write recording.rrd (Rerun) into the run folder")
     p.add_argument("--spawn", action="store_true", help="stream to a new Rerun viewer while running")
     p.add_argument("--connect", metavar="ADDRESS", help="stream to a running Rerun viewer (e.g. rerun+http://...)")
+    p.add_argument("--no-fleet", action="store_true",
+                   help="[scenario] configs: run the scenario's own traffic alone (the lot built, no fleet)")
     p.set_defaults(func=_cmd_run)
 
 
@@ -103,6 +105,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if cfg.policy.name == "sumo" and (args.record or args.spawn or args.connect):
         raise UsageError("--record / --spawn / --connect: policy sumo (SUMO's own parking) has no recording; "
                          "its run folder holds SUMO's trajectories")
+    if cfg.scenario is not None:
+        from .scenario.commands import run_scenario_command
+
+        return run_scenario_command(cfg, args, args.out if args.out is not None else default_run_dir(cfg))
+    if args.no_fleet:
+        raise UsageError("--no-fleet: the config has no [scenario] (a lot alone has no other traffic)")
     out = ensure_writable_dir(args.out if args.out is not None else default_run_dir(cfg))
     target = None
     if args.record or args.spawn or args.connect:

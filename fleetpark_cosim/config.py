@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
 from .geometry import VehicleShape
+from .scenario.settings import OriginConfig, StreetScenarioConfig, check_scenario_values
 
 
 class ConfigError(ValueError):
@@ -244,6 +245,7 @@ class ScenarioConfig:
     rules: RulesConfig = field(default_factory=RulesConfig)
     sumo: SumoConfig = field(default_factory=SumoConfig)
     run: RunConfig = field(default_factory=RunConfig)
+    scenario: StreetScenarioConfig | None = None  # the lot inside the user's SUMO scenario; None: alone
     base_dir: str = "."                  # folder of the config file; set by the loader
 
     def resolve_path(self, value: str) -> Path:
@@ -281,8 +283,11 @@ def from_dict(data: dict[str, Any], base_dir: str = ".") -> ScenarioConfig:
 
 
 def to_dict(cfg: Any) -> dict[str, Any]:
-    """A plain dict of a config (tuples of SpotRef as dicts), JSON/TOML-able."""
-    return dataclasses.asdict(cfg)
+    """A plain dict of a config (tuples of SpotRef as dicts), JSON/TOML-able; no [scenario] for a lot alone."""
+    data = dataclasses.asdict(cfg)
+    if "scenario" in data and data["scenario"] is None:
+        del data["scenario"]
+    return data
 
 
 def _build(cls: type, data: Any, prefix: str) -> Any:
@@ -315,6 +320,9 @@ def _coerce(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected a list, got {value!r}")
         return tuple(_coerce(item_tp, v, f"{key}[{i}]") for i, v in enumerate(value))
     if origin in (typing.Union, types.UnionType):
+        options = [a for a in get_args(tp) if a is not type(None)]
+        if len(options) == 1 and len(get_args(tp)) == 2:  # an optional section
+            return None if value is None else _coerce(options[0], value, key)
         raise ConfigError(f"{key}: unsupported type")
     if tp is bool:
         if not isinstance(value, bool):
@@ -490,11 +498,13 @@ def validate(cfg: ScenarioConfig) -> None:
     _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
     if cfg.sumo.min_gap_m < 0:
         raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
+    if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario)):
+        raise ConfigError(problem)
 
 
 __all__ = [
     "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "MAX_SEED",
     "ManeuverConfig",
-    "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
+    "OriginConfig", "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "StreetScenarioConfig", "SumoConfig", "TimingConfig",
     "TurnConfig", "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

@@ -347,6 +347,10 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) 
         from .baseline_run import run_baseline
 
         return run_baseline(cfg, out_dir)
+    if cfg.scenario is not None:  # the lot inside the user's SUMO scenario
+        from .scenario.cosim import run_street_scenario
+
+        return run_street_scenario(cfg, out_dir, record)
     start = time.perf_counter()
     ctx = context_for(cfg)
     net = ensure_network(cfg, ctx.lot)

@@ -33,6 +33,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from ..geometry import Pose2D, VehicleShape
+from ..scenario.frame import LotFrame
 from .convert import pose_to_sumo, poses_to_sumo, sumo_to_pose
 from .messages import SumoWarnings
 
@@ -209,6 +210,7 @@ class RoadSettings:
     spacing_m: float         # front to front of an arrival behind the last vehicle on its lane
     gate: Gate
     pieces: tuple[StraightPiece, ...]
+    frame: LotFrame | None = None  # where the lot lies in a wider network (poses stay in the lot's frame)
 
 
 @dataclass(frozen=True)
@@ -237,7 +239,8 @@ class VehicleRecord:
     vehicle_id: str
     state: VehicleState
     rank: int                          # insertion order: breaks ties in distance to the gate
-    entrance: Entrance | None = None   # SCHEDULED .. DRIVEN: where it was inserted
+    entrance: Entrance | None = None   # SCHEDULED .. DRIVEN: where it was inserted (None: on a route's start)
+    route_id: str = ""                 # SCHEDULED: the route it is inserted on (entrance None)
     depart_s: float = 0.0              # SCHEDULED: SUMO's depart time
     planned_pos_m: float = 0.0         # INSERTING: the lane position it waits to be inserted at
     gate_odometer_m: float = -math.inf  # DRIVEN: odometer reading at which its front reaches the gate
@@ -272,6 +275,14 @@ def open_sumo(cmd: list[str], gui: bool) -> ModuleType:
     return libsumo
 
 
+def _moved_into(frame: LotFrame, move_to_xy):
+    """moveToXY taking the lot's coordinates (front bumper, compass angle) into the network's."""
+    def move(vehicle_id: str, edge: str, lane: int, x: float, y: float, angle: float, *rest) -> None:
+        nx, ny, na = frame.sumo_to_net(x, y, angle)
+        move_to_xy(vehicle_id, edge, lane, nx, ny, na, *rest)
+    return move
+
+
 _DRIVEN, _CRUISING, _INSERTING = _S.DRIVEN, _S.CRUISING, _S.INSERTING  # plain values for the hot paths
 
 
@@ -296,6 +307,10 @@ class SumoAdapter:
         # extension module; the hottest calls go there directly.
         ext = getattr(api, "_libsumo", None)
         self._move_to_xy = getattr(ext, "vehicle_moveToXY", veh.moveToXY)
+        # A lot inside a wider network: the one transform of poses to and from its coordinates.
+        self._frame = road.frame if road.frame is not None and not road.frame.is_identity else None
+        if self._frame is not None:
+            self._move_to_xy = _moved_into(self._frame, self._move_to_xy)
         self._driving_distance = getattr(ext, "vehicle_getDrivingDistance", veh.getDrivingDistance)
         self._get_position = veh.getPosition
         self._get_angle = veh.getAngle
@@ -327,6 +342,11 @@ class SumoAdapter:
         """SUMO's simulation time after the last step (s), rounded to 1 ns."""
         return self._time_s
 
+    @property
+    def api(self) -> ModuleType:
+        """This run's libsumo (or traci) module, for the street-level queries of sumo/streets.py."""
+        return self._api
+
     def state_of(self, vehicle_id: str) -> VehicleState | None:
         """A vehicle's state, or None if it is not one of ours (the adapter leaves it alone)."""
         rec = self._records.get(vehicle_id)
@@ -350,6 +370,23 @@ class SumoAdapter:
         self._records[vehicle_id] = rec
         insort(self._scheduled, rec, lo=self._next, key=lambda r: (r.depart_s, r.rank))
 
+    def insert_on_route(self, vehicle_id: str, route_id: str, depart_s: float) -> None:
+        """SUMO inserts this vehicle at `depart_s` at the start of a route (known to SUMO) and drives it."""
+        if vehicle_id in self._records:
+            check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
+        rec = VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), route_id=route_id, depart_s=float(depart_s))
+        self._records[vehicle_id] = rec
+        insort(self._scheduled, rec, lo=self._next, key=lambda r: (r.depart_s, r.rank))
+
+    def adopt(self, vehicle_id: str) -> None:
+        """A vehicle SUMO drives that is not ours becomes ours (DRIVEN): a takeover candidate from now on."""
+        if vehicle_id in self._records:
+            check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
+        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records))
+        self._records[vehicle_id] = rec
+        self._inserting[vehicle_id] = rec
+        self._start_driving(rec, self._get_distance(vehicle_id))
+
     def _add_due(self) -> None:
         """Give SUMO the vehicles that depart during the coming step, at the back of their lane.
 
@@ -366,6 +403,12 @@ class SumoAdapter:
             if rec.state is not _S.SCHEDULED:
                 continue  # removed before it was due
             entrance = rec.entrance
+            if entrance is None:  # at the start of its route, where SUMO finds room
+                veh.add(rec.vehicle_id, rec.route_id, typeID=road.driven_type, depart=repr(rec.depart_s),
+                        departLane="best", departPos="base", departSpeed="max")
+                rec.state = _S.INSERTING
+                self._inserting[rec.vehicle_id] = rec
+                continue
             rec.planned_pos_m = pos = self._entry_position(entrance)
             veh.add(rec.vehicle_id, road.route_id, typeID=road.driven_type, depart=repr(rec.depart_s),
                     departLane=str(entrance.lane_index), departPos=repr(pos), departSpeed=self._depart_speed)
@@ -409,7 +452,7 @@ class SumoAdapter:
                 self._driven.pop(vid, None)
                 rec.state = _S.REMOVED
 
-    def _start_driving(self, rec: VehicleRecord) -> None:
+    def _start_driving(self, rec: VehicleRecord, odometer_m: float = 0.0) -> None:
         """INSERTING -> DRIVEN: SUMO inserted it. Its driving distance to the gate along its route
         (odometer 0 at insertion) and its top speed schedule its first takeover check."""
         vid = rec.vehicle_id
@@ -419,7 +462,7 @@ class SumoAdapter:
         to_gate = self._driving_distance(vid, self._gate_edge, self._gate_pos)
         if to_gate == INVALID_DISTANCE:
             return  # the gate is not ahead on its route: never due
-        rec.gate_odometer_m = to_gate
+        rec.gate_odometer_m = to_gate + odometer_m
         rec.max_step_m = max(self._api.vehicle.getMaxSpeed(vid) * self._dt * (1.0 + 1e-9) + 1e-9, 1e-9)
         heapq.heappush(self._checks, (self._steps, rec.rank, rec))
 
@@ -479,7 +522,7 @@ class SumoAdapter:
                 out.append(last)
                 continue
             e = rec.entrance
-            if 0.0 <= to_gate <= e.straight_m:  # on its entrance lane's straight stretch
+            if e is not None and 0.0 <= to_gate <= e.straight_m:  # on its entrance lane's straight stretch
                 back = to_gate + front_m
                 h = e.gate_heading_rad
                 pose = Pose2D(e.gate_x_m - back * math.cos(h), e.gate_y_m - back * math.sin(h), h)
@@ -651,7 +694,10 @@ class SumoAdapter:
     def pose_of(self, vehicle_id: str) -> Pose2D:
         """SUMO's current pose of any vehicle on the road, as a rear-axle pose."""
         x, y = self._get_position(vehicle_id)
-        return sumo_to_pose(x, y, self._get_angle(vehicle_id), self._shape)
+        angle = self._get_angle(vehicle_id)
+        if self._frame is not None:
+            x, y, angle = self._frame.sumo_to_lot(x, y, angle)
+        return sumo_to_pose(x, y, angle, self._shape)
 
     def counters(self) -> SumoCounters:
         """Collisions, teleports and emergency stops/brakings so far (SUMO's statistics)."""

@@ -1,0 +1,398 @@
+"""A co-simulated run of the lot inside the user's scenario (docs/scenarios.md).
+
+The loop is the lot's (cosim.CoSimulation) with these differences:
+- fleet vehicles enter the network at origin edges at their Poisson arrival times, and SUMO routes
+  them through the streets to the lot; vehicles of the user's demand bound for the lot (a stop at
+  one of its parkingAreas, or a type of scenario.fleet_vtypes) join the fleet when they depart;
+- a fleet vehicle arrives (its task time starts) when it reaches the lot's approach; it then takes
+  the lot's queue type and heads for its lane; it is taken over in the lane it is in;
+- the run goes on after the last vehicle parked until the background has left the network;
+- it also logs the spillback, every fleet vehicle's trip, and the background's trips.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..arrivals import STREAMS, Arrival
+from ..capture import EXPLICIT
+from ..config import ScenarioConfig
+from ..context import LotContext, context_for
+from ..cosim import CoSimulation, RunStatus
+from ..frames import Event, EventKind, Mode
+from ..layout import LaneId, ParkPose
+from ..outputs import FLOAT_FORMAT, _atomic, events_frame, spots_frame, vehicles_frame, write_run_folder
+from ..sumo.adapter import SumoAdapter
+from ..sumo.bridge import check_sumo_settings
+from ..sumo.lot_mapping import build_lot_mapping, road_settings
+from ..sumo.network import APPROACH_EDGE, VehicleTypeId, aisle_edge, network_files, sumo_lane_index, \
+    lane_from_sumo_index
+from ..sumo.seed import sumo_seed
+from ..sumo.streets import Streets
+from .errors import ScenarioError
+from .measures import SpillbackLog, background_summary, lot_cost, read_tripinfo
+from .merge import ACCESS_EDGE, STREET_TYPE, lot_route
+from .prepare import PreparedScenario, prepare_scenario, scenario_command
+
+TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
+NO_FLEET_VERSION = 2
+
+
+def origin_stream(seed: int) -> np.random.Generator:
+    """The origins' own stream: one more child of the run seed's SeedSequence than arrivals.STREAMS,
+    so that the lot's draws (occupancy, arrival times, lanes, poses) are those of the lot alone."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(len(STREAMS) + 1)[-1])
+
+
+def draw_origins(origins: list[tuple[str, float]], n: int, seed: int) -> list[str]:
+    edges = [e for e, _ in origins]
+    w = np.array([wt for _, wt in origins], dtype=float)
+    picks = origin_stream(seed).choice(len(edges), size=n, p=w / w.sum())
+    return [edges[i] for i in picks]
+
+
+def route_id(origin: str) -> str:
+    return f"fleet_from_{origin}"
+
+
+def loaded_background(prepared: PreparedScenario) -> int:
+    """Vehicles of the user's route files (vehicles, trips, and flows with a number)."""
+    n = 0
+    for path in prepared.user.routes:
+        for el in ET.parse(path).getroot():
+            if el.tag in ("vehicle", "trip"):
+                n += 1
+            elif el.tag == "flow" and "number" in el.attrib:
+                n += int(el.attrib["number"])
+    return n
+
+
+class StreetCoSimulation(CoSimulation):
+    """One run of the lot in a wider network (module docstring)."""
+
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
+                 recorder=None) -> None:
+        super().__init__(cfg, ctx, detailed, recorder)
+        sc = cfg.scenario
+        assert sc is not None
+        self.prepared = prepared
+        self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
+                                  draw_origins(prepared.origins, len(self.arrivals), cfg.run.seed)))
+        self.fleet = set(self.by_id)
+        self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
+        for rec in self.log.records.values():
+            rec.arrival_s = None               # set when it reaches the approach
+        self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
+        self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
+        self._lot_vtypes = set(sc.fleet_vtypes)
+        self._lot_areas: set[str] = set()
+        self._route_lot = lot_route(ctx.lot)
+        self._tmp = tempfile.TemporaryDirectory(prefix="fleetpark-scenario-")
+        self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
+        self.background = pd.DataFrame()
+        self.streets: Streets | None = None
+
+    # ------------------------------------------------------------------ SUMO
+    def open(self) -> SumoAdapter:
+        cfg = self.cfg
+        check_sumo_settings(cfg)
+        mapping = build_lot_mapping(cfg, self.ctx.lot)
+        road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=self.prepared.merged.frame)
+        cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo)
+        try:
+            adapter = SumoAdapter(cmd, road)
+        except Exception as exc:  # SUMO refused the scenario (its message says why)
+            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
+                from None
+        self.streets = streets = Streets(adapter.api)
+        for origin in sorted(set(self.origin_of.values())):
+            edges = streets.route_edges(origin, ACCESS_EDGE)
+            if not edges:
+                adapter.close()
+                raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
+            streets.add_route(route_id(origin), edges + self._route_lot[1:])
+        for a in sorted(self.arrivals, key=lambda a: a.t_s):
+            adapter.insert_on_route(a.vehicle_id, route_id(self.origin_of[a.vehicle_id]), a.t_s)
+        self._lot_areas = {el.attrib["id"] for el in ET.parse(self.prepared.merged.parking).getroot()
+                           .iter("parkingArea")}
+        return adapter
+
+    def run(self, net=None) -> None:
+        self.bridge = self.open()
+        if self.recorder is not None:
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+        try:
+            max_t = self.cfg.timing.max_sim_time_s
+            while self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0:
+                if self.bridge.time_s >= max_t - 1e-9:
+                    self.status = RunStatus.TIMEOUT
+                    break
+                if self.step():
+                    self.status = RunStatus.STALLED
+                    break
+        finally:
+            self.sim_time_s = self.bridge.time_s
+            self.sumo_counters = self.bridge.counters()
+            self.bridge.close()
+            if self.capture is not None:
+                self.capture.drop_unfinished_step()
+                self._hand_over_capture()
+        if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
+            self.status = RunStatus.TIMEOUT
+        for agent in self.controller.agents:
+            self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+        self.background = read_tripinfo(self.tripinfo, self.fleet)
+        self._tmp.cleanup()
+
+    # ------------------------------------------------------------------ arrivals through the streets
+    def _note_arrivals(self, t: float, events: list[Event]) -> None:
+        """Vehicles of the user's demand bound for the lot join the fleet when they depart; a fleet
+        vehicle arrives at the lot when it is first seen on the approach."""
+        streets = self.streets
+        assert streets is not None
+        if self._lot_vtypes or self._lot_areas:
+            for vid in streets.departed():
+                if vid not in self.fleet and (streets.type_of(vid) in self._lot_vtypes
+                                              or any(s in self._lot_areas for s in streets.stops_at(vid))):
+                    self._join_fleet(vid, t)
+        for vid in streets.on_edge(APPROACH_EDGE):
+            if vid in self.fleet and vid not in self.at_lot:
+                self.at_lot[vid] = len(self.at_lot)
+                a = self.by_id[vid]
+                self.log.records[vid].arrival_s = t
+                streets.enter_approach(vid, VehicleTypeId.DRIVEN.value, sumo_lane_index(a.lane))
+                events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
+                self.n_arrived += 1
+        if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
+            self._sample_queue(t)
+
+    def _join_fleet(self, vid: str, t: float) -> None:
+        """A vehicle of the user's demand bound for the lot: routed there, ours from now on; its lane
+        and pose drawn like every arrival's (from the arrivals' streams, after theirs)."""
+        streets = self.streets
+        here = streets.road(vid)
+        edges = streets.route_edges(here, ACCESS_EDGE)
+        if not edges:
+            return  # no way to the lot from where it starts: it stays background
+        streets.reroute_to(vid, edges + self._route_lot[1:])
+        self.bridge.adopt(vid)
+        i = len(self.arrivals)
+        draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
+        arr = self.cfg.arrivals
+        lane = LaneId.LEFT if (self.cfg.policy.lanes == 2 and draw[0] < arr.left_lane_probability) or \
+            (self.cfg.policy.lanes == 1 and self.cfg.policy.one_lane == self.cfg.lot.lane_names[0]) else LaneId.RIGHT
+        pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE
+        a = Arrival(vid, i, t, lane, pose)
+        self.arrivals.append(a)
+        self.by_id[vid] = a
+        self.fleet.add(vid)
+        self.origin_of[vid] = here
+        from ..outputs import VehicleRecord
+        self.log.records[vid] = VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value)
+        if self.capture is not None:
+            self._capture_lane[vid] = self.capture.lane_index[lane]
+
+    def _take_over(self, t: float, events: list[Event]) -> None:
+        """Allocation for vehicles at the takeover line, in the lane SUMO has them in; priority is
+        the order of arrival at the approach."""
+        line_m = self.takeover_m + 1e-9
+        streets = self.streets
+        for av in self.bridge.due_for_takeover(line_m):
+            vid = av.vehicle_id
+            lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
+                APPROACH_EDGE, aisle_edge(self.entrance_aisle.section)) else self.by_id[vid].lane
+            arrival = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
+            self.by_id[vid] = arrival
+            self.bridge.take_over(vid)
+            lane_path = self.ctx.lot.lane(lane)
+            s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)
+            agent, event = self.controller.admit(vid, arrival.index, lane, arrival.pose, s0, t)
+            self.entered.add(vid)
+            rec = self.log.records[vid]
+            rec.enter_lot_s = t
+            rec.lane = self.ctx.lot.lane_name(lane)
+            rec.section, rec.X, rec.Y, rec.spot_id = agent.spot.section, agent.spot.X, agent.spot.Y, agent.spot.spot_id
+            if self.capture is not None:
+                self._capture_lane[vid] = self.capture.lane_index[lane]
+            events.append(event)
+            if self.recorder is not None:
+                self.recorder.log_plan(t, vid, self._plan_xy(agent))
+        self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _sample_queue(self, t: float) -> None:
+        streets = self.streets
+        halting = [(to_gate, streets.road(vid)) for vid, to_gate in self.bridge.outside_distances()
+                   if to_gate >= 0.0 and streets.speed(vid) < 0.1]
+        self.spillback.sample(t, halting)
+
+    def _capture_poses(self, t: float) -> None:
+        """As the lot's, but only fleet vehicles that reached the approach, at SUMO's poses."""
+        cap = self.capture
+        rows = cap.rows
+        n = 0
+        for vid, _ in self.bridge.outside_distances():
+            if vid in self.at_lot:
+                rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
+                n += 1
+        cap.yielding.extend([False] * n)
+        lane_of = self._capture_lane
+        for a in self.controller.agents:
+            if a.mode is Mode.QUEUING:
+                rows.append((t, a.vehicle_id, Mode.QUEUING, None, lane_of[a.vehicle_id], a.s))
+            else:
+                rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
+
+    # ------------------------------------------------------------------ results
+    def trips_frame(self) -> pd.DataFrame:
+        rows = []
+        for a in self.arrivals:
+            r = self.log.records[a.vehicle_id]
+            street = None if r.arrival_s is None else round(r.arrival_s - a.t_s, 9)
+            trip = None if r.parked_s is None else round(r.parked_s - a.t_s, 9)
+            rows.append((a.vehicle_id, self.origin_of[a.vehicle_id], a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
+                         street, trip))
+        return pd.DataFrame(rows, columns=TRIP_COLUMNS)
+
+    def summary(self, wall_time_s: float) -> dict:
+        out = super().summary(wall_time_s)
+        trips = self.trips_frame()
+        done = trips.trip_s.dropna()
+        bg = background_summary(self.background, loaded_background(self.prepared))
+        frame = self.prepared.merged.frame
+        out["settings"]["scenario"] = {"junction": self.cfg.scenario.junction,
+                                       "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                       "merged_network": self.prepared.merged.input_hash,
+                                       "sumo_seed": sumo_seed(self.cfg.run.seed)}
+        out["results"]["scenario"] = {
+            "mean_trip_s": round(float(done.mean()), 6) if len(done) else None,
+            "max_queue_m": self.spillback.max_queue_m(),
+            "queue_edges": sorted(self.spillback.edges),
+            "spilled_into_streets": bool(self.spillback.edges - lot_edge_ids(self.ctx.lot)),
+            "background": bg,
+        }
+        return out
+
+
+def lot_edge_ids(lot) -> set[str]:
+    return {ACCESS_EDGE, *lot_route(lot)} - {ACCESS_EDGE}
+
+
+def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
+    _atomic(out_dir / "trips.csv", lambda p: sim.trips_frame().to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "spillback.csv", lambda p: sim.spillback.frame().to_csv(p, index=False,
+                                                                              float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "background.csv", lambda p: sim.background.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+
+
+def run_background_only(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
+    """The scenario's own demand on the merged network, with no fleet: (summary, trips, end time)."""
+    mapping = build_lot_mapping(cfg, ctx.lot)
+    road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=prepared.merged.frame)
+    with tempfile.TemporaryDirectory(prefix="fleetpark-nofleet-") as tmp:
+        tripinfo = Path(tmp) / "tripinfo.xml"
+        try:
+            adapter = SumoAdapter(scenario_command(cfg, prepared, cfg.run.seed, tripinfo), road)
+        except Exception as exc:
+            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
+                from None
+        try:
+            while adapter.expected_vehicles() > 0 and adapter.time_s < cfg.timing.max_sim_time_s - 1e-9:
+                adapter.step()
+            end = adapter.time_s
+            counters = adapter.counters()
+        finally:
+            adapter.close()
+        trips = read_tripinfo(tripinfo, set())
+    summary = background_summary(trips, loaded_background(prepared))
+    summary["teleports"] = counters.teleports
+    return summary, trips, end
+
+
+def no_fleet_reference(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario) -> dict:
+    """The background alone on the merged network (reference.py), cached beside it per SUMO seed and step."""
+    path = prepared.merged.directory / f"no_fleet_seed{sumo_seed(cfg.run.seed)}_dt{cfg.timing.dt_s:g}.json"
+    key = {"version": NO_FLEET_VERSION, "max_sim_time_s": cfg.timing.max_sim_time_s}
+    try:
+        cached = json.loads(path.read_text())
+        if cached.get("key") == key:
+            return cached["background"]
+    except (OSError, ValueError):
+        pass
+    from .reference import background_reference
+
+    summary = background_reference(cfg)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps({"key": key, "background": summary}, indent=2) + "\n")
+    tmp.replace(path)
+    return summary
+
+
+def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None,
+                        no_fleet: bool = False) -> dict:
+    """One run of the lot in the user's scenario (or of the scenario alone, no_fleet); writes its folder."""
+    start = time.perf_counter()
+    ctx = context_for(cfg)
+    prepared = prepare_scenario(cfg, ctx.lot)
+    if no_fleet:
+        return _run_no_fleet(cfg, ctx, prepared, out_dir, start)
+    recorder = None
+    if record is not None:
+        from ..recording import RunRecorder
+
+        if record.path is not None:
+            Path(record.path).parent.mkdir(parents=True, exist_ok=True)
+        g = ctx.grid
+        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder)
+    try:
+        sim.run()
+    finally:
+        if recorder is not None:
+            recorder.close()
+    reference = no_fleet_reference(cfg, ctx, prepared) if cfg.scenario.compare_no_fleet else None
+    summary = sim.summary(time.perf_counter() - start)
+    if reference is not None:
+        res = summary["results"]["scenario"]
+        res["background_no_fleet"] = reference
+        res["lot_cost"] = lot_cost(res["background"], reference)
+    if out_dir is not None:
+        log = sim.log
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_scenario_files(out_dir, sim)
+        records = [log.records[a.vehicle_id] for a in sim.arrivals]
+        write_run_folder(out_dir, summary, vehicles_frame(records),
+                         spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                         log.trajectories.to_frame(), events_frame(log.events), log.occupancy)
+    return summary
+
+
+def _run_no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, out_dir: Path | None,
+                  start: float) -> dict:
+    bg, trips, end = run_background_only(cfg, ctx, prepared)
+    from ..config import to_dict
+
+    frame = prepared.merged.frame
+    summary = {"settings": {"seed": cfg.run.seed, "no_fleet": True, "config": to_dict(cfg),
+                            "scenario": {"junction": cfg.scenario.junction,
+                                         "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                         "merged_network": prepared.merged.input_hash,
+                                         "sumo_seed": sumo_seed(cfg.run.seed)}},
+               "results": {"status": "completed", "sim_time_s": round(end, 9),
+                           "wall_time_s": round(time.perf_counter() - start, 4), "scenario": {"background": bg}}}
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        _atomic(out_dir / "background.csv", lambda p: trips.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+        _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2)))
+    return summary

@@ -1,0 +1,265 @@
+"""The merged network: the user's network with the lot joined at a junction, built with netconvert.
+
+The lot's edges (network.py: approach, lot_<section>, lot_turn_<i>, exit) are written in the
+network's coordinates (the lot's frame, frame.py) and joined to the user's junction by two more:
+
+    edge          from             to              what
+    lot_access    <junction>       approach_start  from the junction to the straight approach
+    lot_egress    exit_end         <junction>      from the lot's exit back to the junction
+
+netconvert reads the user's .net.xml and these plain files and writes merged.net.xml; the user's
+files are never written. Beside it: the lot's parkingAreas and the fleet's vehicle types in the
+network's coordinates, a .sumocfg of the merged scenario that opens in sumo-gui, and a stamp with
+the hash of every input (the lot, the placement, the user's files' bytes): a folder whose stamp
+matches is used as it is.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+from ..config import ScenarioConfig, to_dict
+from ..layout import Lot, geometry_hash
+from ..sumo.binaries import sumo_binary
+from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DECEL_MPS2, PLACED_MAX_SPEED_MPS,
+                            VehicleTypeId, _fmt, _locked, _lock_path, _stamp_hash, _write, connections_xml,
+                            input_hash, lot_edges, node_positions, parking_xml, placed_action_step_s)
+from .errors import ScenarioError
+from .frame import LotFrame
+from .netfile import NetInfo, UserScenario, read_net
+from .placement import approach_start, check_placement, exit_end, lot_frame
+
+ACCESS_EDGE = "lot_access"
+EGRESS_EDGE = "lot_egress"
+STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
+MERGE_VERSION = 2              # bump when the files written here change for the same inputs
+
+
+@dataclass(frozen=True)
+class MergedFiles:
+    directory: Path
+    net: Path
+    parking: Path
+    fleet: Path
+    sumocfg: Path
+    stamp: Path
+    frame: LotFrame
+    input_hash: str
+
+
+def merged_files(directory: Path, frame: LotFrame, key: str) -> MergedFiles:
+    return MergedFiles(directory, directory / "merged.net.xml", directory / "lot.parking.add.xml",
+                       directory / "fleet.add.xml", directory / "merged.sumocfg", directory / "merged.stamp.json",
+                       frame, key)
+
+
+def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame) -> str:
+    sc = to_dict(cfg.scenario)
+    payload = {"merge": MERGE_VERSION, "lot": input_hash(cfg), "user": user.content_hash(),
+               "frame": [frame.x_m, frame.y_m, frame.rotation_deg], "junction": sc["junction"],
+               "access_speed": sc["access_speed_mps"], "street_speed": sc["street_max_speed_mps"]}
+    return geometry_hash(payload)
+
+
+def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInfo) -> MergedFiles:
+    """The merged network's folder for these inputs, built unless its stamp matches; placement checked."""
+    sc = cfg.scenario
+    assert sc is not None
+    if sc.junction not in net.junctions:
+        raise ScenarioError(f"scenario.junction: {sc.junction!r} is not a junction of {user.net.name}")
+    frame = lot_frame(cfg, lot, net)
+    check_placement(cfg, lot, net, frame)
+    key = merge_hash(cfg, user, frame)
+    directory = cfg.resolve_path(sc.build_dir) / key
+    files = merged_files(directory, frame, key)
+    if _stamp_hash(files.stamp) == key:
+        return files
+    directory.mkdir(parents=True, exist_ok=True)
+    with _locked(_lock_path(directory)):
+        if _stamp_hash(files.stamp) != key:
+            _build(cfg, lot, user, net, files)
+    return files
+
+
+def _build(cfg: ScenarioConfig, lot: Lot, user: UserScenario, user_net: NetInfo, files: MergedFiles) -> None:
+    sc = cfg.scenario
+    assert sc is not None
+    d, frame = files.directory, files.frame
+    _write(d / "lot.nod.xml", _nodes_xml(cfg, lot, frame))
+    _write(d / "lot.edg.xml", _edges_xml(cfg, lot, frame, sc.junction))
+    _write(d / "lot.con.xml", _connections_xml(lot, user_net, sc.junction))
+    out = d / "merged.net.xml.new"
+    cmd = [str(sumo_binary("netconvert")), "--sumo-net-file", str(user.net),
+           "--node-files", "lot.nod.xml", "--edge-files", "lot.edg.xml", "--connection-files", "lot.con.xml",
+           "--output-file", out.name, "--offset.disable-normalization", "true",
+           "--geometry.remove", "false", "--output.street-names", "false", "--no-warnings", "true"]
+    result = subprocess.run(cmd, capture_output=True, text=True, cwd=d)
+    if result.returncode != 0:
+        raise ScenarioError(f"scenario.junction: netconvert could not join the lot at {sc.junction!r}: "
+                            f"{' '.join(result.stderr.split())[:300]}")
+    strip_internal_links(out, lot_junctions(lot))
+    os.replace(out, files.net)
+    _write(files.parking, _parking_xml(lot, cfg.vehicle.length_m, frame))
+    _write(files.fleet, fleet_types_xml(cfg))
+    _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
+    _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
+
+
+def lot_junctions(lot: Lot) -> set[str]:
+    """The lot's junctions between its own edges (gate, aisle ends, outlet): where vehicles are placed."""
+    return set(node_positions(lot)) - {"approach_start", "exit_end"}
+
+
+def strip_internal_links(net_path: Path, junctions: set[str]) -> None:
+    """The lot's junctions without internal lanes, as in the lot's own network (network.py: there,
+    netconvert's --no-internal-links; here that option would change every junction of the user's
+    network). netconvert's internal lanes at the lot's straight custom junction shapes are 0.1 m
+    stubs; SUMO 1.28 crashed on them with vehicles placed across such a junction."""
+    tree = ET.parse(net_path)
+    root = tree.getroot()
+    prefixes = tuple(f":{j}_" for j in junctions)
+    for el in list(root):
+        if el.tag == "edge" and el.attrib.get("function") == "internal" and el.attrib["id"].startswith(prefixes):
+            root.remove(el)
+        elif el.tag == "connection" and el.attrib["from"].startswith(prefixes):
+            root.remove(el)
+        elif el.tag == "connection" and el.attrib.get("via", "").startswith(prefixes):
+            del el.attrib["via"]
+        elif el.tag == "junction" and el.attrib["id"] in junctions:
+            el.attrib["intLanes"] = ""
+            for req in el.iter("request"):
+                req.attrib.pop("cont", None)
+    tree.write(net_path, encoding="UTF-8", xml_declaration=True)
+
+
+def _shape(frame: LotFrame, points) -> str:
+    return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in (frame.point_to_net(px, py) for px, py in points))
+
+
+def _nodes_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame) -> str:
+    half = lot.config.lane_width_m
+    lines = ["<nodes>"]
+    for node, (x, y) in node_positions(lot).items():
+        nx, ny = frame.point_to_net(x, y)
+        # a straight line across the road: netconvert keeps the lot's lanes as drawn (network.py)
+        lines.append(f'    <node id="{node}" x="{_fmt(nx)}" y="{_fmt(ny)}" type="priority" radius="0" '
+                     f'shape="{_shape(frame, [(x, y + half), (x, y - half)])}"/>')
+    lines.append("</nodes>")
+    return "\n".join(lines) + "\n"
+
+
+def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, junction: str) -> str:
+    sc = cfg.scenario
+    assert sc is not None
+    width = _fmt(lot.config.lane_width_m)
+    lines = ["<edges>"]
+    for e in lot_edges(lot):
+        # the approach's limit is the queue's speed: fleet vehicles slow down to it before they enter
+        speed = cfg.timing.v_ref_mps if e.edge_id == APPROACH_EDGE else EDGE_SPEED_MPS
+        lines.append(f'    <edge id="{e.edge_id}" from="{e.from_node}" to="{e.to_node}" numLanes="2" width="{width}" '
+                     f'speed="{_fmt(speed)}" spreadType="center" shape="{_shape(frame, e.shape)}"/>')
+    for edge_id, a, b in ((ACCESS_EDGE, junction, "approach_start"), (EGRESS_EDGE, "exit_end", junction)):
+        lines.append(f'    <edge id="{edge_id}" from="{a}" to="{b}" numLanes="2" width="{width}" '
+                     f'speed="{_fmt(sc.access_speed_mps)}" spreadType="center"/>')
+    lines.append("</edges>")
+    return "\n".join(lines) + "\n"
+
+
+def _connections_xml(lot: Lot, net: NetInfo, junction: str) -> str:
+    """The lot's own connections, and the junction's: every street into it leads to both lanes of the
+    access road (from its rightmost and its leftmost lane), the egress road's right lane to every
+    street out of it. netconvert adds these links to the junction's signal plan."""
+    inner = connections_xml(lot).splitlines()[1:-1]
+    pairs = [(ACCESS_EDGE, APPROACH_EDGE, i, i) for i in (0, 1)] + [(EXIT_EDGE, EGRESS_EDGE, i, i) for i in (0, 1)]
+    for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
+        n = len(e.lane_shapes)
+        if e.to_node == junction and n:
+            pairs += [(e.edge_id, ACCESS_EDGE, 0, 0), (e.edge_id, ACCESS_EDGE, n - 1, 1)]
+        if e.from_node == junction and n:
+            pairs.append((EGRESS_EDGE, e.edge_id, 0, 0))
+    extra = [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>' for a, b, i, j in pairs]
+    return "\n".join(["<connections>", *inner, *extra, "</connections>"]) + "\n"
+
+
+def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame) -> str:
+    """The lot's parkingAreas (network.py) with every space moved into the network's coordinates."""
+    root = ET.fromstring(parking_xml(lot, vehicle_length_m))
+    for space in root.iter("space"):
+        x, y, angle = frame.sumo_to_net(float(space.attrib["x"]), float(space.attrib["y"]),
+                                        float(space.attrib["angle"]))
+        space.attrib.update(x=_fmt(x), y=_fmt(y), angle=_fmt(angle))
+    ET.indent(root, "    ")
+    return ET.tostring(root, encoding="unicode") + "\n"
+
+
+def fleet_types_xml(cfg: ScenarioConfig) -> str:
+    """The fleet's vehicle types: in the streets, on the approach (the lot's), and placed. None of
+    them ever teleports (a per-type setting: the scenario's --time-to-teleport stays the background's)."""
+    veh, sumo, sc = cfg.vehicle, cfg.sumo, cfg.scenario
+    assert sc is not None
+    body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
+    driver = (f'accel="{_fmt(sumo.accel_mps2)}" decel="{_fmt(sumo.decel_mps2)}" sigma="{_fmt(sumo.sigma)}" '
+              f'speedFactor="1" speedDev="0"')
+    never = '<param key="timeToTeleport" value="-1"/>'
+    types = [
+        f'    <vType id="{STREET_TYPE}" vClass="passenger" {body} maxSpeed="{_fmt(sc.street_max_speed_mps)}" '
+        f'{driver} color="0.2,0.5,1">{never}</vType>',
+        f'    <vType id="{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
+        f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1">{never}</vType>',
+        f'    <vType id="{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
+        f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
+        f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
+        f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
+        f'actionStepLength="{_fmt(placed_action_step_s(cfg.timing.dt_s))}" '
+        f'collisionMinGapFactor="0" color="1,0.6,0">{never}</vType>',
+    ]
+    return "\n".join(["<additional>", *types, "</additional>"]) + "\n"
+
+
+def _sumocfg_xml(cfg: ScenarioConfig, user: UserScenario, files: MergedFiles) -> str:
+    """The merged scenario for sumo-gui: the user's demand and additionals, the lot's files, the lot's step."""
+    additional = ",".join([*(str(p) for p in user.additional), files.parking.name, files.fleet.name])
+    routes = ",".join(str(p) for p in user.routes)
+    lines = ["<configuration>", "    <input>", f"        <net-file value={quoteattr(files.net.name)}/>"]
+    if routes:
+        lines.append(f"        <route-files value={quoteattr(routes)}/>")
+    lines += [f"        <additional-files value={quoteattr(additional)}/>", "    </input>", "    <time>",
+              f'        <step-length value="{_fmt(cfg.timing.dt_s)}"/>', "    </time>", "</configuration>"]
+    return "\n".join(lines) + "\n"
+
+
+def lot_route(lot: Lot) -> list[str]:
+    """The lot's edges a fleet vehicle's route ends with: the access road, the approach, the lot, the exit."""
+    return [ACCESS_EDGE, *(e.edge_id for e in lot_edges(lot))]
+
+
+def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo) -> list[tuple[str, float]]:
+    """(origin edge, weight) of the fleet, each with a route to the lot; else a ScenarioError naming it."""
+    sc = cfg.scenario
+    assert sc is not None
+    if ACCESS_EDGE not in merged.edges or not any(ACCESS_EDGE in s for s in merged.successors.values()):
+        raise ScenarioError(f"scenario.junction: no street into junction {sc.junction!r} connects to the lot")
+    origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges()]
+    if not origins:
+        raise ScenarioError("scenario.origins: the network has no fringe edge; list the origins")
+    for i, (edge, _) in enumerate(origins):
+        key = f"scenario.origins[{i}].edge" if sc.origins else "scenario.origins (fringe)"
+        if edge not in user_net.edges:
+            raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
+        if not merged.reaches(edge, ACCESS_EDGE):
+            raise ScenarioError(f"{key}: no route from {edge!r} to the lot at junction {sc.junction!r}")
+    return origins
+
+
+def read_merged(files: MergedFiles) -> NetInfo:
+    return read_net(files.net, "scenario (merged network)")
+
+
+__all__ = ["ACCESS_EDGE", "EGRESS_EDGE", "STREET_TYPE", "MergedFiles", "approach_start", "check_origins",
+           "ensure_merged", "exit_end", "fleet_types_xml", "lot_route", "read_merged", "EXIT_EDGE"]

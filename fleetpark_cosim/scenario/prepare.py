@@ -1,0 +1,78 @@
+"""A scenario ready to run: the user's files read and checked, the merged network built, the
+origins' routes checked, and SUMO's command line for it. Everything here fails with a
+ScenarioError before a run folder is written."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..config import ScenarioConfig
+from ..layout import Lot
+from ..sumo.binaries import sumo_binary
+from ..sumo.seed import sumo_seed
+from .errors import ScenarioError
+from .merge import MergedFiles, check_origins, ensure_merged, read_merged
+from .netfile import NetInfo, UserScenario, read_net, read_user_scenario
+
+ROUTE_EDGE_ATTRS = ("edges", "from", "to", "via")
+
+
+@dataclass(frozen=True)
+class PreparedScenario:
+    user: UserScenario
+    user_net: NetInfo
+    merged: MergedFiles
+    origins: list[tuple[str, float]]
+
+
+def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
+    user = read_user_scenario(cfg)
+    step = user.options.get("step-length")
+    if step is not None and abs(float(step) - cfg.timing.dt_s) > 1e-9:
+        raise ScenarioError(f"scenario.sumocfg: step-length {step} s differs from timing.dt_s "
+                            f"{cfg.timing.dt_s:g} s (the lot's step; SUMO runs at one step length)")
+    user_net = read_net(user.net)
+    check_route_files(user, user_net)
+    merged = ensure_merged(cfg, lot, user, user_net)
+    origins = check_origins(cfg, read_merged(merged), user_net)
+    return PreparedScenario(user, user_net, merged, origins)
+
+
+def check_route_files(user: UserScenario, net: NetInfo) -> None:
+    """Route files that SUMO could not load: not XML, or naming an edge the network lacks."""
+    for path in user.routes:
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as exc:
+            raise ScenarioError(f"scenario.routes: {path} does not load ({exc})") from None
+        for el in root.iter():
+            for attr in ROUTE_EDGE_ATTRS:
+                for edge in el.attrib.get(attr, "").split() if el.tag in ("route", "trip", "flow", "vehicle") else ():
+                    if edge not in net.edges:
+                        raise ScenarioError(f"scenario.routes: {path.name} does not load: "
+                                            f"{el.tag} {el.attrib.get('id', '')!r} uses edge {edge!r}, "
+                                            f"not in the network")
+
+
+def scenario_command(cfg: ScenarioConfig, prepared: PreparedScenario, seed: int, tripinfo: Path,
+                     gui: bool = False) -> list[str]:
+    """SUMO's command line: the user's own .sumocfg (so its options hold) with the merged network,
+    the user's demand and additionals and the lot's files. The lot sets only what it must: the step
+    length (checked against the scenario's), Euler integration unless the scenario chose otherwise
+    (the placed type's action step would switch SUMO to ballistic), the seed, and output files.
+    Teleporting and collision handling stay the scenario's."""
+    user, merged = prepared.user, prepared.merged
+    cmd = [str(sumo_binary("sumo-gui" if gui else "sumo"))]
+    if cfg.scenario is not None and cfg.scenario.sumocfg:
+        cmd += ["-c", str(cfg.resolve_path(cfg.scenario.sumocfg))]
+    additional = [*(str(p) for p in user.additional), str(merged.parking), str(merged.fleet)]
+    cmd += ["--net-file", str(merged.net), "--additional-files", ",".join(additional),
+            "--step-length", repr(cfg.timing.dt_s), "--seed", str(sumo_seed(seed)),
+            "--tripinfo-output", str(tripinfo), "--no-step-log", "true", "--duration-log.disable", "true"]
+    if user.routes:
+        cmd += ["--route-files", ",".join(str(p) for p in user.routes)]
+    if "step-method.ballistic" not in user.options:
+        cmd += ["--step-method.ballistic", "false"]
+    return cmd

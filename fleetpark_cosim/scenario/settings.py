@@ -1,0 +1,73 @@
+"""The [scenario] section of a config: the user's SUMO scenario the lot joins, where and how.
+
+Absent from a config, a run is the lot alone (the paper's setting). Present, the lot's network is
+merged into the user's (merge.py) and the fleet arrives through the user's streets (docs/scenarios.md).
+Validation of what needs the network (the junction exists, the lot clears the streets, routes
+exist) happens when the scenario is built; here only the values themselves are checked.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class OriginConfig:
+    """An edge of the user's network where fleet vehicles enter, with its share of them."""
+
+    edge: str = ""
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class StreetScenarioConfig:
+    """The user's scenario and where the lot joins it (paths relative to the config file)."""
+
+    sumocfg: str = ""                    # the user's .sumocfg (net, route and additional files), or ...
+    net: str = ""                        # ... its net file,
+    routes: tuple[str, ...] = ()         # route files (background demand; may be empty)
+    additional: tuple[str, ...] = ()     # and additional files
+    junction: str = ""                   # the network junction where the lot's access road begins and
+                                         # its egress road ends
+    placement: tuple[float, ...] = ()    # (x, y, rotation_deg): the lot's origin in the network's
+                                         # coordinates and the turn of its x axis (CCW); empty: the lot
+                                         # in the block up and right of the junction (placement.py)
+    clearance_m: float = 15.0            # default placement: the lot's corner this far from the junction
+                                         # on both axes; and no street lane closer than half of it to the lot
+    origins: tuple[OriginConfig, ...] = ()  # where fleet vehicles enter; empty: every fringe edge of the
+                                         # network (an edge with no incoming edge), equal weights
+    fleet_vtypes: tuple[str, ...] = ()   # vehicles of the user's route files of these types are fleet
+                                         # vehicles too (as is any with a stop at a lot parkingArea)
+    street_max_speed_mps: float = 55.55  # a fleet vehicle's top speed in the streets (SUMO's passenger
+                                         # default: the speed limits decide)
+    queue_gap_m: float = 30.0            # spillback: halting fleet vehicles this close (front to back) belong
+                                         # to one queue: spans a signalised junction and a waiting car
+    queue_sample_s: float = 1.0          # spillback.csv: one row per this many seconds
+    compare_no_fleet: bool = True        # also run the background alone and report the lot's cost
+    access_speed_mps: float = 8.33       # speed limit of the roads between the junction and the lot's
+                                         # approach and exit (a driveway's 30 km/h)
+    build_dir: str = "../build/scenarios"  # merged networks, one folder per hash of their inputs
+
+
+def check_scenario_values(sc: StreetScenarioConfig) -> str | None:
+    """The first bad value as a message naming its key, or None."""
+    if bool(sc.sumocfg) == bool(sc.net):
+        return "scenario: give either scenario.sumocfg or scenario.net (exactly one)"
+    if sc.sumocfg and (sc.routes or sc.additional):
+        return "scenario.routes: with scenario.sumocfg the route and additional files come from it"
+    if not sc.junction:
+        return "scenario.junction: name the network junction where the lot joins"
+    if sc.placement and len(sc.placement) != 3:
+        return f"scenario.placement: expected [x, y, rotation_deg], got {list(sc.placement)}"
+    if not (sc.clearance_m > 0 and math.isfinite(sc.clearance_m)):
+        return f"scenario.clearance_m: must be positive, got {sc.clearance_m}"
+    for i, o in enumerate(sc.origins):
+        if not o.edge:
+            return f"scenario.origins[{i}].edge: must name an edge"
+        if not o.weight > 0:
+            return f"scenario.origins[{i}].weight: must be positive, got {o.weight}"
+    for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps"):
+        if not getattr(sc, name) > 0:
+            return f"scenario.{name}: must be positive, got {getattr(sc, name)}"
+    return None
