@@ -28,7 +28,7 @@ from ..config import ScenarioConfig, to_dict
 from ..layout import Lot, geometry_hash
 from ..sumo.binaries import sumo_binary
 from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DECEL_MPS2, PLACED_MAX_SPEED_MPS,
-                            VehicleTypeId, _fmt, _locked, _lock_path, _stamp_hash, _write, connections_xml,
+                            PRECISION, VehicleTypeId, _fmt, _locked, _lock_path, _stamp_hash, _write, connections_xml,
                             input_hash, lot_edges, node_positions, parking_xml, placed_action_step_s)
 from .errors import ScenarioError
 from .frame import LotFrame
@@ -38,7 +38,7 @@ from .placement import approach_start, check_placement, exit_end, lot_frame
 ACCESS_EDGE = "lot_access"
 EGRESS_EDGE = "lot_egress"
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
-MERGE_VERSION = 2              # bump when the files written here change for the same inputs
+MERGE_VERSION = 3              # bump when the files written here change for the same inputs
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,8 @@ def _build(cfg: ScenarioConfig, lot: Lot, user: UserScenario, user_net: NetInfo,
     cmd = [str(sumo_binary("netconvert")), "--sumo-net-file", str(user.net),
            "--node-files", "lot.nod.xml", "--edge-files", "lot.edg.xml", "--connection-files", "lot.con.xml",
            "--output-file", out.name, "--offset.disable-normalization", "true",
-           "--geometry.remove", "false", "--output.street-names", "false", "--no-warnings", "true"]
+           "--geometry.remove", "false", "--output.street-names", "false", "--no-warnings", "true",
+           "--precision", str(PRECISION)]  # 0.1 mm, as the lot alone: its lanes where the controller has them
     result = subprocess.run(cmd, capture_output=True, text=True, cwd=d)
     if result.returncode != 0:
         raise ScenarioError(f"scenario.junction: netconvert could not join the lot at {sc.junction!r}: "

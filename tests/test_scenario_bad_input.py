@@ -1,0 +1,96 @@
+"""Bad [scenario] input through the real command line: one line naming the value, exit code 2, no
+run started and nothing written."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from fleetpark_cosim.cli import main
+from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
+from fleetpark_cosim.scenario import cosim as street_cosim
+from fleetpark_cosim.sumo.binaries import sumo_binary
+
+TOWN_NET = PROJECT_ROOT / "sumo_net" / "town" / "town.net.xml"
+TOWN_ROUTES = PROJECT_ROOT / "sumo_net" / "town" / "town.rou.xml"
+
+
+@pytest.fixture(autouse=True)
+def no_simulation(monkeypatch: pytest.MonkeyPatch) -> None:
+    def refuse(*args, **kwargs):
+        raise AssertionError("a run started despite the bad input")
+    monkeypatch.setattr(street_cosim, "run_street_scenario", refuse)
+
+
+def _config(tmp_path: Path, scenario: str) -> Path:
+    text = (CONFIG_DIR / "town.toml").read_text()
+    head = text.split("[scenario]")[0].replace('"../', f'"{CONFIG_DIR.parent}/')
+    path = tmp_path / "bad.toml"
+    path.write_text(head.replace("[run]", "") + "[scenario]\n" + scenario + f'\nbuild_dir = "{tmp_path / "build"}"\n'
+                    + f'[run]\nout_dir = "{tmp_path / "logs"}"\n'
+                    + f'[maneuvers]\nlibrary = "{PROJECT_ROOT / "maneuver_library" / "paper.json"}"\n'
+                    + f'[sumo]\nnet_dir = "{PROJECT_ROOT / "sumo_net"}"\n')
+    return path
+
+
+def _refused(tmp_path: Path, scenario: str, capsys: pytest.CaptureFixture[str]) -> str:
+    out = tmp_path / "run"
+    code = main(["run", "--config", str(_config(tmp_path, scenario)), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fleetpark: error: "), err
+    assert not out.exists() and not (tmp_path / "logs").exists()
+    return lines[0]
+
+
+def test_a_junction_that_does_not_exist(tmp_path, capsys) -> None:
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "Z9"', capsys)
+    assert "scenario.junction" in line and "'Z9'" in line
+
+
+def test_an_origin_edge_that_does_not_exist(tmp_path, capsys) -> None:
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\norigins = [{{ edge = "nowhere" }}]', capsys)
+    assert "scenario.origins[0].edge" in line and "'nowhere'" in line
+
+
+def test_a_lot_placed_over_the_streets(tmp_path, capsys) -> None:
+    # the lot's origin 10 m above the street B1-C1 (y = 200): its near row reaches down across it
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\nplacement = [330.0, 205.0, 0.0]', capsys)
+    assert "scenario.placement" in line and "over the street" in line
+
+
+def test_no_route_from_an_origin_to_the_lot(tmp_path, capsys) -> None:
+    # a one-way street through the junction: from its second half nothing leads back to the lot
+    (tmp_path / "n.nod.xml").write_text('<nodes><node id="n0" x="0" y="0"/><node id="n1" x="200" y="0"/>'
+                                        '<node id="n2" x="400" y="0"/></nodes>')
+    (tmp_path / "n.edg.xml").write_text('<edges><edge id="e01" from="n0" to="n1" numLanes="1"/>'
+                                        '<edge id="e12" from="n1" to="n2" numLanes="1"/></edges>')
+    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    line = _refused(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+                              f'origins = [{{ edge = "e01" }}, {{ edge = "e12" }}]', capsys)
+    assert "scenario.origins[1].edge" in line and "no route from 'e12'" in line
+
+
+def test_route_files_that_do_not_load(tmp_path, capsys) -> None:
+    broken = tmp_path / "broken.rou.xml"
+    broken.write_text("<routes><vehicle id='a' depart='0'><route edges='A0B0 B0B1'/></vehicle>")
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{broken}"]\njunction = "B1"', capsys)
+    assert "scenario.routes" in line and "broken.rou.xml" in line
+    unknown = tmp_path / "unknown.rou.xml"
+    unknown.write_text("<routes><vehicle id='a' depart='0'><route edges='A0B0 nowhere'/></vehicle></routes>")
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{unknown}"]\njunction = "B1"', capsys)
+    assert "scenario.routes" in line and "'nowhere'" in line
+
+
+def test_a_missing_net_file(tmp_path, capsys) -> None:
+    line = _refused(tmp_path, f'net = "{tmp_path / "none.net.xml"}"\njunction = "B1"', capsys)
+    assert "scenario.net" in line and "none.net.xml" in line
+
+
+def test_neither_or_both_of_sumocfg_and_net(tmp_path, capsys) -> None:
+    line = _refused(tmp_path, 'junction = "B1"', capsys)
+    assert "scenario.sumocfg or scenario.net" in line

@@ -1,0 +1,157 @@
+"""The lot inside the bundled town (configs/town.toml, configs/town_heavy.toml), with the real SUMO."""
+
+from __future__ import annotations
+
+import json
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from bodies import overlaps_in_run
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.context import context_for
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
+from fleetpark_cosim.scenario.cosim import StreetCoSimulation, run_background_only
+from fleetpark_cosim.scenario.merge import ACCESS_EDGE, lot_route
+from fleetpark_cosim.scenario.prepare import prepare_scenario
+from fleetpark_cosim.sumo.convert import pose_to_sumo
+
+pytestmark = pytest.mark.sumo
+TOWN = CONFIG_DIR / "town.toml"
+HEAVY = CONFIG_DIR / "town_heavy.toml"
+ROUTES = PROJECT_ROOT / "sumo_net" / "town" / "town.rou.xml"
+
+
+def _background_routes() -> dict[str, list[str]]:
+    return {v.attrib["id"]: v.find("route").attrib["edges"].split()
+            for v in ET.parse(ROUTES).getroot().iter("vehicle")}
+
+
+@pytest.fixture(scope="module")
+def town_run(tmp_path_factory) -> tuple[dict, Path]:
+    out = tmp_path_factory.mktemp("town") / "run"
+    return run_scenario(load_config(TOWN), out), out
+
+
+@pytest.fixture(scope="module")
+def heavy_run(tmp_path_factory) -> tuple[dict, Path]:
+    out = tmp_path_factory.mktemp("heavy") / "run"
+    return run_scenario(load_config(HEAVY), out), out
+
+
+def test_in_the_town_every_fleet_vehicle_parks_and_the_background_arrives(town_run) -> None:
+    summary, out = town_run
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == 48
+    bg = r["scenario"]["background"]
+    assert bg["loaded"] == len(_background_routes()) and bg["arrived"] == bg["loaded"]
+    assert r["sumo_teleports"] == 0 and r["sumo_collisions"] == 0
+    trips = pd.read_csv(out / "trips.csv")
+    # a trip from the origin is the street part plus the lot part, and the street part took time
+    assert (trips.street_s > 0).all()
+    assert ((trips.parked_s - trips.depart_s) - trips.trip_s).abs().max() < 1e-6
+    vehicles = pd.read_csv(out / "vehicles.csv")
+    assert (vehicles.arrival_s == trips.arrival_s).all()   # task time starts at the approach
+
+
+def test_in_the_town_no_two_bodies_overlap(town_run) -> None:
+    _, out = town_run
+    pairs, checked = overlaps_in_run(out)
+    assert checked > 0 and pairs == []
+
+
+def test_a_background_vehicle_past_the_lots_junction_is_never_taken_over(tmp_path) -> None:
+    cfg = load_config(TOWN)
+    ctx = context_for(cfg)
+    sim = StreetCoSimulation(cfg, ctx, prepare_scenario(cfg, ctx.lot), detailed=False)
+    taken: list[str] = []
+    seen_at_junction: set[str] = set()
+    into_b1 = {e.edge_id for e in sim.prepared.user_net.edges.values() if e.to_node == "B1"}
+    step = sim.step
+
+    def watched_step() -> bool:
+        stalled = step()
+        for edge in into_b1:
+            seen_at_junction.update(v for v in sim.streets.on_edge(edge) if v not in sim.fleet)
+        return stalled
+
+    sim.step = watched_step
+    opened = sim.open
+
+    def watched_open():
+        bridge = opened()
+        take_over = bridge.take_over
+        bridge.take_over = lambda vid: (taken.append(vid), take_over(vid))[1]
+        return bridge
+
+    sim.open = watched_open
+    sim.run()
+    assert len(seen_at_junction) > 50          # background traffic drove through the lot's junction ...
+    assert sorted(taken) == sorted(sim.fleet)  # ... and only the fleet was taken over, each vehicle once
+
+
+def test_heavy_demand_spills_the_queue_into_the_town_and_slows_its_traffic(heavy_run) -> None:
+    summary, out = heavy_run
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == 48
+    cfg = load_config(HEAVY)
+    lot_edges = set(lot_route(context_for(cfg).lot))
+    spill = pd.read_csv(out / "spillback.csv").fillna("")
+    streets = {e for edges in spill.edges for e in edges.split()} - lot_edges
+    assert streets and set(r["scenario"]["queue_edges"]) - lot_edges == streets
+    # past the approach and the access road
+    access_m = cfg.lot.approach_length_m + 20.0
+    assert r["scenario"]["max_queue_m"] > access_m
+    # the town's vehicles that use a street the queue reached, with and without the fleet
+    ctx = context_for(cfg)
+    _, alone, _ = run_background_only(cfg, ctx, prepare_scenario(cfg, ctx.lot))
+    with_fleet = pd.read_csv(out / "background.csv").set_index("vehicle_id")
+    alone = alone.set_index("vehicle_id")
+    ids = [v for v, edges in _background_routes().items() if streets & set(edges)]
+    assert len(ids) > 30
+    slower = with_fleet.loc[ids].duration_s.mean() - alone.loc[ids].duration_s.mean()
+    assert slower > 2.0, slower
+    assert r["scenario"]["lot_cost"]["extra_mean_time_loss_s"] > 0
+
+
+def test_a_turned_and_shifted_lot_is_where_the_controller_has_it(tmp_path) -> None:
+    """SUMO's pose of every controlled vehicle, in the network's coordinates, is the controller's
+    pose of the step before (applied by SUMO's next step) moved by the lot's frame."""
+    cfg = load_config(TOWN).with_overrides(scenario={"placement": [300.0, 280.0, 30.0]},
+                                           arrivals={"vehicles": 12}, timing={"max_sim_time_s": 600.0})
+    ctx = context_for(cfg)
+    prepared = prepare_scenario(cfg, ctx.lot)
+    frame = prepared.merged.frame
+    assert frame.rotation_deg == 30.0
+    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=False)
+    shape = cfg.vehicle.shape
+    sent: dict[str, tuple[float, float, float]] = {}
+    worst = [0.0, 0.0]
+    compared = [0]
+    step = sim.step
+
+    def checked_step() -> bool:
+        stalled = step()
+        api = sim.bridge.api
+        on_road = set(api.vehicle.getIDList())
+        for vid, (x, y, angle) in sent.items():
+            if vid in on_road and sim.bridge.state_of(vid).name in ("PLACED", "ON_LANE", "CRUISING"):
+                nx, ny, na = frame.sumo_to_net(x, y, angle)
+                sx, sy = api.vehicle.getPosition(vid)
+                worst[0] = max(worst[0], math.hypot(sx - nx, sy - ny))
+                worst[1] = max(worst[1], abs((api.vehicle.getAngle(vid) - na + 180.0) % 360.0 - 180.0))
+                compared[0] += 1
+        sent.clear()
+        for agent in sim.controller.agents:
+            sent[agent.vehicle_id] = pose_to_sumo(agent.pose(), shape)
+        return stalled
+
+    sim.step = checked_step
+    sim.run()
+    assert sim.n_parked == 12
+    assert compared[0] > 1000
+    assert worst[0] < 1e-3 and worst[1] < 0.01, worst   # the nets' 0.1 mm coordinates
