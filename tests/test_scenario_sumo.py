@@ -155,3 +155,25 @@ def test_a_turned_and_shifted_lot_is_where_the_controller_has_it(tmp_path) -> No
     assert sim.n_parked == 12
     assert compared[0] > 1000
     assert worst[0] < 1e-3 and worst[1] < 0.01, worst   # the nets' 0.1 mm coordinates
+
+
+def test_vehicles_of_the_users_demand_bound_for_the_lot_join_the_fleet_and_park(tmp_path) -> None:
+    """A named vType, and a trip with a stop at one of the lot's parkingAreas."""
+    extra = tmp_path / "bound.rou.xml"
+    extra.write_text("""<routes>
+    <vType id="resident" length="4.7" width="2.0"/>
+    <vehicle id="res0" type="resident" depart="20"><route edges="A0B0 B0C0 C0C1"/></vehicle>
+    <vehicle id="res1" type="resident" depart="60"><route edges="D3C3 C3C2 C2B2"/></vehicle>
+    <trip id="guest0" depart="100" from="A3B3" to="lot_far"><stop parkingArea="pa_far_0" duration="600"/></trip>
+</routes>
+""")
+    cfg = load_config(TOWN).with_overrides(
+        arrivals={"vehicles": 10},
+        scenario={"routes": [str(ROUTES), str(extra)], "fleet_vtypes": ["resident"], "compare_no_fleet": False})
+    summary = run_scenario(cfg, tmp_path / "run")
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == 13
+    trips = pd.read_csv(tmp_path / "run" / "trips.csv").set_index("vehicle_id")
+    assert trips.loc[["res0", "res1", "guest0"], "parked_s"].notna().all()
+    assert trips.loc["guest0", "origin"] == "A3B3"
+    assert r["scenario"]["background"]["arrived"] == r["scenario"]["background"]["loaded"] == len(_background_routes())

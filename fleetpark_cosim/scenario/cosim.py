@@ -176,9 +176,13 @@ class StreetCoSimulation(CoSimulation):
             self._sample_queue(t)
 
     def _join_fleet(self, vid: str, t: float) -> None:
-        """A vehicle of the user's demand bound for the lot: routed there, ours from now on; its lane
-        and pose drawn like every arrival's (from the arrivals' streams, after theirs)."""
+        """A vehicle of the user's demand bound for the lot: routed there from where it departs, ours
+        from now on; its lane and pose drawn like an arrival's, from a stream of its own (the run seed
+        and its index), so the lot's arrivals keep their draws. Once the fleet would outnumber the
+        free spots, a vehicle bound for the lot stays background."""
         streets = self.streets
+        if len(self.arrivals) >= self.cfg.lot.initially_free:
+            return  # no free spot left for it: it stays background
         here = streets.road(vid)
         edges = streets.route_edges(here, ACCESS_EDGE)
         if not edges:
@@ -266,7 +270,8 @@ class StreetCoSimulation(CoSimulation):
         out = super().summary(wall_time_s)
         trips = self.trips_frame()
         done = trips.trip_s.dropna()
-        bg = background_summary(self.background, loaded_background(self.prepared))
+        joined = len(self.arrivals) - self.cfg.arrivals.vehicles  # the user's vehicles that joined the fleet
+        bg = background_summary(self.background, loaded_background(self.prepared) - joined)
         frame = self.prepared.merged.frame
         out["settings"]["scenario"] = {"junction": self.cfg.scenario.junction,
                                        "placement": [frame.x_m, frame.y_m, frame.rotation_deg],

@@ -34,14 +34,15 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
         raise ScenarioError(f"scenario.sumocfg: step-length {step} s differs from timing.dt_s "
                             f"{cfg.timing.dt_s:g} s (the lot's step; SUMO runs at one step length)")
     user_net = read_net(user.net)
-    check_route_files(user, user_net)
     merged = ensure_merged(cfg, lot, user, user_net)
-    origins = check_origins(cfg, read_merged(merged), user_net)
+    merged_net = read_merged(merged)
+    check_route_files(user, merged_net)  # the lot's edges count: a trip may end at a lot parkingArea
+    origins = check_origins(cfg, merged_net, user_net)
     return PreparedScenario(user, user_net, merged, origins)
 
 
 def check_route_files(user: UserScenario, net: NetInfo) -> None:
-    """Route files that SUMO could not load: not XML, or naming an edge the network lacks."""
+    """Route files that SUMO could not load: not XML, or naming an edge the (merged) network lacks."""
     for path in user.routes:
         try:
             root = ET.parse(path).getroot()
