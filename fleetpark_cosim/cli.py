@@ -30,6 +30,7 @@ SUBSYSTEM_COMMANDS = (
     "fleetpark_cosim.sweep.commands",
     "fleetpark_cosim.report.commands",
     "fleetpark_cosim.recording.commands",
+    "fleetpark_cosim.scenario.commands",
 )
 
 

@@ -498,7 +498,7 @@ def validate(cfg: ScenarioConfig) -> None:
     _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
     if cfg.sumo.min_gap_m < 0:
         raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
-    if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario)):
+    if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
         raise ConfigError(problem)
 
 

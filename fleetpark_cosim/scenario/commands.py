@@ -50,3 +50,56 @@ def scenario_line(summary: dict, out: Path) -> str:
     bg = summary["results"]["scenario"]["background"]
     return (f"no fleet | background {bg['arrived']}/{bg['loaded']} arrived | mean travel time "
             f"{bg['mean_travel_time_s']} s | mean time loss {bg['mean_time_loss_s']} s | {out}")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("scenario", help="a lot inside a SUMO scenario: build its merged network, or draw it")
+    verbs = p.add_subparsers(dest="verb", required=True, metavar="VERB")
+    b = verbs.add_parser("build", help="build (or find) the merged network; print its .sumocfg for sumo-gui")
+    b.add_argument("--config", type=Path, required=True, help="a config with a [scenario]")
+    b.set_defaults(func=_cmd_build)
+    d = verbs.add_parser("picture", help="draw the streets, the lot's roads and its spots into a PNG")
+    d.add_argument("--config", type=Path, required=True)
+    d.add_argument("--out", type=Path, required=True, help="PNG file")
+    d.add_argument("--run", type=Path, help="a run folder of this config: its queue's edges drawn in red")
+    d.set_defaults(func=_cmd_picture)
+
+
+def _scenario_config(path: Path) -> ScenarioConfig:
+    from ..cli import UsageError
+    from ..config import load_config
+
+    cfg = load_config(path)
+    if cfg.scenario is None:
+        raise UsageError(f"--config: {path} has no [scenario] section")
+    return cfg
+
+
+def _cmd_build(args: argparse.Namespace) -> int:
+    cfg = _scenario_config(args.config)
+    prepared = prepare_scenario(cfg, context_for(cfg).lot)
+    m = prepared.merged
+    print(f"merged network {m.input_hash} (lot at [{m.frame.x_m:g}, {m.frame.y_m:g}, {m.frame.rotation_deg:g}]); "
+          f"sumo-gui -c {m.sumocfg}")
+    return 0
+
+
+def _cmd_picture(args: argparse.Namespace) -> int:
+    import json
+
+    from .picture import draw_scenario
+
+    cfg = _scenario_config(args.config)
+    ctx = context_for(cfg)
+    prepared = prepare_scenario(cfg, ctx.lot)
+    queue: set[str] = set()
+    title = ""
+    if args.run is not None:
+        summary = json.loads((args.run / "summary.json").read_text())
+        sc = summary["results"]["scenario"]
+        queue = set(sc["queue_edges"])
+        title = f"lot at junction {cfg.scenario.junction}; longest queue {sc['max_queue_m']:.0f} m (red: streets it reached)"
+    out = draw_scenario(cfg, ctx.lot, prepared.merged, ensure_writable_dir(args.out.parent, "--out") / args.out.name,
+                        queue, title)
+    print(out)
+    return 0

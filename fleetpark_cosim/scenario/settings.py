@@ -50,8 +50,10 @@ class StreetScenarioConfig:
     build_dir: str = "../build/scenarios"  # merged networks, one folder per hash of their inputs
 
 
-def check_scenario_values(sc: StreetScenarioConfig) -> str | None:
+def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | None:
     """The first bad value as a message naming its key, or None."""
+    if policy == "sumo":
+        return "policy.name: 'sumo' (SUMO's own parking) runs the lot alone; a [scenario] config needs rs, is or fs"
     if bool(sc.sumocfg) == bool(sc.net):
         return "scenario: give either scenario.sumocfg or scenario.net (exactly one)"
     if sc.sumocfg and (sc.routes or sc.additional):
