@@ -169,7 +169,7 @@ class StreetCoSimulation(CoSimulation):
                 self.at_lot[vid] = len(self.at_lot)
                 a = self.by_id[vid]
                 self.log.records[vid].arrival_s = t
-                streets.enter_approach(vid, VehicleTypeId.DRIVEN.value, sumo_lane_index(a.lane))
+                streets.enter_approach(vid, sumo_lane_index(a.lane))
                 events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
                 self.n_arrived += 1
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
@@ -216,6 +216,8 @@ class StreetCoSimulation(CoSimulation):
                 APPROACH_EDGE, aisle_edge(self.entrance_aisle.section)) else self.by_id[vid].lane
             arrival = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
             self.by_id[vid] = arrival
+            if vid in self.at_lot:
+                streets.drop_lane_request(vid)
             self.bridge.take_over(vid)
             lane_path = self.ctx.lot.lane(lane)
             s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)

@@ -1,12 +1,15 @@
 """What a run in a wider network asks SUMO besides the adapter's verbs: routes between edges, who
-is on an edge, a vehicle's speed, road and lane, and the two commands given to a fleet vehicle when
-it reaches the lot's approach (its type there, and the lane it heads for)."""
+is on an edge, a vehicle's speed, road and lane, and the command given to a fleet vehicle when it
+reaches the lot's approach (the lane it heads for)."""
 
 from __future__ import annotations
 
 from types import ModuleType
 
 LANE_REQUEST_S = 1.0e6   # a lane request that holds until the vehicle is taken over
+# SUMO's default lane-change mode (1621) but for the TraCI request: change only into gaps the new
+# follower can keep (bits 8-9 = 11), instead of squeezing in and adapting speed (10).
+LANE_CHANGE_MODE_POLITE = 1621 + 256
 
 
 class Streets:
@@ -52,11 +55,17 @@ class Streets:
             veh.replaceStop(vehicle_id, i, "")
         veh.setRoute(vehicle_id, edges)
 
-    def enter_approach(self, vehicle_id: str, vehicle_type: str, lane_index: int) -> None:
-        """On the lot's approach: the lot's queue type, heading for its lane."""
+    def enter_approach(self, vehicle_id: str, lane_index: int) -> None:
+        """On the lot's approach: heading for its lane (the approach's speed limit is the queue's speed)."""
         veh = self._api.vehicle
-        veh.setType(vehicle_id, vehicle_type)
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_POLITE)
         veh.changeLane(vehicle_id, lane_index, LANE_REQUEST_S)
+
+    def drop_lane_request(self, vehicle_id: str) -> None:
+        """End the approach's lane request (before a takeover: SUMO would still carry it out, moving a
+        vehicle the controller places to the other lane)."""
+        veh = self._api.vehicle
+        veh.changeLane(vehicle_id, veh.getLaneIndex(vehicle_id), 0.0)
 
     def expected(self) -> int:
         return self._api.simulation.getMinExpectedNumber()
