@@ -169,7 +169,8 @@ def test_vehicles_of_the_users_demand_bound_for_the_lot_join_the_fleet_and_park(
 """)
     cfg = load_config(TOWN).with_overrides(
         arrivals={"vehicles": 10},
-        scenario={"routes": [str(ROUTES), str(extra)], "fleet_vtypes": ["resident"], "compare_no_fleet": False})
+        scenario={"sumocfg": "", "net": str(ROUTES.with_name("town.net.xml")), "routes": [str(ROUTES), str(extra)],
+                  "fleet_vtypes": ["resident"], "compare_no_fleet": False})
     summary = run_scenario(cfg, tmp_path / "run")
     r = summary["results"]
     assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] == 13
