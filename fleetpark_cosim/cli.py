@@ -96,6 +96,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--connect", metavar="ADDRESS", help="stream to a running Rerun viewer (e.g. rerun+http://...)")
     p.add_argument("--no-fleet", action="store_true",
                    help="[scenario] configs: run the scenario's own traffic alone (the lot built, no fleet)")
+    p.add_argument("--gui", action="store_true",
+                   help="[scenario] configs: watch the run live in sumo-gui (through traci)")
     p.set_defaults(func=_cmd_run)
 
 
@@ -112,6 +114,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         return run_scenario_command(cfg, args, args.out if args.out is not None else default_run_dir(cfg))
     if args.no_fleet:
         raise UsageError("--no-fleet: the config has no [scenario] (a lot alone has no other traffic)")
+    if args.gui:
+        raise UsageError("--gui: the config has no [scenario]; a lot alone opens in sumo-gui with "
+                         "sumo_net/lot.sumocfg, and a run is watched in Rerun (--spawn)")
     out = ensure_writable_dir(args.out if args.out is not None else default_run_dir(cfg))
     target = None
     if args.record or args.spawn or args.connect:

@@ -27,7 +27,7 @@ def run_scenario_command(cfg: ScenarioConfig, args: argparse.Namespace, out: Pat
         target = RecordingTarget(path=(out / "recording.rrd") if args.record else None, spawn=args.spawn,
                                  connect=args.connect)
     try:
-        summary = run_street_scenario(cfg, out, record=target, no_fleet=args.no_fleet)
+        summary = run_street_scenario(cfg, out, record=target, no_fleet=args.no_fleet, gui=args.gui)
     except ScenarioError:
         if not existed:
             shutil.rmtree(out, ignore_errors=True)

@@ -80,8 +80,9 @@ class StreetCoSimulation(CoSimulation):
     """One run of the lot in a wider network (module docstring)."""
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
-                 recorder=None) -> None:
+                 recorder=None, gui: bool = False) -> None:
         super().__init__(cfg, ctx, detailed, recorder)
+        self.gui = gui  # SUMO in sumo-gui through traci (libsumo has no GUI), to watch the run live
         sc = cfg.scenario
         assert sc is not None
         self.prepared = prepared
@@ -107,9 +108,9 @@ class StreetCoSimulation(CoSimulation):
         check_sumo_settings(cfg)
         mapping = build_lot_mapping(cfg, self.ctx.lot)
         road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=self.prepared.merged.frame)
-        cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo)
+        cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo, gui=self.gui)
         try:
-            adapter = SumoAdapter(cmd, road)
+            adapter = SumoAdapter(cmd, road, gui=self.gui)
         except Exception as exc:  # SUMO refused the scenario (its message says why)
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
@@ -344,7 +345,7 @@ def no_fleet_reference(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedS
 
 
 def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None,
-                        no_fleet: bool = False) -> dict:
+                        no_fleet: bool = False, gui: bool = False) -> dict:
     """One run of the lot in the user's scenario (or of the scenario alone, no_fleet); writes its folder."""
     start = time.perf_counter()
     ctx = context_for(cfg)
@@ -360,7 +361,7 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
         g = ctx.grid
         name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
         recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
-    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder)
+    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder, gui=gui)
     try:
         sim.run()
     finally:

@@ -76,4 +76,6 @@ def scenario_command(cfg: ScenarioConfig, prepared: PreparedScenario, seed: int,
         cmd += ["--route-files", ",".join(str(p) for p in user.routes)]
     if "step-method.ballistic" not in user.options:
         cmd += ["--step-method.ballistic", "false"]
+    if gui:  # start at once and close at the end: the run drives the steps
+        cmd += ["--start", "true", "--quit-on-end", "true", "--window-size", "1400,900"]
     return cmd
