@@ -166,6 +166,7 @@ class RunRecorder:
         self._spot_of_vehicle: dict[str, int] = {}
         self._spot_t: list[float] = []               # times of assignments, and all spot colours after each
         self._spot_colors: list[np.ndarray] = []
+        self._background_styled = False
 
     # ------------------------------------------------------------------ public API
 
@@ -188,6 +189,25 @@ class RunRecorder:
         # Spot colours are temporal: they change as vehicles are assigned.
         self._rec.set_time(style.TIMELINE, duration=0.0)
         self._rec.log(style.SPOTS, rr.LineStrips2D.from_fields(colors=self._spot_rgb))
+
+    def log_streets(self, lanes: list[np.ndarray]) -> None:
+        """The streets of a wider network around the lot: lane centre lines, (M, 2) each, lot frame."""
+        self._rec.log(style.STREETS, rr.LineStrips2D(lanes, radii=1.4, colors=style.STREET_RGB,
+                                                     draw_order=style.ORDER_GRID - 1.0), static=True)
+
+    def log_background(self, t_s: np.ndarray, xy: list[np.ndarray]) -> None:
+        """The other traffic's vehicles over steps `t_s`: per step an (n, 2) array of front-bumper
+        positions, lot frame; drawn dim. One send_columns call per batch of steps."""
+        if not len(t_s):
+            return
+        if not self._background_styled:
+            self._rec.log(style.BACKGROUND, rr.Points2D.from_fields(radii=1.0, colors=style.BACKGROUND_RGBA,
+                                                                    draw_order=style.ORDER_PLAN - 1.0), static=True)
+            self._background_styled = True
+        lengths = np.array([len(p) for p in xy], dtype=np.int64)
+        flat = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 2) for p in xy])
+        self._rec.send_columns(style.BACKGROUND, indexes=[_sim_time(t_s)],
+                               columns=rr.Points2D.columns(positions=flat).partition(lengths))
 
     def log_plan(self, t_s: float, vehicle_id: str, path_xy: np.ndarray) -> None:
         """A vehicle's remaining plan: (M, 2) body-centre points, metres; drawn until it parks."""

@@ -24,6 +24,8 @@ VEHICLES = f"{LOT}/vehicles"
 VEHICLES_ACTIVE = f"{VEHICLES}/active"  # the vehicles with a row at that time (recording/vehicles.py)
 VEHICLES_PARKED = f"{VEHICLES}/parked"  # the vehicles seen before without one, as last seen
 PLANS = f"{LOT}/plans"                  # every vehicle's current plan
+STREETS = f"{LOT}/streets"              # a lot inside a wider network: its streets' lanes (static) ...
+BACKGROUND = f"{LOT}/background"        # ... and the vehicles SUMO drives that are not the fleet's
 EVENTS = "events"
 STATS = "stats"
 STAT_OUTSIDE = f"{STATS}/counts/outside_queue"
@@ -70,6 +72,8 @@ SPOT_RGB: dict[SpotState, tuple[int, int, int]] = {
 }
 PARKED_CAR_RGB = (200, 110, 30)
 LANE_RGB = (90, 90, 110)
+STREET_RGB = (70, 70, 80)
+BACKGROUND_RGBA = (150, 150, 150, 120)  # dim: the fleet is what the recording is about
 WALL_RGB = (235, 235, 235)
 ENTRANCE_RGB = (60, 220, 90)
 OUTLET_RGB = (230, 70, 70)

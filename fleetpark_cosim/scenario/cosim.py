@@ -45,6 +45,7 @@ from .prepare import PreparedScenario, prepare_scenario, scenario_command
 
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
 NO_FLEET_VERSION = 2
+BACKGROUND_BATCH_STEPS = 1000  # the recording's background positions go out in batches of steps
 
 
 def origin_stream(seed: int) -> np.random.Generator:
@@ -101,6 +102,8 @@ class StreetCoSimulation(CoSimulation):
         self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
         self.background = pd.DataFrame()
         self.streets: Streets | None = None
+        self._background_t: list[float] = []        # the recording's background steps not sent yet
+        self._background_xy: list[np.ndarray] = []
 
     # ------------------------------------------------------------------ SUMO
     def open(self) -> SumoAdapter:
@@ -131,6 +134,7 @@ class StreetCoSimulation(CoSimulation):
         self.bridge = self.open()
         if self.recorder is not None:
             self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+            self.recorder.log_streets(self._street_lanes())
         try:
             max_t = self.cfg.timing.max_sim_time_s
             while self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0:
@@ -147,6 +151,8 @@ class StreetCoSimulation(CoSimulation):
             if self.capture is not None:
                 self.capture.drop_unfinished_step()
                 self._hand_over_capture()
+            if self.recorder is not None:
+                self._send_background()
         if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
             self.status = RunStatus.TIMEOUT
         for agent in self.controller.agents:
@@ -175,6 +181,13 @@ class StreetCoSimulation(CoSimulation):
                 self.n_arrived += 1
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
+        if self.recorder is not None:
+            frame = self.prepared.merged.frame
+            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet)]
+            self._background_t.append(t)
+            self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
+            if len(self._background_t) >= BACKGROUND_BATCH_STEPS:
+                self._send_background()
 
     def _join_fleet(self, vid: str, t: float) -> None:
         """A vehicle of the user's demand bound for the lot: routed there from where it departs, ours
@@ -234,6 +247,19 @@ class StreetCoSimulation(CoSimulation):
             if self.recorder is not None:
                 self.recorder.log_plan(t, vid, self._plan_xy(agent))
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _send_background(self) -> None:
+        self.recorder.log_background(np.array(self._background_t), self._background_xy)
+        self._background_t, self._background_xy = [], []
+
+    def _street_lanes(self) -> list[np.ndarray]:
+        """Every lane of the merged network but the lot's own, in the lot's frame (for the recording)."""
+        from .merge import read_merged
+
+        frame = self.prepared.merged.frame
+        ours = set(self._route_lot) - {ACCESS_EDGE}
+        return [np.array([frame.point_to_lot(x, y) for x, y in shape]) for e in read_merged(self.prepared.merged)
+                .edges.values() if e.edge_id not in ours for shape in e.lane_shapes]
 
     def _sample_queue(self, t: float) -> None:
         streets = self.streets

@@ -67,5 +67,10 @@ class Streets:
         veh = self._api.vehicle
         veh.changeLane(vehicle_id, veh.getLaneIndex(vehicle_id), 0.0)
 
+    def positions(self, skip: set[str]) -> list[tuple[float, float]]:
+        """Positions (front bumper, the network's coordinates) of every vehicle on the road but `skip`."""
+        pos = self._api.vehicle.getPosition
+        return [pos(v) for v in self._api.vehicle.getIDList() if v not in skip]
+
     def expected(self) -> int:
         return self._api.simulation.getMinExpectedNumber()

@@ -1,0 +1,56 @@
+"""A recording of a run inside the town shows the town's streets and its own traffic, in the lot's frame."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import CONFIG_DIR
+from fleetpark_cosim.recording import RecordingTarget
+
+pytestmark = pytest.mark.sumo
+
+
+def _distance_to_polylines(points: np.ndarray, lines: list[np.ndarray]) -> np.ndarray:
+    best = np.full(len(points), np.inf)
+    for line in lines:
+        a, b = line[:-1], line[1:]
+        d = b - a
+        n = np.maximum((d * d).sum(1), 1e-12)
+        t = np.clip(((points[:, None, :] - a[None]) * d[None]).sum(-1) / n[None], 0.0, 1.0)
+        near = a[None] + t[..., None] * d[None]
+        best = np.minimum(best, np.linalg.norm(points[:, None, :] - near, axis=-1).min(1))
+    return best
+
+
+def test_the_recording_shows_the_streets_and_the_background_where_they_are(tmp_path: Path) -> None:
+    cfg = load_config(CONFIG_DIR / "town.toml").with_overrides(arrivals={"vehicles": 12},
+                                                               scenario={"compare_no_fleet": False})
+    rrd = tmp_path / "run" / "recording.rrd"
+    summary = run_scenario(cfg, tmp_path / "run", record=RecordingTarget(path=rrd))
+    assert summary["results"]["n_parked"] == 12
+    streets, background = [], []
+    for chunk in RrdReader(rrd).stream():
+        batch = chunk.to_record_batch()
+        if chunk.entity_path == "/lot/streets" and chunk.is_static:
+            streets = [np.array(s, dtype=float) for s in batch.column("LineStrips2D:strips")[0].as_py()]
+        elif chunk.entity_path == "/lot/background" and "Points2D:positions" in batch.schema.names:
+            for row in batch.column("Points2D:positions").to_pylist():
+                background.extend(row or [])
+    assert len(streets) > 40                  # every lane of the town's 48 streets and the access roads
+    points = np.array(background, dtype=float)
+    assert len(points) > 10000               # the town's vehicles over the run
+    # in the lot's frame: the town's junction A0 at (0, 0) of the network lies at -placement
+    frame = summary["settings"]["scenario"]["placement"]
+    corner = np.array([-frame[0], -frame[1]])
+    assert _distance_to_polylines(corner[None], streets)[0] < 5.0
+    # every vehicle shown is on a street: on a lane's centre line, or crossing a junction (its
+    # lanes end at the junction's edge, 7.2 m from its centre)
+    sample = points[:: max(1, len(points) // 2000)]
+    off = _distance_to_polylines(sample, streets)
+    assert np.median(off) < 0.01 and off.max() < 12.0
