@@ -1,0 +1,42 @@
+"""`fleetpark run --gui`: the run in sumo-gui (traci) is the headless run. Needs a display or xvfb-run."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
+
+pytestmark = [pytest.mark.sumo,
+              pytest.mark.skipif(not os.environ.get("DISPLAY") and shutil.which("xvfb-run") is None,
+                                 reason="sumo-gui needs a display (or xvfb-run)")]
+
+
+def test_a_run_watched_in_sumo_gui_is_the_headless_run(tmp_path: Path) -> None:
+    cfg_path = tmp_path / "town12.toml"
+    text = (CONFIG_DIR / "town.toml").read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    text = text.replace("vehicles = 48", "vehicles = 12").replace(
+        "[scenario]\n", f'[scenario]\nbuild_dir = "{PROJECT_ROOT / "build" / "scenarios"}"\n')
+    cfg_path.write_text(text + f'[sumo]\nnet_dir = "{PROJECT_ROOT / "sumo_net"}"\n[maneuvers]\n'
+                               f'library = "{PROJECT_ROOT / "maneuver_library" / "paper.json"}"\n')
+    cmd = [sys.executable, "-m", "fleetpark_cosim.cli", "run", "--config", str(cfg_path), "--gui",
+           "--out", str(tmp_path / "gui")]
+    if not os.environ.get("DISPLAY"):
+        cmd = ["xvfb-run", "-a", *cmd]
+    env = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
+    subprocess.run(cmd, check=True, capture_output=True, env=env, timeout=600)
+    headless = run_scenario(load_config(cfg_path), tmp_path / "headless")
+    gui = json.loads((tmp_path / "gui" / "summary.json").read_text())
+    for key in ("mtt_s", "mql", "n_parked", "sim_time_s", "deadlocks"):
+        assert gui["results"][key] == headless["results"][key], key
+    assert gui["results"]["scenario"]["background"] == headless["results"]["scenario"]["background"]
+    for name in ("vehicles.csv", "trips.csv", "spillback.csv"):
+        assert (tmp_path / "gui" / name).read_bytes() == (tmp_path / "headless" / name).read_bytes(), name
