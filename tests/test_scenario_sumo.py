@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -16,7 +15,7 @@ from fleetpark_cosim.context import context_for
 from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
 from fleetpark_cosim.scenario.cosim import StreetCoSimulation, run_background_only
-from fleetpark_cosim.scenario.merge import ACCESS_EDGE, lot_route
+from fleetpark_cosim.scenario.merge import lot_route
 from fleetpark_cosim.scenario.prepare import prepare_scenario
 from fleetpark_cosim.sumo.convert import pose_to_sumo
 

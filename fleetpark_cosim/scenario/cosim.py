@@ -13,7 +13,6 @@ The loop is the lot's (cosim.CoSimulation) with these differences:
 from __future__ import annotations
 
 import json
-import math
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -30,12 +29,12 @@ from ..context import LotContext, context_for
 from ..cosim import CoSimulation, RunStatus
 from ..frames import Event, EventKind, Mode
 from ..layout import LaneId, ParkPose
-from ..outputs import FLOAT_FORMAT, _atomic, events_frame, spots_frame, vehicles_frame, write_run_folder
+from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
+                       write_run_folder)
 from ..sumo.adapter import SumoAdapter
 from ..sumo.bridge import check_sumo_settings
 from ..sumo.lot_mapping import build_lot_mapping, road_settings
-from ..sumo.network import APPROACH_EDGE, VehicleTypeId, aisle_edge, network_files, sumo_lane_index, \
-    lane_from_sumo_index
+from ..sumo.network import APPROACH_EDGE, aisle_edge, lane_from_sumo_index, sumo_lane_index
 from ..sumo.seed import sumo_seed
 from ..sumo.streets import Streets
 from .errors import ScenarioError
@@ -214,7 +213,6 @@ class StreetCoSimulation(CoSimulation):
         self.by_id[vid] = a
         self.fleet.add(vid)
         self.origin_of[vid] = here
-        from ..outputs import VehicleRecord
         self.log.records[vid] = VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value)
         if self.capture is not None:
             self._capture_lane[vid] = self.capture.lane_index[lane]
@@ -317,7 +315,8 @@ class StreetCoSimulation(CoSimulation):
 
 
 def lot_edge_ids(lot) -> set[str]:
-    return {ACCESS_EDGE, *lot_route(lot)} - {ACCESS_EDGE}
+    """The lot's own edges and its access road: a queue that reaches only these stayed off the streets."""
+    return set(lot_route(lot))
 
 
 def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:

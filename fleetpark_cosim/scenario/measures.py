@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,7 +78,3 @@ def lot_cost(with_fleet: dict, without: dict) -> dict:
         return {"extra_mean_time_loss_s": None, "extra_total_time_loss_s": None}
     return {"extra_mean_time_loss_s": round(with_fleet["mean_time_loss_s"] - without["mean_time_loss_s"], 3),
             "extra_total_time_loss_s": round(with_fleet["total_time_loss_s"] - without["total_time_loss_s"], 3)}
-
-
-def finite_or_none(v: float) -> float | None:
-    return None if v is None or not math.isfinite(v) else v

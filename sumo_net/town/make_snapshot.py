@@ -6,7 +6,6 @@ the lot's corner of the town at T_S, when the fleet's queue has backed up into t
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
