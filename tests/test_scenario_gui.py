@@ -40,3 +40,26 @@ def test_a_run_watched_in_sumo_gui_is_the_headless_run(tmp_path: Path) -> None:
     assert gui["results"]["scenario"]["background"] == headless["results"]["scenario"]["background"]
     for name in ("vehicles.csv", "trips.csv", "spillback.csv"):
         assert (tmp_path / "gui" / name).read_bytes() == (tmp_path / "headless" / name).read_bytes(), name
+
+
+def test_sumo_gui_opens_the_merged_scenario_and_runs_its_demand(tmp_path: Path) -> None:
+    """The merged .sumocfg (fleetpark scenario build) in sumo-gui: the town's demand on the merged
+    network, the same trips as SUMO headless on the same file."""
+    from fleetpark_cosim.context import context_for
+    from fleetpark_cosim.scenario.prepare import prepare_scenario
+    from fleetpark_cosim.sumo.binaries import sumo_binary
+
+    cfg = load_config(CONFIG_DIR / "town.toml")
+    sumocfg = prepare_scenario(cfg, context_for(cfg).lot).merged.sumocfg
+    trips = {}
+    for name in ("sumo", "sumo-gui"):
+        out = tmp_path / f"{name}.xml"
+        cmd = [str(sumo_binary(name)), "-c", str(sumocfg), "--end", "300", "--tripinfo-output", str(out),
+               "--no-step-log", "true"]
+        if name == "sumo-gui":
+            cmd += ["--start", "true", "--quit-on-end", "true"]
+            if not os.environ.get("DISPLAY"):
+                cmd = ["xvfb-run", "-a", *cmd]
+        subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+        trips[name] = out.read_text().count("<tripinfo ")
+    assert trips["sumo-gui"] == trips["sumo"] > 20

@@ -1,0 +1,74 @@
+"""The scenario's pure parts: the lot's frame, the queue's chain, the placement geometry, the config section."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fleetpark_cosim.config import ConfigError, load_config, to_dict
+from fleetpark_cosim.paths import CONFIG_DIR, DEFAULT_CONFIG
+from fleetpark_cosim.scenario.frame import LotFrame
+from fleetpark_cosim.scenario.measures import SpillbackLog
+from fleetpark_cosim.scenario.placement import _segment_rect_distance, _segments_cross
+from fleetpark_cosim.sumo.convert import heading_to_sumo_angle
+
+
+@pytest.mark.parametrize("rotation", [0.0, 30.0, 90.0, -135.0])
+def test_the_frame_maps_poses_there_and_back(rotation: float) -> None:
+    frame = LotFrame(298.0, -41.5, rotation)
+    rng = np.random.default_rng(3)
+    for x, y, heading in rng.uniform([-80, -20, -math.pi], [80, 40, math.pi], size=(50, 3)):
+        angle = float(heading_to_sumo_angle(heading))
+        nx, ny, na = frame.sumo_to_net(x, y, angle)
+        # the network's compass angle is the heading turned by the rotation
+        assert na == pytest.approx(float(heading_to_sumo_angle(frame.heading_to_net(heading))), abs=1e-9)
+        # distances are kept, and the way back is exact to rounding
+        assert math.hypot(nx - frame.x_m, ny - frame.y_m) == pytest.approx(math.hypot(x, y))
+        bx, by, ba = frame.sumo_to_lot(nx, ny, na)
+        assert (bx, by) == pytest.approx((x, y), abs=1e-9)
+        assert (ba - angle + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_quarter_turn_points_the_lots_x_axis_north() -> None:
+    frame = LotFrame(10.0, 20.0, 90.0)
+    assert frame.point_to_net(1.0, 0.0) == pytest.approx((10.0, 21.0))
+    assert frame.sumo_to_net(0.0, 0.0, 90.0)[2] == pytest.approx(0.0)  # east in the lot is north
+    assert LotFrame().is_identity and not frame.is_identity
+
+
+def test_the_queue_is_the_chain_of_halting_vehicles_from_the_gate() -> None:
+    log = SpillbackLog(gap_m=30.0, body_m=4.7, takeover_m=7.0)
+    # a chain from the takeover line back into a street, then a vehicle too far behind to belong to it
+    # (a front 30 m or less behind the back of the one before still belongs to it)
+    log.sample(1.0, [(7.0, "approach"), (14.2, "approach"), (21.4, "approach"), (50.0, "lot_access"),
+                     (80.0, "B0B1"), (200.0, "A0B0"), (100.0, ":B1_3")])
+    t, length, n, edges = log.rows[-1]
+    assert (n, length) == (6, pytest.approx(100.0 + 4.7))
+    assert edges.split() == ["approach", "lot_access", "B0B1"]   # junction-internal lanes left out
+    # no halting vehicle near the gate: no queue, even if vehicles halt further back (a red light)
+    log.sample(2.0, [(80.0, "B0B1"), (87.2, "B0B1")])
+    assert log.rows[-1][1:3] == (0.0, 0)
+    assert log.max_queue_m() == pytest.approx(104.7) and log.edges == {"approach", "lot_access", "B0B1"}
+
+
+def test_segments_and_the_lots_rectangle() -> None:
+    rect = [(0.0, 0.0), (10.0, 0.0), (10.0, 5.0), (0.0, 5.0)]
+    assert _segment_rect_distance((-5.0, 2.0), (15.0, 2.0), rect) == 0.0     # crosses it
+    assert _segment_rect_distance((2.0, 2.0), (3.0, 3.0), rect) == 0.0       # inside
+    assert _segment_rect_distance((-5.0, 8.0), (15.0, 8.0), rect) == pytest.approx(3.0)
+    assert _segments_cross((0, 0), (2, 2), (0, 2), (2, 0))
+    assert not _segments_cross((0, 0), (1, 1), (2, 0), (3, 1))
+
+
+def test_a_lot_alone_has_no_scenario_section_in_its_summary_config() -> None:
+    assert "scenario" not in to_dict(load_config(DEFAULT_CONFIG))
+    town = load_config(CONFIG_DIR / "town.toml")
+    assert to_dict(town)["scenario"]["junction"] == "B1"
+    assert town.with_overrides(arrivals={"vehicles": 10}).scenario == town.scenario
+
+
+def test_a_scenario_config_with_sumos_own_parking_is_refused() -> None:
+    with pytest.raises(ConfigError, match="policy.name"):
+        load_config(CONFIG_DIR / "town.toml").with_overrides(policy={"name": "sumo"})
