@@ -3,7 +3,8 @@
 SUMO alone: the same merged network, the same background, the same fleet vehicles from the same
 origins at the same times; a fleet vehicle is removed when it reaches the takeover line instead of
 being taken over (no controller). Both run until the background has left the network. Timed: the
-run's CPU time (SUMO start to close; libsumo runs in this process), not building the network or the run without the fleet.
+run's CPU time (SUMO start to close; libsumo runs in this process), not building the network or
+the run without the fleet.
 
 Run:  python benchmarks/bench_town.py [--config configs/town.toml] [--repeats N]
 Prints one line per repetition and a key=value summary line (medians).

@@ -505,6 +505,7 @@ def validate(cfg: ScenarioConfig) -> None:
 __all__ = [
     "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "GridConfig", "LotConfig", "MAX_SEED",
     "ManeuverConfig",
-    "OriginConfig", "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "StreetScenarioConfig", "SumoConfig", "TimingConfig",
+    "OriginConfig", "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "StreetScenarioConfig",
+    "SumoConfig", "TimingConfig",
     "TurnConfig", "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

@@ -94,3 +94,15 @@ def test_a_missing_net_file(tmp_path, capsys) -> None:
 def test_neither_or_both_of_sumocfg_and_net(tmp_path, capsys) -> None:
     line = _refused(tmp_path, 'junction = "B1"', capsys)
     assert "scenario.sumocfg or scenario.net" in line
+
+
+def test_access_and_egress_roads_that_would_cross(tmp_path, capsys) -> None:
+    # an exit road shorter than the approach: the egress road from its end to the junction crosses
+    # the approach
+    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
+    path.write_text(path.read_text().replace("exit_length_m = 50.0", "exit_length_m = 20.0"))
+    out = tmp_path / "run"
+    code = main(["run", "--config", str(path), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and not out.exists(), err
+    assert "lot.exit_length_m" in err and "cross" in err

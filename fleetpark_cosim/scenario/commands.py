@@ -98,7 +98,8 @@ def _cmd_picture(args: argparse.Namespace) -> int:
         summary = json.loads((args.run / "summary.json").read_text())
         sc = summary["results"]["scenario"]
         queue = set(sc["queue_edges"])
-        title = f"lot at junction {cfg.scenario.junction}; longest queue {sc['max_queue_m']:.0f} m (red: streets it reached)"
+        title = (f"lot at junction {cfg.scenario.junction}; longest queue {sc['max_queue_m']:.0f} m "
+                 f"(red: streets it reached)")
     out = draw_scenario(cfg, ctx.lot, prepared.merged, ensure_writable_dir(args.out.parent, "--out") / args.out.name,
                         queue, title)
     print(out)

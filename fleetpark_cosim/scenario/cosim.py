@@ -326,7 +326,8 @@ def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
     _atomic(out_dir / "background.csv", lambda p: sim.background.to_csv(p, index=False, float_format=FLOAT_FORMAT))
 
 
-def run_background_only(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
+def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
+                        prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
     """The scenario's own demand on the merged network, with no fleet: (summary, trips, end time)."""
     mapping = build_lot_mapping(cfg, ctx.lot)
     road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=prepared.merged.frame)

@@ -20,7 +20,8 @@ def lot_footprint(cfg: ScenarioConfig, lot: Lot) -> tuple[float, float, float, f
     first, last = lot.aisles[0], lot.aisles[-1]
     xs = [p[0] for wall in lot.walls for p in wall]
     ys = [p[1] for wall in lot.walls for p in wall]
-    xs += [first.x_start - first.direction * cfg.lot.approach_length_m, last.x_end + last.direction * cfg.lot.exit_length_m]
+    xs += [first.x_start - first.direction * cfg.lot.approach_length_m,
+           last.x_end + last.direction * cfg.lot.exit_length_m]
     half = cfg.lot.lane_width_m
     ys += [first.center_y - half, first.center_y + half, last.center_y - half, last.center_y + half]
     return min(xs), max(xs), min(ys), max(ys)
@@ -67,10 +68,12 @@ def check_placement(cfg: ScenarioConfig, lot: Lot, net: NetInfo, frame: LotFrame
     j = frame.point_to_lot(*net.junctions[sc.junction])
     s, e = approach_start(cfg, lot), exit_end(cfg, lot)
     first, last = lot.aisles[0], lot.aisles[-1]
-    if _segments_cross(j, s, (last.x_end, last.center_y), e) or _segments_cross(e, j, (first.x_start, first.center_y), s):
-        raise ScenarioError(f"lot.exit_length_m: the roads from junction {sc.junction!r} to the lot's approach and "
-                            f"from its exit cross (approach {cfg.lot.approach_length_m:g} m, exit "
-                            f"{cfg.lot.exit_length_m:g} m); make the exit road longer than the approach or turn the lot")
+    if _segments_cross(j, s, (last.x_end, last.center_y), e) \
+            or _segments_cross(e, j, (first.x_start, first.center_y), s):
+        raise ScenarioError(f"lot.exit_length_m: the roads from junction {sc.junction!r} to the lot's approach "
+                            f"and from its exit cross (approach {cfg.lot.approach_length_m:g} m, exit "
+                            f"{cfg.lot.exit_length_m:g} m); make the exit road longer than the approach or turn "
+                            f"the lot")
 
 
 def _where(frame: LotFrame) -> str:
