@@ -106,3 +106,23 @@ def test_access_and_egress_roads_that_would_cross(tmp_path, capsys) -> None:
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and not out.exists(), err
     assert "lot.exit_length_m" in err and "cross" in err
+
+
+def test_a_further_lot_at_a_junction_that_does_not_exist(tmp_path, capsys) -> None:
+    more = f'more_lots = [{{ name = "east", config = "{CONFIG_DIR / "town.toml"}", junction = "Q7" }}]'
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}', capsys)
+    assert "scenario.more_lots[0].junction" in line and "'Q7'" in line
+
+
+def test_a_further_lot_placed_over_the_streets(tmp_path, capsys) -> None:
+    # turned by 90 degrees just right of the street B1-B2 (x = 200): its rows reach across it
+    more = (f'more_lots = [{{ name = "east", config = "{CONFIG_DIR / "town.toml"}", junction = "B1", '
+            f'placement = [205.0, 300.0, 90.0] }}]')
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}', capsys)
+    assert "scenario.more_lots[0].placement" in line and "over the street" in line
+
+
+def test_two_lots_on_top_of_each_other(tmp_path, capsys) -> None:
+    more = f'more_lots = [{{ name = "twin", config = "{CONFIG_DIR / "town.toml"}", junction = "B1" }}]'
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}', capsys)
+    assert "scenario.more_lots[0].placement" in line and "overlaps" in line

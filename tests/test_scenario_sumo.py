@@ -81,8 +81,8 @@ def test_a_background_vehicle_past_the_lots_junction_is_never_taken_over(tmp_pat
     sim.step = watched_step
     opened = sim.open
 
-    def watched_open():
-        bridge = opened()
+    def watched_open(shares=None):
+        bridge = opened(shares)
         take_over = bridge.take_over
         bridge.take_over = lambda vid: (taken.append(vid), take_over(vid))[1]
         return bridge
@@ -177,3 +177,26 @@ def test_vehicles_of_the_users_demand_bound_for_the_lot_join_the_fleet_and_park(
     assert trips.loc[["res0", "res1", "guest0"], "parked_s"].notna().all()
     assert trips.loc["guest0", "origin"] == "A3B3"
     assert r["scenario"]["background"]["arrived"] == r["scenario"]["background"]["loaded"] == len(_background_routes())
+
+
+def test_two_lots_in_the_town_each_park_their_part_of_the_fleet(tmp_path) -> None:
+    """configs/town_two_lots.toml: the paper's lot at B1 and another at C2, one SUMO, two controllers."""
+    out = tmp_path / "run"
+    summary = run_scenario(load_config(CONFIG_DIR / "town_two_lots.toml"), out)
+    r = summary["results"]
+    lots = r["scenario"]["lots"]
+    assert set(lots) == {"lot", "east"} and lots["east"]["junction"] == "C2"
+    assert sum(x["n_vehicles"] for x in lots.values()) == 48
+    assert all(x["status"] == "completed" and x["n_parked"] == x["n_vehicles"] == 24 for x in lots.values())
+    assert r["sumo_teleports"] == 0 and r["sumo_collisions"] == 0
+    bg = r["scenario"]["background"]
+    assert bg["arrived"] == bg["loaded"] == len(_background_routes())
+    for folder, prefix in ((out, "v"), (out / "lots" / "east", "east_v")):
+        vehicles = pd.read_csv(folder / "vehicles.csv")
+        assert len(vehicles) == 24 and vehicles.vehicle_id.str.startswith(prefix).all()
+        assert vehicles.parked_s.notna().all()
+        pairs, checked = overlaps_in_run(folder)
+        assert checked > 0 and pairs == []
+    # the second lot's fleet took the streets to C2, the first's to B1: their trips differ
+    trips = pd.read_csv(out / "lots" / "east" / "trips.csv")
+    assert (trips.street_s > 0).all()

@@ -41,9 +41,15 @@ def street_line(summary: dict) -> str:
     bg = sc["background"]
     cost = sc.get("lot_cost", {}).get("extra_mean_time_loss_s")
     trip = "n/a" if sc["mean_trip_s"] is None else f"{sc['mean_trip_s']:.1f} s"
-    return (f"trip {trip} | queue {sc['max_queue_m']:.0f} m ({' '.join(sc['queue_edges']) or '-'}) | "
+    line = (f"trip {trip} | queue {sc['max_queue_m']:.0f} m ({' '.join(sc['queue_edges']) or '-'}) | "
             f"background {bg['arrived']}/{bg['loaded']} arrived, time loss {bg['mean_time_loss_s']} s"
             + ("" if cost is None else f" ({cost:+.2f} s with the fleet)"))
+    if "lots" in sc:  # several lots: the line above is the config's own lot's; each lot in brief
+        line += " | lots: " + ", ".join(
+            f"{name} at {r['junction']} {r['n_parked']}/{r['n_vehicles']} parked, MTT "
+            f"{'n/a' if r['mtt_s'] is None else format(r['mtt_s'], '.1f') + ' s'}, queue {r['max_queue_m']:.0f} m"
+            for name, r in sc["lots"].items())
+    return line
 
 
 def scenario_line(summary: dict, out: Path) -> str:
@@ -98,9 +104,16 @@ def _cmd_picture(args: argparse.Namespace) -> int:
         summary = json.loads((args.run / "summary.json").read_text())
         sc = summary["results"]["scenario"]
         queue = set(sc["queue_edges"])
-        title = (f"lot at junction {cfg.scenario.junction}; longest queue {sc['max_queue_m']:.0f} m "
-                 f"(red: streets it reached)")
+        junctions = ", ".join([cfg.scenario.junction, *(m.junction for m in cfg.scenario.more_lots)])
+        longest = max([sc["max_queue_m"], *(r["max_queue_m"] for r in sc.get("lots", {}).values())])
+        title = (f"{'lots at junctions' if cfg.scenario.more_lots else 'lot at junction'} {junctions}; "
+                 f"longest queue {longest:.0f} m (red: streets it reached)")
+    from ..layout import build_lot
+
+    if args.run is not None and "lots" in sc:  # every lot's queue
+        queue = {e for r in sc["lots"].values() for e in r["queue_edges"]}
+    more = [build_lot(c.lot) for c in prepared.configs[1:]]
     out = draw_scenario(cfg, ctx.lot, prepared.merged, ensure_writable_dir(args.out.parent, "--out") / args.out.name,
-                        queue, title)
+                        queue, title, more)
     print(out)
     return 0

@@ -33,8 +33,8 @@ from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots
                        write_run_folder)
 from ..sumo.adapter import SumoAdapter
 from ..sumo.bridge import check_sumo_settings
-from ..sumo.lot_mapping import build_lot_mapping, road_settings
-from ..sumo.network import APPROACH_EDGE, aisle_edge, lane_from_sumo_index, sumo_lane_index
+from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
+from ..sumo.network import APPROACH_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
 from ..sumo.seed import sumo_seed
 from ..sumo.streets import Streets
 from .errors import ScenarioError
@@ -60,6 +60,16 @@ def draw_origins(origins: list[tuple[str, float]], n: int, seed: int) -> list[st
     return [edges[i] for i in picks]
 
 
+def prefixed_mapping(mapping: LotMapping, prefix: str) -> LotMapping:
+    """A further lot's mapping: its SUMO lane and edge ids carry its prefix."""
+    if not prefix:
+        return mapping
+    return LotMapping({lane: replace(e, lane_id=prefix + e.lane_id) for lane, e in mapping.entrances.items()},
+                      replace(mapping.gate, edge_id=prefix + mapping.gate.edge_id),
+                      tuple(replace(pc, lane_id=prefix + pc.lane_id) for pc in mapping.pieces),
+                      {prefix + lane_id: key for lane_id, key in mapping.aisle_lanes.items()})
+
+
 def route_id(origin: str) -> str:
     return f"fleet_from_{origin}"
 
@@ -80,12 +90,18 @@ class StreetCoSimulation(CoSimulation):
     """One run of the lot in a wider network (module docstring)."""
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
-                 recorder=None, gui: bool = False) -> None:
+                 recorder=None, gui: bool = False, site: int = 0) -> None:
         super().__init__(cfg, ctx, detailed, recorder)
         self.gui = gui  # SUMO in sumo-gui through traci (libsumo has no GUI), to watch the run live
         sc = cfg.scenario
         assert sc is not None
         self.prepared = prepared
+        # which lot of the merged network this is: 0 the config's own, else one of scenario.more_lots,
+        # whose SUMO ids (and vehicle ids) carry its prefix
+        self.prefix, self.frame, self.parking = prepared.merged.site(site)
+        self.junction = sc.junction if site == 0 else prepared.configs[0].scenario.more_lots[site - 1].junction
+        if self.prefix:
+            self._rename_vehicles(self.prefix)
         self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
                                   draw_origins(prepared.origins, len(self.arrivals), cfg.run.seed)))
         self.fleet = set(self.by_id)
@@ -94,9 +110,12 @@ class StreetCoSimulation(CoSimulation):
             rec.arrival_s = None               # set when it reaches the approach
         self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
         self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
-        self._lot_vtypes = set(sc.fleet_vtypes)
+        self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()  # they join the config's own lot
         self._lot_areas: set[str] = set()
-        self._route_lot = lot_route(ctx.lot)
+        self._route_lot = lot_route(ctx.lot, self.prefix)
+        self._approach = self.prefix + APPROACH_EDGE
+        self._access = self.prefix + ACCESS_EDGE
+        self._first_aisle = self.prefix + aisle_edge(self.entrance_aisle.section)
         self._tmp = tempfile.TemporaryDirectory(prefix="fleetpark-scenario-")
         self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
         self.background = pd.DataFrame()
@@ -104,36 +123,46 @@ class StreetCoSimulation(CoSimulation):
         self._background_t: list[float] = []        # the recording's background steps not sent yet
         self._background_xy: list[np.ndarray] = []
 
+    def _rename_vehicles(self, prefix: str) -> None:
+        """A further lot's vehicles: ids with its prefix (the lots share one SUMO)."""
+        self.arrivals = [replace(a, vehicle_id=prefix + a.vehicle_id) for a in self.arrivals]
+        self.by_id = {a.vehicle_id: a for a in self.arrivals}
+        records = {}
+        for vid, rec in self.log.records.items():
+            rec.vehicle_id = prefix + vid
+            records[rec.vehicle_id] = rec
+        self.log.records = records
+        if self.capture is not None:
+            self._capture_lane = {prefix + vid: i for vid, i in self._capture_lane.items()}
+
     # ------------------------------------------------------------------ SUMO
-    def open(self) -> SumoAdapter:
-        cfg = self.cfg
+    def open(self, shares: SumoAdapter | None = None) -> SumoAdapter:
+        """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
+        cfg, p = self.cfg, self.prefix
         check_sumo_settings(cfg)
-        mapping = build_lot_mapping(cfg, self.ctx.lot)
-        road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=self.prepared.merged.frame)
+        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot), p)
+        road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
+                       placed_type=p + VehicleTypeId.PLACED.value, frame=self.frame)
         cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo, gui=self.gui)
         try:
-            adapter = SumoAdapter(cmd, road, gui=self.gui)
+            adapter = SumoAdapter(cmd, road, gui=self.gui, shares=shares)
         except Exception as exc:  # SUMO refused the scenario (its message says why)
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
         self.streets = streets = Streets(adapter.api)
         for origin in sorted(set(self.origin_of.values())):
-            edges = streets.route_edges(origin, ACCESS_EDGE)
+            edges = streets.route_edges(origin, self._access)
             if not edges:
                 adapter.close()
                 raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
-            streets.add_route(route_id(origin), edges + self._route_lot[1:])
+            streets.add_route(p + route_id(origin), edges + self._route_lot[1:])
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
-            adapter.insert_on_route(a.vehicle_id, route_id(self.origin_of[a.vehicle_id]), a.t_s)
-        self._lot_areas = {el.attrib["id"] for el in ET.parse(self.prepared.merged.parking).getroot()
-                           .iter("parkingArea")}
+            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id]), a.t_s)
+        self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         return adapter
 
     def run(self, net=None) -> None:
-        self.bridge = self.open()
-        if self.recorder is not None:
-            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
-            self.recorder.log_streets(self._street_lanes())
+        self.begin()
         try:
             max_t = self.cfg.timing.max_sim_time_s
             while self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0:
@@ -147,16 +176,30 @@ class StreetCoSimulation(CoSimulation):
             self.sim_time_s = self.bridge.time_s
             self.sumo_counters = self.bridge.counters()
             self.bridge.close()
-            if self.capture is not None:
-                self.capture.drop_unfinished_step()
-                self._hand_over_capture()
-            if self.recorder is not None:
-                self._send_background()
+            self.end()
+        self.read_background(self.fleet)
+
+    def begin(self, shares: SumoAdapter | None = None) -> None:
+        self.bridge = self.open(shares)
+        if self.recorder is not None:
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+            self.recorder.log_streets(self._street_lanes())
+
+    def end(self) -> None:
+        """After SUMO closed: the last captured steps, and the run's status and waits."""
+        if self.capture is not None:
+            self.capture.drop_unfinished_step()
+            self._hand_over_capture()
+        if self.recorder is not None:
+            self._send_background()
         if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
             self.status = RunStatus.TIMEOUT
         for agent in self.controller.agents:
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
-        self.background = read_tripinfo(self.tripinfo, self.fleet)
+
+    def read_background(self, fleet: set[str]) -> None:
+        """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
+        self.background = read_tripinfo(self.tripinfo, fleet)
         self._tmp.cleanup()
 
     # ------------------------------------------------------------------ arrivals through the streets
@@ -170,7 +213,7 @@ class StreetCoSimulation(CoSimulation):
                 if vid not in self.fleet and (streets.type_of(vid) in self._lot_vtypes
                                               or any(s in self._lot_areas for s in streets.stops_at(vid))):
                     self._join_fleet(vid, t)
-        for vid in streets.on_edge(APPROACH_EDGE):
+        for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
                 a = self.by_id[vid]
@@ -197,7 +240,7 @@ class StreetCoSimulation(CoSimulation):
         if len(self.arrivals) >= self.cfg.lot.initially_free:
             return  # no free spot left for it: it stays background
         here = streets.road(vid)
-        edges = streets.route_edges(here, ACCESS_EDGE)
+        edges = streets.route_edges(here, self._access)
         if not edges:
             return  # no way to the lot from where it starts: it stays background
         streets.reroute_to(vid, edges + self._route_lot[1:])
@@ -225,7 +268,7 @@ class StreetCoSimulation(CoSimulation):
         for av in self.bridge.due_for_takeover(line_m):
             vid = av.vehicle_id
             lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
-                APPROACH_EDGE, aisle_edge(self.entrance_aisle.section)) else self.by_id[vid].lane
+                self._approach, self._first_aisle) else self.by_id[vid].lane
             arrival = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
             self.by_id[vid] = arrival
             if vid in self.at_lot:
@@ -255,7 +298,7 @@ class StreetCoSimulation(CoSimulation):
         from .merge import read_merged
 
         frame = self.prepared.merged.frame
-        ours = set(self._route_lot) - {ACCESS_EDGE}
+        ours = set(self._route_lot) - {self._access}
         return [np.array([frame.point_to_lot(x, y) for x, y in shape]) for e in read_merged(self.prepared.merged)
                 .edges.values() if e.edge_id not in ours for shape in e.lane_shapes]
 
@@ -299,8 +342,8 @@ class StreetCoSimulation(CoSimulation):
         done = trips.trip_s.dropna()
         joined = len(self.arrivals) - self.cfg.arrivals.vehicles  # the user's vehicles that joined the fleet
         bg = background_summary(self.background, loaded_background(self.prepared) - joined)
-        frame = self.prepared.merged.frame
-        out["settings"]["scenario"] = {"junction": self.cfg.scenario.junction,
+        frame = self.frame
+        out["settings"]["scenario"] = {"junction": self.junction,
                                        "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
                                        "merged_network": self.prepared.merged.input_hash,
                                        "sumo_seed": sumo_seed(self.cfg.run.seed)}
@@ -308,15 +351,10 @@ class StreetCoSimulation(CoSimulation):
             "mean_trip_s": round(float(done.mean()), 6) if len(done) else None,
             "max_queue_m": self.spillback.max_queue_m(),
             "queue_edges": sorted(self.spillback.edges),
-            "spilled_into_streets": bool(self.spillback.edges - lot_edge_ids(self.ctx.lot)),
+            "spilled_into_streets": bool(self.spillback.edges - set(self._route_lot)),
             "background": bg,
         }
         return out
-
-
-def lot_edge_ids(lot) -> set[str]:
-    """The lot's own edges and its access road: a queue that reaches only these stayed off the streets."""
-    return set(lot_route(lot))
 
 
 def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
@@ -387,6 +425,8 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
         g = ctx.grid
         name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
         recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+    if len(prepared.configs) > 1:
+        return _run_lots(cfg, prepared, out_dir, recorder, gui, start)
     sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder, gui=gui)
     try:
         sim.run()
@@ -430,3 +470,80 @@ def _run_no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenar
         _atomic(out_dir / "background.csv", lambda p: trips.to_csv(p, index=False, float_format=FLOAT_FORMAT))
         _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2)))
     return summary
+
+
+def run_together(sims: list[StreetCoSimulation]) -> None:
+    """Several lots in one SUMO: the first lot's adapter runs and steps it, the others share it; each
+    step is the first lot's loop step (SUMO advances), then the others' (their controllers)."""
+    lead = sims[0]
+    lead.begin()
+    for sim in sims[1:]:
+        sim.begin(shares=lead.bridge)
+    try:
+        max_t = lead.cfg.timing.max_sim_time_s
+        while any(s.n_parked < len(s.arrivals) for s in sims) or any(s.bridge.expected_vehicles() > 0 for s in sims):
+            if lead.bridge.time_s >= max_t - 1e-9:
+                for s in sims:
+                    s.status = RunStatus.TIMEOUT
+                break
+            stalled = [s for s in sims if s.step()]
+            if stalled:
+                for s in stalled:
+                    s.status = RunStatus.STALLED
+                break
+    finally:
+        for s in sims:
+            s.sim_time_s = lead.bridge.time_s
+            s.sumo_counters = lead.bridge.counters()
+        lead.bridge.close()  # and the others' adapters
+        for s in sims:
+            s.end()
+    fleet = set().union(*(s.fleet for s in sims))
+    lead.read_background(fleet)
+    for s in sims[1:]:
+        s.background = lead.background
+        s._tmp.cleanup()
+
+
+def _run_lots(cfg: ScenarioConfig, prepared: PreparedScenario, out_dir: Path | None, recorder, gui: bool,
+              start: float) -> dict:
+    """The run with scenario.more_lots: the config's own lot's folder as for one lot, with each
+    further lot's files in lots/<name>/ and every lot's results in summary.json."""
+    from .lots import lot_names
+
+    names = lot_names(cfg)
+    detailed = out_dir is not None
+    sims = [StreetCoSimulation(c, context_for(c), prepared, detailed, recorder if k == 0 else None,
+                               gui and k == 0, site=k) for k, c in enumerate(prepared.configs)]
+    try:
+        run_together(sims)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    reference = no_fleet_reference(cfg, sims[0].ctx, prepared) if cfg.scenario.compare_no_fleet else None
+    wall = time.perf_counter() - start
+    summaries = [s.summary(wall) for s in sims]
+    for k, summ in enumerate(summaries):
+        summ["settings"]["scenario"]["lot"] = names[k]
+        if reference is not None:
+            res = summ["results"]["scenario"]
+            res["background_no_fleet"] = reference
+            res["lot_cost"] = lot_cost(res["background"], reference)
+    top = summaries[0]
+    top["results"]["scenario"]["lots"] = {
+        names[k]: {key: summ["results"][key] for key in ("mtt_s", "mql", "n_vehicles", "n_parked", "deadlocks",
+                                                            "status")}
+        | {key: summ["results"]["scenario"][key] for key in ("mean_trip_s", "max_queue_m", "queue_edges")}
+        | {"seed": summ["settings"]["seed"], "junction": summ["settings"]["scenario"]["junction"]}
+        for k, summ in enumerate(summaries)}
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        for k, (sim, summ) in enumerate(zip(sims, summaries)):
+            folder = out_dir if k == 0 else out_dir / "lots" / names[k]
+            folder.mkdir(parents=True, exist_ok=True)
+            write_scenario_files(folder, sim)
+            records = [sim.log.records[a.vehicle_id] for a in sim.arrivals]
+            write_run_folder(folder, summ, vehicles_frame(records),
+                             spots_frame(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                             sim.log.trajectories.to_frame(), events_frame(sim.log.events), sim.log.occupancy)
+    return top

@@ -33,12 +33,25 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
 from .errors import ScenarioError
 from .frame import LotFrame
 from .netfile import NetInfo, UserScenario, read_net
-from .placement import approach_start, check_placement, exit_end, lot_frame
+from .placement import approach_start, check_apart, check_placement, exit_end, lot_frame
 
 ACCESS_EDGE = "lot_access"
 EGRESS_EDGE = "lot_egress"
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
 MERGE_VERSION = 3              # bump when the files written here change for the same inputs
+
+
+@dataclass(frozen=True)
+class Site:
+    """A lot joined to the network: its config and lot, the junction, and the prefix of its SUMO ids
+    ("" for the config's own lot; another lot's edges, nodes, parkingAreas and vTypes get its name)."""
+
+    cfg: ScenarioConfig
+    lot: Lot
+    junction: str
+    placement: tuple[float, ...]
+    prefix: str = ""
+    key: str = "scenario"     # how bad input about it is named
 
 
 @dataclass(frozen=True)
@@ -51,52 +64,77 @@ class MergedFiles:
     stamp: Path
     frame: LotFrame
     input_hash: str
+    more: tuple[tuple[str, LotFrame, Path], ...] = ()   # every further lot: (prefix, frame, parkingAreas)
+
+    def site(self, index: int) -> tuple[str, LotFrame, Path]:
+        """(prefix, frame, parkingAreas file) of lot `index`: 0 the config's own, then more_lots."""
+        return ("", self.frame, self.parking) if index == 0 else self.more[index - 1]
 
 
-def merged_files(directory: Path, frame: LotFrame, key: str) -> MergedFiles:
+def merged_files(directory: Path, frame: LotFrame, key: str,
+                 more: tuple[tuple[str, LotFrame], ...] = ()) -> MergedFiles:
     return MergedFiles(directory, directory / "merged.net.xml", directory / "lot.parking.add.xml",
                        directory / "fleet.add.xml", directory / "merged.sumocfg", directory / "merged.stamp.json",
-                       frame, key)
+                       frame, key, tuple((p, f, directory / f"{p}lot.parking.add.xml") for p, f in more))
 
 
-def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame) -> str:
+def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame,
+               more: list[tuple["Site", LotFrame]] = ()) -> str:
     sc = to_dict(cfg.scenario)
     payload = {"merge": MERGE_VERSION, "lot": input_hash(cfg), "user": user.content_hash(),
                "frame": [frame.x_m, frame.y_m, frame.rotation_deg], "junction": sc["junction"],
                "access_speed": sc["access_speed_mps"], "street_speed": sc["street_max_speed_mps"]}
+    if more:  # absent for one lot: its folder stays where it was
+        payload["more"] = [[site.prefix, input_hash(site.cfg), site.junction,
+                            [f.x_m, f.y_m, f.rotation_deg]] for site, f in more]
     return geometry_hash(payload)
 
 
-def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInfo) -> MergedFiles:
-    """The merged network's folder for these inputs, built unless its stamp matches; placement checked."""
+def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInfo,
+                  more: list[Site] = ()) -> MergedFiles:
+    """The merged network's folder for these inputs, built unless its stamp matches; placements checked."""
     sc = cfg.scenario
     assert sc is not None
-    if sc.junction not in net.junctions:
-        raise ScenarioError(f"scenario.junction: {sc.junction!r} is not a junction of {user.net.name}")
-    frame = lot_frame(cfg, lot, net)
-    check_placement(cfg, lot, net, frame)
-    key = merge_hash(cfg, user, frame)
+    sites = [Site(cfg, lot, sc.junction, sc.placement), *more]
+    frames = []
+    for site in sites:
+        if site.junction not in net.junctions:
+            raise ScenarioError(f"{site.key}.junction: {site.junction!r} is not a junction of {user.net.name}")
+        frame = lot_frame(site.cfg, site.lot, net, site.junction, site.placement)
+        check_placement(site.cfg, site.lot, net, frame, site.junction, site.key)
+        for other, other_frame in zip(sites, frames):
+            check_apart(other.cfg, other.lot, other_frame, site.cfg, site.lot, frame, site.key)
+        frames.append(frame)
+    key = merge_hash(cfg, user, frames[0], list(zip(sites[1:], frames[1:])))
     directory = cfg.resolve_path(sc.build_dir) / key
-    files = merged_files(directory, frame, key)
+    files = merged_files(directory, frames[0], key, tuple((s.prefix, f) for s, f in zip(sites[1:], frames[1:])))
     if _stamp_hash(files.stamp) == key:
         return files
     directory.mkdir(parents=True, exist_ok=True)
     with _locked(_lock_path(directory)):
         if _stamp_hash(files.stamp) != key:
-            _build(cfg, lot, user, net, files)
+            _build(sites, frames, user, net, files)
     return files
 
 
-def _build(cfg: ScenarioConfig, lot: Lot, user: UserScenario, user_net: NetInfo, files: MergedFiles) -> None:
+def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_net: NetInfo,
+           files: MergedFiles) -> None:
+    cfg, lot = sites[0].cfg, sites[0].lot
     sc = cfg.scenario
     assert sc is not None
-    d, frame = files.directory, files.frame
-    _write(d / "lot.nod.xml", _nodes_xml(cfg, lot, frame))
-    _write(d / "lot.edg.xml", _edges_xml(cfg, lot, frame, sc.junction))
-    _write(d / "lot.con.xml", _connections_xml(lot, user_net, sc.junction))
+    d = files.directory
+    plain: dict[str, list[str]] = {"nod": [], "edg": [], "con": []}
+    for site, frame in zip(sites, frames):
+        p = site.prefix
+        _write(d / f"{p}lot.nod.xml", _nodes_xml(site.cfg, site.lot, frame, p))
+        _write(d / f"{p}lot.edg.xml", _edges_xml(site.cfg, site.lot, frame, site.junction, p, sc.access_speed_mps))
+        _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p))
+        for kind in plain:
+            plain[kind].append(f"{p}lot.{kind}.xml")
     out = d / "merged.net.xml.new"
     cmd = [str(sumo_binary("netconvert")), "--sumo-net-file", str(user.net),
-           "--node-files", "lot.nod.xml", "--edge-files", "lot.edg.xml", "--connection-files", "lot.con.xml",
+           "--node-files", ",".join(plain["nod"]), "--edge-files", ",".join(plain["edg"]),
+           "--connection-files", ",".join(plain["con"]),
            "--output-file", out.name, "--offset.disable-normalization", "true",
            "--geometry.remove", "false", "--output.street-names", "false", "--no-warnings", "true",
            "--precision", str(PRECISION)]  # 0.1 mm, as the lot alone: its lanes where the controller has them
@@ -104,10 +142,14 @@ def _build(cfg: ScenarioConfig, lot: Lot, user: UserScenario, user_net: NetInfo,
     if result.returncode != 0:
         raise ScenarioError(f"scenario.junction: netconvert could not join the lot at {sc.junction!r}: "
                             f"{' '.join(result.stderr.split())[:300]}")
-    strip_internal_links(out, lot_junctions(lot))
+    strip_internal_links(out, {site.prefix + j for site in sites for j in lot_junctions(site.lot)})
     os.replace(out, files.net)
-    _write(files.parking, _parking_xml(lot, cfg.vehicle.length_m, frame))
-    _write(files.fleet, fleet_types_xml(cfg))
+    _write(files.parking, _parking_xml(lot, cfg.vehicle.length_m, frames[0]))
+    for site, (prefix, frame, parking) in zip(sites[1:], files.more):
+        _write(parking, _parking_xml(site.lot, site.cfg.vehicle.length_m, frame, prefix))
+    _write(files.fleet, "".join([fleet_types_xml(cfg).rsplit("</additional>", 1)[0],
+                                 *(fleet_types_xml(s.cfg, s.prefix, sc.street_max_speed_mps).split("\n", 1)[1]
+                                   .rsplit("</additional>", 1)[0] for s in sites[1:]), "</additional>\n"]))
     _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
     _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
 
@@ -143,54 +185,59 @@ def _shape(frame: LotFrame, points) -> str:
     return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in (frame.point_to_net(px, py) for px, py in points))
 
 
-def _nodes_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame) -> str:
+def _nodes_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, prefix: str = "") -> str:
     half = lot.config.lane_width_m
     lines = ["<nodes>"]
     for node, (x, y) in node_positions(lot).items():
         nx, ny = frame.point_to_net(x, y)
         # a straight line across the road: netconvert keeps the lot's lanes as drawn (network.py)
-        lines.append(f'    <node id="{node}" x="{_fmt(nx)}" y="{_fmt(ny)}" type="priority" radius="0" '
+        lines.append(f'    <node id="{prefix}{node}" x="{_fmt(nx)}" y="{_fmt(ny)}" type="priority" radius="0" '
                      f'shape="{_shape(frame, [(x, y + half), (x, y - half)])}"/>')
     lines.append("</nodes>")
     return "\n".join(lines) + "\n"
 
 
-def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, junction: str) -> str:
-    sc = cfg.scenario
-    assert sc is not None
+def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, junction: str, prefix: str,
+               access_speed_mps: float) -> str:
+    p = prefix
     width = _fmt(lot.config.lane_width_m)
     lines = ["<edges>"]
     for e in lot_edges(lot):
         # the approach's limit is the queue's speed: fleet vehicles slow down to it before they enter
         speed = cfg.timing.v_ref_mps if e.edge_id == APPROACH_EDGE else EDGE_SPEED_MPS
-        lines.append(f'    <edge id="{e.edge_id}" from="{e.from_node}" to="{e.to_node}" numLanes="2" width="{width}" '
-                     f'speed="{_fmt(speed)}" spreadType="center" shape="{_shape(frame, e.shape)}"/>')
-    for edge_id, a, b in ((ACCESS_EDGE, junction, "approach_start"), (EGRESS_EDGE, "exit_end", junction)):
+        lines.append(f'    <edge id="{p}{e.edge_id}" from="{p}{e.from_node}" to="{p}{e.to_node}" numLanes="2" '
+                     f'width="{width}" speed="{_fmt(speed)}" spreadType="center" shape="{_shape(frame, e.shape)}"/>')
+    for edge_id, a, b in ((p + ACCESS_EDGE, junction, p + "approach_start"), (p + EGRESS_EDGE, p + "exit_end", junction)):
         lines.append(f'    <edge id="{edge_id}" from="{a}" to="{b}" numLanes="2" width="{width}" '
-                     f'speed="{_fmt(sc.access_speed_mps)}" spreadType="center"/>')
+                     f'speed="{_fmt(access_speed_mps)}" spreadType="center"/>')
     lines.append("</edges>")
     return "\n".join(lines) + "\n"
 
 
-def _connections_xml(lot: Lot, net: NetInfo, junction: str) -> str:
+def _connections_xml(lot: Lot, net: NetInfo, junction: str, prefix: str = "") -> str:
     """The lot's own connections, and the junction's: every street into it leads to both lanes of the
     access road (from its rightmost and its leftmost lane), the egress road's right lane to every
     street out of it. netconvert adds these links to the junction's signal plan."""
-    inner = connections_xml(lot).splitlines()[1:-1]
-    pairs = [(ACCESS_EDGE, APPROACH_EDGE, i, i) for i in (0, 1)] + [(EXIT_EDGE, EGRESS_EDGE, i, i) for i in (0, 1)]
+    p = prefix
+    inner = [line.replace('from="', f'from="{p}').replace('to="', f'to="{p}')
+             for line in connections_xml(lot).splitlines()[1:-1]]
+    pairs = [(p + ACCESS_EDGE, p + APPROACH_EDGE, i, i) for i in (0, 1)] + \
+        [(p + EXIT_EDGE, p + EGRESS_EDGE, i, i) for i in (0, 1)]
     for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
         n = len(e.lane_shapes)
         if e.to_node == junction and n:
-            pairs += [(e.edge_id, ACCESS_EDGE, 0, 0), (e.edge_id, ACCESS_EDGE, n - 1, 1)]
+            pairs += [(e.edge_id, p + ACCESS_EDGE, 0, 0), (e.edge_id, p + ACCESS_EDGE, n - 1, 1)]
         if e.from_node == junction and n:
-            pairs.append((EGRESS_EDGE, e.edge_id, 0, 0))
+            pairs.append((p + EGRESS_EDGE, e.edge_id, 0, 0))
     extra = [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>' for a, b, i, j in pairs]
     return "\n".join(["<connections>", *inner, *extra, "</connections>"]) + "\n"
 
 
-def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame) -> str:
+def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame, prefix: str = "") -> str:
     """The lot's parkingAreas (network.py) with every space moved into the network's coordinates."""
     root = ET.fromstring(parking_xml(lot, vehicle_length_m))
+    for area in root.iter("parkingArea"):
+        area.attrib.update(id=prefix + area.attrib["id"], lane=prefix + area.attrib["lane"])
     for space in root.iter("space"):
         x, y, angle = frame.sumo_to_net(float(space.attrib["x"]), float(space.attrib["y"]),
                                         float(space.attrib["angle"]))
@@ -199,21 +246,22 @@ def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame) -> str:
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-def fleet_types_xml(cfg: ScenarioConfig) -> str:
+def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps: float | None = None) -> str:
     """The fleet's vehicle types: in the streets, on the approach (the lot's), and placed. None of
-    them ever teleports (a per-type setting: the scenario's --time-to-teleport stays the background's)."""
-    veh, sumo, sc = cfg.vehicle, cfg.sumo, cfg.scenario
-    assert sc is not None
+    them ever teleports (a per-type setting: the scenario's --time-to-teleport stays the background's).
+    A further lot's types carry its prefix and take the street speed of the config's [scenario]."""
+    veh, sumo = cfg.vehicle, cfg.sumo
+    street = street_max_speed_mps if street_max_speed_mps is not None else cfg.scenario.street_max_speed_mps
     body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
     driver = (f'accel="{_fmt(sumo.accel_mps2)}" decel="{_fmt(sumo.decel_mps2)}" sigma="{_fmt(sumo.sigma)}" '
               f'speedFactor="1" speedDev="0"')
     never = '<param key="timeToTeleport" value="-1"/>'
     types = [
-        f'    <vType id="{STREET_TYPE}" vClass="passenger" {body} maxSpeed="{_fmt(sc.street_max_speed_mps)}" '
+        f'    <vType id="{prefix}{STREET_TYPE}" vClass="passenger" {body} maxSpeed="{_fmt(street)}" '
         f'{driver} color="0.2,0.5,1">{never}</vType>',
-        f'    <vType id="{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
+        f'    <vType id="{prefix}{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
         f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1">{never}</vType>',
-        f'    <vType id="{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
+        f'    <vType id="{prefix}{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
         f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
@@ -225,7 +273,8 @@ def fleet_types_xml(cfg: ScenarioConfig) -> str:
 
 def _sumocfg_xml(cfg: ScenarioConfig, user: UserScenario, files: MergedFiles) -> str:
     """The merged scenario for sumo-gui: the user's demand and additionals, the lot's files, the lot's step."""
-    additional = ",".join([*(str(p) for p in user.additional), files.parking.name, files.fleet.name])
+    additional = ",".join([*(str(p) for p in user.additional), files.parking.name,
+                           *(parking.name for _, _, parking in files.more), files.fleet.name])
     routes = ",".join(str(p) for p in user.routes)
     lines = ["<configuration>", "    <input>", f"        <net-file value={quoteattr(files.net.name)}/>"]
     if routes:
@@ -235,16 +284,19 @@ def _sumocfg_xml(cfg: ScenarioConfig, user: UserScenario, files: MergedFiles) ->
     return "\n".join(lines) + "\n"
 
 
-def lot_route(lot: Lot) -> list[str]:
+def lot_route(lot: Lot, prefix: str = "") -> list[str]:
     """The lot's edges a fleet vehicle's route ends with: the access road, the approach, the lot, the exit."""
-    return [ACCESS_EDGE, *(e.edge_id for e in lot_edges(lot))]
+    return [prefix + ACCESS_EDGE, *(prefix + e.edge_id for e in lot_edges(lot))]
 
 
-def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo) -> list[tuple[str, float]]:
-    """(origin edge, weight) of the fleet, each with a route to the lot; else a ScenarioError naming it."""
+def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
+                  prefix: str = "") -> list[tuple[str, float]]:
+    """(origin edge, weight) of the fleet, each with a route to the lot (of `prefix`); else a
+    ScenarioError naming it."""
     sc = cfg.scenario
     assert sc is not None
-    if ACCESS_EDGE not in merged.edges or not any(ACCESS_EDGE in s for s in merged.successors.values()):
+    access = prefix + ACCESS_EDGE
+    if access not in merged.edges or not any(access in s for s in merged.successors.values()):
         raise ScenarioError(f"scenario.junction: no street into junction {sc.junction!r} connects to the lot")
     origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges()]
     if not origins:
@@ -253,7 +305,7 @@ def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo) -> li
         key = f"scenario.origins[{i}].edge" if sc.origins else "scenario.origins (fringe)"
         if edge not in user_net.edges:
             raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
-        if not merged.reaches(edge, ACCESS_EDGE):
+        if not merged.reaches(edge, access):
             raise ScenarioError(f"{key}: no route from {edge!r} to the lot at junction {sc.junction!r}")
     return origins
 

@@ -9,7 +9,6 @@ from pathlib import Path
 
 from ..config import ScenarioConfig
 from ..layout import Lot
-from .frame import LotFrame
 from .merge import ACCESS_EDGE, EGRESS_EDGE, MergedFiles, lot_route
 
 STREET, JUNCTION, LOT_ROAD, SPOT, QUEUE = "#9a9a9a", "#6f6f6f", "#3b78c4", "#f2a23a", "#d62728"
@@ -30,7 +29,7 @@ def _lane_polygon(points: list[tuple[float, float]], width: float) -> list[tuple
 
 
 def draw_scenario(cfg: ScenarioConfig, lot: Lot, merged: MergedFiles, out: Path,
-                  queue_edges: set[str] = frozenset(), title: str = "") -> Path:
+                  queue_edges: set[str] = frozenset(), title: str = "", more_lots: list[Lot] = ()) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -38,7 +37,9 @@ def draw_scenario(cfg: ScenarioConfig, lot: Lot, merged: MergedFiles, out: Path,
     from matplotlib.patches import Polygon
 
     root = ET.parse(merged.net).getroot()
-    ours = {*lot_route(lot), EGRESS_EDGE, ACCESS_EDGE}
+    sites = [(lot, merged.frame, ""), *((other, frame, prefix) for other, (prefix, frame, _) in
+                                       zip(more_lots, merged.more))]
+    ours = {e for one, _, prefix in sites for e in (*lot_route(one, prefix), prefix + EGRESS_EDGE)}
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     for j in root.iter("junction"):
         if j.attrib.get("type") != "internal" and j.attrib.get("shape"):
@@ -54,15 +55,15 @@ def draw_scenario(cfg: ScenarioConfig, lot: Lot, merged: MergedFiles, out: Path,
             if len(pts) >= 2:
                 ax.add_patch(Polygon(_lane_polygon(pts, float(ln.attrib.get("width", 3.2))), closed=True,
                                      fc=JUNCTION if internal else color, ec="none"))
-    frame: LotFrame = merged.frame
-    for spot in lot.spots:
-        r = spot.rect
-        corners = [(r.x_min, r.y_min), (r.x_max, r.y_min), (r.x_max, r.y_max), (r.x_min, r.y_max)]
-        ax.add_patch(Polygon([frame.point_to_net(x, y) for x, y in corners], closed=True, fc="none",
-                             ec=SPOT, lw=0.6))
-    for (a, b) in lot.walls:
-        (x0, y0), (x1, y1) = frame.point_to_net(*a), frame.point_to_net(*b)
-        ax.plot([x0, x1], [y0, y1], color="black", lw=0.8)
+    for one, frame, _ in sites:
+        for spot in one.spots:
+            r = spot.rect
+            corners = [(r.x_min, r.y_min), (r.x_max, r.y_min), (r.x_max, r.y_max), (r.x_min, r.y_max)]
+            ax.add_patch(Polygon([frame.point_to_net(x, y) for x, y in corners], closed=True, fc="none",
+                                 ec=SPOT, lw=0.6))
+        for (a, b) in one.walls:
+            (x0, y0), (x1, y1) = frame.point_to_net(*a), frame.point_to_net(*b)
+            ax.plot([x0, x1], [y0, y1], color="black", lw=0.8)
     ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")

@@ -37,21 +37,24 @@ def exit_end(cfg: ScenarioConfig, lot: Lot) -> Point:
     return last.x_end + last.direction * cfg.lot.exit_length_m, last.center_y
 
 
-def lot_frame(cfg: ScenarioConfig, lot: Lot, net: NetInfo) -> LotFrame:
-    """scenario.placement, or the default: unturned, its lower left corner `clearance_m` right of
-    and above the junction (the block up and right of it)."""
+def lot_frame(cfg: ScenarioConfig, lot: Lot, net: NetInfo, junction: str,
+              placement: tuple[float, ...]) -> LotFrame:
+    """The placement, or the default: unturned, its lower left corner `clearance_m` right of and
+    above the junction (the block up and right of it)."""
     sc = cfg.scenario
     assert sc is not None
-    if sc.placement:
-        x, y, rot = sc.placement
+    if placement:
+        x, y, rot = placement
         return LotFrame(float(x), float(y), float(rot))
-    jx, jy = net.junctions[sc.junction]
+    jx, jy = net.junctions[junction]
     x_min, _, y_min, _ = lot_footprint(cfg, lot)
     return LotFrame(jx - (x_min - sc.clearance_m), jy - (y_min - sc.clearance_m), 0.0)
 
 
-def check_placement(cfg: ScenarioConfig, lot: Lot, net: NetInfo, frame: LotFrame) -> None:
-    """The lot clear of every street lane, and its access and egress roads not crossing its own."""
+def check_placement(cfg: ScenarioConfig, lot: Lot, net: NetInfo, frame: LotFrame, junction: str,
+                    key: str = "scenario") -> None:
+    """The lot clear of every street lane, and its access and egress roads not crossing its own
+    (key: how the lot is named in the message)."""
     sc = cfg.scenario
     assert sc is not None
     x0, x1, y0, y1 = lot_footprint(cfg, lot)
@@ -63,14 +66,14 @@ def check_placement(cfg: ScenarioConfig, lot: Lot, net: NetInfo, frame: LotFrame
             pts = [frame.point_to_lot(x, y) for x, y in shape]
             for a, b in zip(pts, pts[1:]):
                 if _segment_rect_distance(a, b, rect) < reach:
-                    raise ScenarioError(f"scenario.placement: the lot at {_where(frame)} lies over the street "
+                    raise ScenarioError(f"{key}.placement: the lot at {_where(frame)} lies over the street "
                                         f"edge {edge.edge_id!r} (within {margin:g} m); place it elsewhere")
-    j = frame.point_to_lot(*net.junctions[sc.junction])
+    j = frame.point_to_lot(*net.junctions[junction])
     s, e = approach_start(cfg, lot), exit_end(cfg, lot)
     first, last = lot.aisles[0], lot.aisles[-1]
     if _segments_cross(j, s, (last.x_end, last.center_y), e) \
             or _segments_cross(e, j, (first.x_start, first.center_y), s):
-        raise ScenarioError(f"lot.exit_length_m: the roads from junction {sc.junction!r} to the lot's approach "
+        raise ScenarioError(f"lot.exit_length_m: the roads from junction {junction!r} to the lot's approach "
                             f"and from its exit cross (approach {cfg.lot.approach_length_m:g} m, exit "
                             f"{cfg.lot.exit_length_m:g} m); make the exit road longer than the approach or turn "
                             f"the lot")
@@ -104,3 +107,18 @@ def _segment_rect_distance(a: Point, b: Point, rect: list[Point]) -> float:
         return 0.0
     return min(min(_point_segment_distance(p, a, b) for p in rect),
                min(_point_segment_distance(p, c, d) for c, d in sides for p in (a, b)))
+
+
+def check_apart(cfg_a: ScenarioConfig, lot_a: Lot, frame_a: LotFrame, cfg_b: ScenarioConfig, lot_b: Lot,
+                frame_b: LotFrame, key_b: str) -> None:
+    """Lot b clear of lot a: no edge of either footprint within the other (with the street margin)."""
+    margin = cfg_a.scenario.clearance_m / 2
+    for (c1, l1, f1), (c2, l2, f2) in (((cfg_a, lot_a, frame_a), (cfg_b, lot_b, frame_b)),
+                                       ((cfg_b, lot_b, frame_b), (cfg_a, lot_a, frame_a))):
+        x0, x1, y0, y1 = lot_footprint(c1, l1)
+        rect = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        u0, u1, v0, v1 = lot_footprint(c2, l2)
+        pts = [f1.point_to_lot(*f2.point_to_net(x, y)) for x, y in ((u0, v0), (u1, v0), (u1, v1), (u0, v1))]
+        if any(_segment_rect_distance(p, q, rect) < margin for p, q in zip(pts, pts[1:] + pts[:1])):
+            raise ScenarioError(f"{key_b}.placement: the lot at {_where(frame_b)} overlaps another lot of the "
+                                f"scenario (within {margin:g} m); place it elsewhere")

@@ -25,6 +25,7 @@ class PreparedScenario:
     user_net: NetInfo
     merged: MergedFiles
     origins: list[tuple[str, float]]
+    configs: list[ScenarioConfig]      # every lot's config (lots.py): [cfg] for a single lot
 
 
 def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
@@ -34,11 +35,16 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
         raise ScenarioError(f"scenario.sumocfg: step-length {step} s differs from timing.dt_s "
                             f"{cfg.timing.dt_s:g} s (the lot's step; SUMO runs at one step length)")
     user_net = read_net(user.net)
-    merged = ensure_merged(cfg, lot, user, user_net)
+    from .lots import lot_configs, more_sites
+
+    configs = lot_configs(cfg)
+    merged = ensure_merged(configs[0], lot, user, user_net, more_sites(cfg))
     merged_net = read_merged(merged)
     check_route_files(user, merged_net)  # the lot's edges count: a trip may end at a lot parkingArea
     origins = check_origins(cfg, merged_net, user_net)
-    return PreparedScenario(user, user_net, merged, origins)
+    for prefix, _, _ in merged.more:
+        check_origins(cfg, merged_net, user_net, prefix)
+    return PreparedScenario(user, user_net, merged, origins, configs)
 
 
 def check_route_files(user: UserScenario, net: NetInfo) -> None:

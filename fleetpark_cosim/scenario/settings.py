@@ -21,6 +21,18 @@ class OriginConfig:
 
 
 @dataclass(frozen=True)
+class MoreLotConfig:
+    """A further lot in the same network, with its own controller, grid and maneuver library."""
+
+    name: str = ""                       # prefix of its SUMO ids and its run-folder part (letters, digits)
+    config: str = ""                     # a config file whose [lot], [vehicle], [grid], [maneuvers],
+                                         # [policy], [rules], [deadlock] and [sumo] describe it
+    junction: str = ""
+    placement: tuple[float, ...] = ()    # as scenario.placement
+    share: float = 1.0                   # its share of the fleet (against scenario.share)
+
+
+@dataclass(frozen=True)
 class StreetScenarioConfig:
     """The user's scenario and where the lot joins it (paths relative to the config file)."""
 
@@ -48,6 +60,8 @@ class StreetScenarioConfig:
     access_speed_mps: float = 8.33       # speed limit of the roads between the junction and the lot's
                                          # approach and exit (a driveway's 30 km/h)
     build_dir: str = "../build/scenarios"  # merged networks, one folder per hash of their inputs
+    more_lots: tuple[MoreLotConfig, ...] = ()  # further lots in the network (docs/scenarios.md)
+    share: float = 1.0                   # with more_lots: this config's lot's share of the fleet
 
 
 def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | None:
@@ -69,7 +83,19 @@ def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | N
             return f"scenario.origins[{i}].edge: must name an edge"
         if not o.weight > 0:
             return f"scenario.origins[{i}].weight: must be positive, got {o.weight}"
-    for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps"):
+    names = set()
+    for i, more in enumerate(sc.more_lots):
+        key = f"scenario.more_lots[{i}]"
+        if not more.name.isalnum() or more.name in names:
+            return f"{key}.name: {more.name!r} must be a unique name of letters and digits"
+        names.add(more.name)
+        if not more.config or not more.junction:
+            return f"{key}: name its config and its junction"
+        if more.placement and len(more.placement) != 3:
+            return f"{key}.placement: expected [x, y, rotation_deg], got {list(more.placement)}"
+        if not more.share > 0:
+            return f"{key}.share: must be positive, got {more.share}"
+    for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps", "share"):
         if not getattr(sc, name) > 0:
             return f"scenario.{name}: must be positive, got {getattr(sc, name)}"
     return None

@@ -289,16 +289,25 @@ _DRIVEN, _CRUISING, _INSERTING = _S.DRIVEN, _S.CRUISING, _S.INSERTING  # plain v
 class SumoAdapter:
     """One run's SUMO. `cmd` is SUMO's command line (binary first); the adapter adds its warning log."""
 
-    def __init__(self, cmd: Sequence[str], road: RoadSettings, gui: bool = False) -> None:
+    def __init__(self, cmd: Sequence[str], road: RoadSettings, gui: bool = False,
+                 shares: "SumoAdapter | None" = None) -> None:
         self._road = road
         self._shape = road.shape
         self._dt = road.dt_s
-        self._warnings = SumoWarnings(road.placed_type)
-        try:
-            self._api = api = open_sumo([*cmd, *self._warnings.options()], gui)
-        except Exception:
-            self._warnings.collect()  # what SUMO wrote before it gave up
-            raise
+        # shares: a second lot's adapter on the SUMO that `shares` runs (and steps)
+        self._followers: list[SumoAdapter] = []
+        self._leader = shares
+        if shares is not None:
+            self._warnings = shares._warnings
+            self._api = api = shares._api
+            shares._followers.append(self)
+        else:
+            self._warnings = SumoWarnings(road.placed_type)
+            try:
+                self._api = api = open_sumo([*cmd, *self._warnings.options()], gui)
+            except Exception:
+                self._warnings.collect()  # what SUMO wrote before it gave up
+                raise
         self._closed = False
         self._time_s = api.simulation.getTime()
         self._steps = 0
@@ -430,9 +439,18 @@ class SumoAdapter:
         return max(pos, self._shape.length_m)
 
     def step(self) -> None:
-        """One simulationStep: inserts due vehicles first, applies pending removals after."""
-        self._add_due()
-        self._step()
+        """One simulationStep: inserts due vehicles first, applies pending removals after.
+
+        An adapter that shares another's SUMO does not step it: its leader's step inserts its due
+        vehicles too, and this call (after the leader's) reads the step's outcome for its vehicles."""
+        if self._leader is None:
+            for follower in self._followers:
+                follower._add_due()
+            self._add_due()
+            self._step()
+        self._after_step()
+
+    def _after_step(self) -> None:
         self._steps += 1
         # read once per step (callers ask often), without the float noise of repeated dt additions
         self._time_s = round(self._api.simulation.getTime(), 9)
@@ -713,8 +731,16 @@ class SumoAdapter:
         removed first, after one more step that applies pending moves, so that SUMO neither warns
         about them nor carries them into the next run of this process. Others are left alone.
         """
+        if not self._closed and self._leader is not None:  # its vehicles go; the leader closes SUMO
+            self._closed = True
+            on_road = set(self._api.vehicle.getIDList())
+            for vid in sorted(rec.vehicle_id for rec in self._records.values()
+                              if rec.state in _ON_ROAD and rec.vehicle_id in on_road):
+                self._api.vehicle.remove(vid, REMOVE_PARKING)
         if not self._closed:
             self._closed = True
+            for follower in self._followers:
+                follower.close()
             ours = [rec for rec in self._records.values() if rec.state in _ON_ROAD]
             if ours:
                 if any(rec.moved_step == self._steps for rec in ours):
