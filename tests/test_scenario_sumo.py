@@ -200,3 +200,21 @@ def test_two_lots_in_the_town_each_park_their_part_of_the_fleet(tmp_path) -> Non
     # the second lot's fleet took the streets to C2, the first's to B1: their trips differ
     trips = pd.read_csv(out / "lots" / "east" / "trips.csv")
     assert (trips.street_s > 0).all()
+
+
+def test_with_two_lots_a_trip_to_a_lots_parking_area_joins_that_lot(tmp_path) -> None:
+    extra = tmp_path / "bound.rou.xml"
+    extra.write_text("""<routes>
+    <trip id="guestE" depart="100" from="A3B3" to="east_lot_far"><stop parkingArea="east_pa_far_0" duration="600"/></trip>
+    <trip id="guestW" depart="120" from="A3B3" to="lot_far"><stop parkingArea="pa_far_0" duration="600"/></trip>
+</routes>
+""")
+    cfg = load_config(CONFIG_DIR / "town_two_lots.toml").with_overrides(
+        arrivals={"vehicles": 10},
+        scenario={"sumocfg": "", "net": str(ROUTES.with_name("town.net.xml")), "routes": [str(ROUTES), str(extra)],
+                  "compare_no_fleet": False})
+    out = tmp_path / "run"
+    lots = run_scenario(cfg, out)["results"]["scenario"]["lots"]
+    assert all(x["n_parked"] == x["n_vehicles"] == 6 for x in lots.values())
+    assert "guestW" in set(pd.read_csv(out / "trips.csv").vehicle_id)
+    assert "guestE" in set(pd.read_csv(out / "lots" / "east" / "trips.csv").vehicle_id)

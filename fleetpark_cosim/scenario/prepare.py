@@ -74,7 +74,8 @@ def scenario_command(cfg: ScenarioConfig, prepared: PreparedScenario, seed: int,
     cmd = [str(sumo_binary("sumo-gui" if gui else "sumo"))]
     if cfg.scenario is not None and cfg.scenario.sumocfg:
         cmd += ["-c", str(cfg.resolve_path(cfg.scenario.sumocfg))]
-    additional = [*(str(p) for p in user.additional), str(merged.parking), str(merged.fleet)]
+    additional = [*(str(p) for p in user.additional), str(merged.parking),
+                  *(str(parking) for _, _, parking in merged.more), str(merged.fleet)]
     cmd += ["--net-file", str(merged.net), "--additional-files", ",".join(additional),
             "--step-length", repr(cfg.timing.dt_s), "--seed", str(sumo_seed(seed)),
             "--tripinfo-output", str(tripinfo), "--no-step-log", "true", "--duration-log.disable", "true"]
