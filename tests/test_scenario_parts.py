@@ -72,3 +72,21 @@ def test_a_lot_alone_has_no_scenario_section_in_its_summary_config() -> None:
 def test_a_scenario_config_with_sumos_own_parking_is_refused() -> None:
     with pytest.raises(ConfigError, match="policy.name"):
         load_config(CONFIG_DIR / "town.toml").with_overrides(policy={"name": "sumo"})
+
+
+def test_two_lots_split_the_fleet_by_share_or_by_the_nearest_lot() -> None:
+    from fleetpark_cosim.context import context_for
+    from fleetpark_cosim.scenario.lots import split_vehicles
+    from fleetpark_cosim.scenario.prepare import prepare_scenario
+
+    assert split_vehicles(48, [1.0, 1.0]) == [24, 24] and split_vehicles(10, [2.0, 1.0]) == [7, 3]
+    cfg = load_config(CONFIG_DIR / "town_two_lots.toml")
+    by_share = prepare_scenario(cfg, context_for(cfg).lot)
+    assert [c.arrivals.vehicles for c in by_share.configs] == [24, 24]
+    assert [c.arrivals.mean_headway_s for c in by_share.configs] == [12.0, 12.0]   # 6 s thinned by half
+    assert by_share.configs[1].run.seed != by_share.configs[0].run.seed == cfg.run.seed
+    nearest = prepare_scenario(cfg.with_overrides(scenario={"assign": "nearest"}), context_for(cfg).lot)
+    # the north-east corner (D3C3, 362 m against 719 m) goes to C2; A0B0 (375 against 733 m) and A3A2
+    # (547 against 561 m) to B1, and D0D1 too (556 m to either: a tie goes to the earlier lot)
+    assert [[e for e, _ in per] for per in nearest.lot_origins] == [["A0B0", "A3A2", "D0D1"], ["D3C3"]]
+    assert [c.arrivals.vehicles for c in nearest.configs] == [36, 12]

@@ -103,7 +103,7 @@ class StreetCoSimulation(CoSimulation):
         if self.prefix:
             self._rename_vehicles(self.prefix)
         self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
-                                  draw_origins(prepared.origins, len(self.arrivals), cfg.run.seed)))
+                                  draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed)))
         self.fleet = set(self.by_id)
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
         for rec in self.log.records.values():

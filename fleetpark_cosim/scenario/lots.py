@@ -36,22 +36,25 @@ def lot_seed(run_seed: int, index: int) -> int:
     return int((int(state[0]) << 32 | int(state[1])) & MAX_SEED)
 
 
-def lot_configs(cfg: ScenarioConfig) -> list[ScenarioConfig]:
+def lot_configs(cfg: ScenarioConfig, shares: list[float] | None = None) -> list[ScenarioConfig]:
     """The config of every lot: cfg itself for a single lot; else cfg and each more_lots config, with
-    its part of the fleet, its seed, the run's step and time limit, and cfg's [scenario]."""
+    its part of the fleet, its seed, the run's step and time limit, and cfg's [scenario].
+    shares: the lots' shares of the fleet (default: scenario.share and each more_lots share)."""
     sc = cfg.scenario
     assert sc is not None
     if not sc.more_lots:
         return [cfg]
-    shares = [sc.share, *(m.share for m in sc.more_lots)]
+    shares = shares or [sc.share, *(m.share for m in sc.more_lots)]
     counts = split_vehicles(cfg.arrivals.vehicles, shares)
     total = sum(shares)
     out = []
     for k, n in enumerate(counts):
         key = "scenario" if k == 0 else f"scenario.more_lots[{k - 1}]"
         if n < 1:
+            why = "no origin is nearer to it than to another lot" if sc.assign == "nearest" else \
+                "raise its share or the vehicles"
             raise ScenarioError(f"{key}.share: the lot gets no vehicle of {cfg.arrivals.vehicles} "
-                                f"(arrivals.vehicles); raise its share or the vehicles")
+                                f"(arrivals.vehicles): {why}")
         base = cfg
         if k > 0:
             path = cfg.resolve_path(sc.more_lots[k - 1].config)
@@ -88,3 +91,13 @@ def lot_names(cfg: ScenarioConfig) -> list[str]:
 
 
 __all__ = ["lot_configs", "lot_names", "lot_seed", "more_sites", "split_vehicles"]
+
+
+def nearest_lots(origins: list[tuple[str, float]], accesses: list[str], net) -> list[list[tuple[str, float]]]:
+    """Each lot's origins under assign = "nearest": an origin goes to the lot whose access road its
+    shortest route (metres, over the merged network) reaches first; ties to the earlier lot."""
+    per_lot: list[list[tuple[str, float]]] = [[] for _ in accesses]
+    for edge, weight in origins:
+        lengths = [net.route_length(edge, access) for access in accesses]
+        per_lot[lengths.index(min(lengths))].append((edge, weight))
+    return per_lot

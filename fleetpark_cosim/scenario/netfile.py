@@ -103,6 +103,31 @@ class NetInfo:
                       if e.from_node in self.junctions and on_box(e.from_node)
                       and not (e.to_node in self.junctions and on_box(e.to_node)))
 
+    def route_length(self, start: str, goal: str) -> float:
+        """Length (m) of the shortest route from the start of `start` to the start of `goal` over
+        the edges' first lanes (junction-internal lanes left out); inf if there is none."""
+        import heapq
+        import math
+
+        def length(edge: str) -> float:
+            pts = self.edges[edge].lane_shapes[0] if self.edges[edge].lane_shapes else ()
+            return sum(math.dist(a, b) for a, b in zip(pts, pts[1:]))
+
+        best = {start: 0.0}
+        todo = [(0.0, start)]
+        while todo:
+            d, e = heapq.heappop(todo)
+            if e == goal:
+                return d
+            if d > best.get(e, math.inf):
+                continue
+            for n in sorted(self.successors.get(e, ())):
+                nd = d + length(e)
+                if nd < best.get(n, math.inf):
+                    best[n] = nd
+                    heapq.heappush(todo, (nd, n))
+        return math.inf
+
     def reaches(self, start: str, goal: str) -> bool:
         """Whether some sequence of connected edges leads from `start` to `goal`."""
         seen, todo = {start}, [start]

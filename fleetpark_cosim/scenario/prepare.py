@@ -13,7 +13,7 @@ from ..layout import Lot
 from ..sumo.binaries import sumo_binary
 from ..sumo.seed import sumo_seed
 from .errors import ScenarioError
-from .merge import MergedFiles, check_origins, ensure_merged, read_merged
+from .merge import ACCESS_EDGE, MergedFiles, check_origins, ensure_merged, read_merged
 from .netfile import NetInfo, UserScenario, read_net, read_user_scenario
 
 ROUTE_EDGE_ATTRS = ("edges", "from", "to", "via")
@@ -26,6 +26,7 @@ class PreparedScenario:
     merged: MergedFiles
     origins: list[tuple[str, float]]
     configs: list[ScenarioConfig]      # every lot's config (lots.py): [cfg] for a single lot
+    lot_origins: list[list[tuple[str, float]]]  # each lot's origins (all of them, but with assign = "nearest")
 
 
 def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
@@ -35,7 +36,7 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
         raise ScenarioError(f"scenario.sumocfg: step-length {step} s differs from timing.dt_s "
                             f"{cfg.timing.dt_s:g} s (the lot's step; SUMO runs at one step length)")
     user_net = read_net(user.net)
-    from .lots import lot_configs, more_sites
+    from .lots import lot_configs, more_sites, nearest_lots
 
     configs = lot_configs(cfg)
     merged = ensure_merged(configs[0], lot, user, user_net, more_sites(cfg))
@@ -44,7 +45,12 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
     origins = check_origins(cfg, merged_net, user_net)
     for prefix, _, _ in merged.more:
         check_origins(cfg, merged_net, user_net, prefix)
-    return PreparedScenario(user, user_net, merged, origins, configs)
+    lot_origins = [origins] * len(configs)
+    if len(configs) > 1 and cfg.scenario.assign == "nearest":  # each origin's fleet to its nearest lot
+        accesses = [prefix + ACCESS_EDGE for prefix in ("", *(p for p, _, _ in merged.more))]
+        lot_origins = nearest_lots(origins, accesses, merged_net)
+        configs = lot_configs(cfg, [sum(w for _, w in per) for per in lot_origins])
+    return PreparedScenario(user, user_net, merged, origins, configs, lot_origins)
 
 
 def check_route_files(user: UserScenario, net: NetInfo) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 
 @dataclass(frozen=True)
@@ -62,6 +63,8 @@ class StreetScenarioConfig:
     build_dir: str = "../build/scenarios"  # merged networks, one folder per hash of their inputs
     more_lots: tuple[MoreLotConfig, ...] = ()  # further lots in the network (docs/scenarios.md)
     share: float = 1.0                   # with more_lots: this config's lot's share of the fleet
+    assign: Literal["share", "nearest"] = "share"  # with more_lots: a fleet vehicle goes to a lot by the
+                                         # shares, or to the lot nearest its origin (shortest route)
 
 
 def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | None:
