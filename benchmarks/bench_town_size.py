@@ -64,7 +64,8 @@ def main() -> None:
     base = load_config(CONFIG_DIR / "town.toml")
     with tempfile.TemporaryDirectory(prefix="fleetpark-town12-") as tmp:
         net, routes = _make_town()(Path(tmp), grid=12)
-        big = base.with_overrides(scenario={"net": str(net), "routes": [str(routes)], "compare_no_fleet": False})
+        big = base.with_overrides(scenario={"sumocfg": "", "net": str(net), "routes": [str(routes)],
+                                            "compare_no_fleet": False})
         small = base.with_overrides(scenario={"compare_no_fleet": False})
         per_step: dict[str, list[float]] = {"4x4": [], "12x12": []}
         per_vehicle: dict[str, list[float]] = {"4x4": [], "12x12": []}

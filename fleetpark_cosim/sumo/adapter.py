@@ -10,6 +10,10 @@ What the adapter needs to know about the road comes as plain data (built for the
 lot_mapping.py): the `Entrance` lanes where vehicles are inserted, the `Gate` that takeover
 distances are measured to along each vehicle's route, and the `StraightPiece`s of lane along which
 a placed vehicle can be moved cheaply (moveTo + setSpeed instead of moveToXY).
+Inside a wider network (docs/scenarios.md) vehicles may also start on a route SUMO knows
+(`insert_on_route`) or be adopted from SUMO's own traffic (`adopt`); `RoadSettings.frame` then maps
+every pose between the lot's frame and the network's, and a second lot's adapter can share the
+first one's SUMO (`shares`).
 
 How placed vehicles stay clear of SUMO's collision check (docs/sumo.md has the details):
 - a taken-over vehicle gets speed mode 0 and the placed vehicle type, whose collisionMinGapFactor
