@@ -4,8 +4,8 @@ The loop is the lot's (cosim.CoSimulation) with these differences:
 - fleet vehicles enter the network at origin edges at their Poisson arrival times, and SUMO routes
   them through the streets to the lot; vehicles of the user's demand bound for the lot (a stop at
   one of its parkingAreas, or a type of scenario.fleet_vtypes) join the fleet when they depart;
-- a fleet vehicle arrives (its task time starts) when it reaches the lot's approach; it then takes
-  the lot's queue type and heads for its lane; it is taken over in the lane it is in;
+- a fleet vehicle arrives (its task time starts) when it reaches the lot's approach, where it heads
+  for its lane; it is taken over in the lane it is in;
 - the run goes on after the last vehicle parked until the background has left the network;
 - it also logs the spillback, every fleet vehicle's trip, and the background's trips.
 """
@@ -110,7 +110,9 @@ class StreetCoSimulation(CoSimulation):
             rec.arrival_s = None               # set when it reaches the approach
         self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
         self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
-        self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()  # they join the config's own lot
+        # vehicles of scenario.fleet_vtypes join the config's own lot, whatever their stops
+        self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()
+        self._vtypes_elsewhere = set() if site == 0 else set(sc.fleet_vtypes)
         self._lot_areas: set[str] = set()
         self._route_lot = lot_route(ctx.lot, self.prefix)
         self._approach = self.prefix + APPROACH_EDGE
@@ -210,8 +212,11 @@ class StreetCoSimulation(CoSimulation):
         assert streets is not None
         if self._lot_vtypes or self._lot_areas:
             for vid in streets.departed():
-                if vid not in self.fleet and (streets.type_of(vid) in self._lot_vtypes
-                                              or any(s in self._lot_areas for s in streets.stops_at(vid))):
+                if vid in self.fleet:
+                    continue
+                vtype = streets.type_of(vid)
+                if vtype in self._lot_vtypes or (vtype not in self._vtypes_elsewhere
+                                                 and any(s in self._lot_areas for s in streets.stops_at(vid))):
                     self._join_fleet(vid, t)
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
@@ -224,7 +229,7 @@ class StreetCoSimulation(CoSimulation):
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
         if self.recorder is not None:
-            frame = self.prepared.merged.frame
+            frame = self.frame
             xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet)]
             self._background_t.append(t)
             self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
