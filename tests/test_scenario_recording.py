@@ -54,3 +54,19 @@ def test_the_recording_shows_the_streets_and_the_background_where_they_are(tmp_p
     sample = points[:: max(1, len(points) // 2000)]
     off = _distance_to_polylines(sample, streets)
     assert np.median(off) < 0.01 and off.max() < 12.0
+
+
+def test_a_recording_rebuilt_from_the_run_folder_shows_the_same_streets(tmp_path: Path) -> None:
+    from fleetpark_cosim.recording.from_run import record_run_dir
+
+    cfg = load_config(CONFIG_DIR / "town.toml").with_overrides(arrivals={"vehicles": 6},
+                                                               scenario={"compare_no_fleet": False})
+    live = tmp_path / "run" / "recording.rrd"
+    run_scenario(cfg, tmp_path / "run", record=RecordingTarget(path=live))
+    rebuilt = record_run_dir(tmp_path / "run", tmp_path / "rebuilt.rrd")
+
+    def streets(path: Path) -> list:
+        return [chunk.to_record_batch().column("LineStrips2D:strips")[0].as_py()
+                for chunk in RrdReader(path).stream() if chunk.entity_path == "/lot/streets" and chunk.is_static]
+
+    assert len(streets(live)) == 1 and streets(rebuilt) == streets(live)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -67,6 +67,7 @@ class RunFolder:
     events: pd.DataFrame
     occupancy_t: np.ndarray
     layers: dict[str, np.ndarray]   # name -> (K, nbytes) packed layers
+    settings: dict = field(default_factory=dict)  # summary.json settings
 
     @property
     def run_name(self) -> str:
@@ -86,7 +87,8 @@ def load_run_folder(run_dir: Path) -> RunFolder:
             raise RecordingError(f"{run_dir}: not a run folder (no {name})")
     try:
         summary = json.loads((run_dir / "summary.json").read_text())
-        cfg_dict = dict(summary["settings"]["config"])
+        settings = summary["settings"]
+        cfg_dict = dict(settings["config"])
     except (json.JSONDecodeError, KeyError, TypeError) as exc:
         raise RecordingError(f"{run_dir / 'summary.json'}: no settings.config ({exc})") from None
     base = str(cfg_dict.pop("base_dir", "."))
@@ -117,7 +119,8 @@ def load_run_folder(run_dir: Path) -> RunFolder:
     spots = pd.read_csv(run_dir / "spots.csv", dtype={"assigned_to": str})
     vehicles = pd.read_csv(run_dir / "vehicles.csv", dtype={"vehicle_id": str})
     _require(vehicles, run_dir / "vehicles.csv", ("vehicle_id", "arrival_s", "enter_lot_s", "parked_s"))
-    return RunFolder(run_dir, cfg, build_lot(cfg.lot), grid, spots, vehicles, traj, events, occ_t, layers)
+    return RunFolder(run_dir, cfg, build_lot(cfg.lot), grid, spots, vehicles, traj, events, occ_t, layers,
+                     settings)
 
 
 def _require(df: pd.DataFrame, path: Path, columns: tuple[str, ...]) -> None:
@@ -223,6 +226,12 @@ def record_run_dir(run_dir: Path, out: Path | None = None) -> Path:
                       RecordingTarget(path=out_path), run.run_name)
     try:
         rec.log_static(run.spots)
+        if run.cfg.scenario is not None:  # a lot inside a wider network: its streets, if still built
+            from ..scenario.merge import run_street_lanes
+
+            lanes = run_street_lanes(run.cfg, run.lot, run.settings)
+            if lanes:
+                rec.log_streets(lanes)
         for call in plan_calls(run):  # logged at their own times, like the loop's log_plan calls
             rec.log_plan(call.t_s, call.vehicle_id, call.path_xy)
         chunk: list[StepFrame] = []

@@ -300,12 +300,9 @@ class StreetCoSimulation(CoSimulation):
 
     def _street_lanes(self) -> list[np.ndarray]:
         """Every lane of the merged network but the lot's own, in the lot's frame (for the recording)."""
-        from .merge import read_merged
+        from .merge import read_merged, street_lanes
 
-        frame = self.prepared.merged.frame
-        ours = set(self._route_lot) - {self._access}
-        return [np.array([frame.point_to_lot(x, y) for x, y in shape]) for e in read_merged(self.prepared.merged)
-                .edges.values() if e.edge_id not in ours for shape in e.lane_shapes]
+        return street_lanes(read_merged(self.prepared.merged), self.frame, set(self._route_lot) - {self._access})
 
     def _sample_queue(self, t: float) -> None:
         streets = self.streets

@@ -310,6 +310,29 @@ def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
     return origins
 
 
+def street_lanes(net: NetInfo, frame: LotFrame, own: set[str]) -> list:
+    """Every lane of a merged network but the edges in `own`, as (M, 2) arrays in the lot's frame."""
+    import numpy as np
+
+    return [np.array([frame.point_to_lot(x, y) for x, y in shape]) for e in net.edges.values()
+            if e.edge_id not in own for shape in e.lane_shapes]
+
+
+def run_street_lanes(cfg: ScenarioConfig, lot: Lot, settings: dict) -> list:
+    """The street lanes of a finished run (summary.json settings), from the merged network it ran on,
+    if its build folder is still there; else none."""
+    sc, info = cfg.scenario, settings.get("scenario")
+    if sc is None or not info or "merged_network" not in info:
+        return []
+    net_path = cfg.resolve_path(sc.build_dir) / info["merged_network"] / "merged.net.xml"
+    if not net_path.is_file():
+        return []
+    name = info.get("lot", "lot")
+    prefix = "" if name == "lot" else f"{name}_"
+    x, y, rot = info["placement"]
+    return street_lanes(read_net(net_path), LotFrame(x, y, rot), set(lot_route(lot, prefix)) - {prefix + ACCESS_EDGE})
+
+
 def read_merged(files: MergedFiles) -> NetInfo:
     return read_net(files.net, "scenario (merged network)")
 
