@@ -218,3 +218,11 @@ def test_with_two_lots_a_trip_to_a_lots_parking_area_joins_that_lot(tmp_path) ->
     assert all(x["n_parked"] == x["n_vehicles"] == 6 for x in lots.values())
     assert "guestW" in set(pd.read_csv(out / "trips.csv").vehicle_id)
     assert "guestE" in set(pd.read_csv(out / "lots" / "east" / "trips.csv").vehicle_id)
+
+
+def test_with_one_lane_open_every_fleet_vehicle_queues_and_enters_on_it(tmp_path) -> None:
+    cfg = load_config(TOWN).with_overrides(policy={"lanes": 1}, scenario={"compare_no_fleet": False})
+    r = run_scenario(cfg, tmp_path / "run")["results"]
+    assert r["status"] == "completed" and r["n_parked"] == 48
+    vehicles = pd.read_csv(tmp_path / "run" / "vehicles.csv")
+    assert (vehicles.lane == cfg.policy.one_lane).all()

@@ -152,6 +152,10 @@ class StreetCoSimulation(CoSimulation):
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
         self.streets = streets = Streets(adapter.api)
+        if cfg.policy.lanes == 1:  # 1L: the other lane of the approach is closed, so the queue forms in one
+            open_lane = self.arrivals[0].lane if self.arrivals else LaneId.LEFT
+            closed = LaneId.RIGHT if open_lane is LaneId.LEFT else LaneId.LEFT
+            streets.close_lane(f"{self._approach}_{sumo_lane_index(closed)}")
         for origin in sorted(set(self.origin_of.values())):
             edges = streets.route_edges(origin, self._access)
             if not edges:

@@ -72,5 +72,9 @@ class Streets:
         pos = self._api.vehicle.getPosition
         return [pos(v) for v in self._api.vehicle.getIDList() if v not in skip]
 
+    def close_lane(self, lane_id: str, vehicle_class: str = "passenger") -> None:
+        """A lane the fleet's vehicle class may not use from now on (SUMO's lane permissions)."""
+        self._api.lane.setDisallowed(lane_id, [vehicle_class])
+
     def expected(self) -> int:
         return self._api.simulation.getMinExpectedNumber()
