@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
 from .geometry import VehicleShape
+from .scenario.settings import OriginConfig, StreetScenarioConfig, check_scenario_values
 
 
 class ConfigError(ValueError):
@@ -289,6 +290,7 @@ class ScenarioConfig:
     run: RunConfig = field(default_factory=RunConfig)
     demand: DemandConfig = field(default_factory=DemandConfig)
     departures: DeparturesConfig = field(default_factory=DeparturesConfig)
+    scenario: StreetScenarioConfig | None = None  # the lot inside the user's SUMO scenario; None: alone
     base_dir: str = "."                  # folder of the config file; set by the loader
 
     @property
@@ -331,8 +333,11 @@ def from_dict(data: dict[str, Any], base_dir: str = ".") -> ScenarioConfig:
 
 
 def to_dict(cfg: Any) -> dict[str, Any]:
-    """A plain dict of a config (tuples of SpotRef as dicts), JSON/TOML-able."""
-    return dataclasses.asdict(cfg)
+    """A plain dict of a config (tuples of SpotRef as dicts), JSON/TOML-able; no [scenario] for a lot alone."""
+    data = dataclasses.asdict(cfg)
+    if "scenario" in data and data["scenario"] is None:
+        del data["scenario"]
+    return data
 
 
 def _build(cls: type, data: Any, prefix: str) -> Any:
@@ -365,6 +370,9 @@ def _coerce(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected a list, got {value!r}")
         return tuple(_coerce(item_tp, v, f"{key}[{i}]") for i, v in enumerate(value))
     if origin in (typing.Union, types.UnionType):
+        options = [a for a in get_args(tp) if a is not type(None)]
+        if len(options) == 1 and len(get_args(tp)) == 2:  # an optional section
+            return None if value is None else _coerce(options[0], value, key)
         raise ConfigError(f"{key}: unsupported type")
     if tp is bool:
         if not isinstance(value, bool):
@@ -590,11 +598,14 @@ def validate(cfg: ScenarioConfig) -> None:
     _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
     if cfg.sumo.min_gap_m < 0:
         raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
+    if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
+        raise ConfigError(problem)
 
 
 __all__ = [
     "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "DemandConfig", "DeparturesConfig", "GridConfig", "LotConfig", "MAX_SEED",
     "ManeuverConfig",
-    "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "SumoConfig", "TimingConfig",
+    "OriginConfig", "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "StreetScenarioConfig",
+    "SumoConfig", "TimingConfig",
     "TurnConfig", "VehicleConfig", "from_dict", "load_config", "replace", "to_dict", "validate",
 ]

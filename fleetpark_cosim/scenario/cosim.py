@@ -1,0 +1,555 @@
+"""A co-simulated run of the lot inside the user's scenario (docs/scenarios.md).
+
+The loop is the lot's (cosim.CoSimulation) with these differences:
+- fleet vehicles enter the network at origin edges at their Poisson arrival times, and SUMO routes
+  them through the streets to the lot; vehicles of the user's demand bound for the lot (a stop at
+  one of its parkingAreas, or a type of scenario.fleet_vtypes) join the fleet when they depart;
+- a fleet vehicle arrives (its task time starts) when it reaches the lot's approach, where it heads
+  for its lane; it is taken over in the lane it is in;
+- the run goes on after the last vehicle parked until the background has left the network;
+- it also logs the spillback, every fleet vehicle's trip, and the background's trips.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..arrivals import STREAMS, Arrival
+from ..capture import EXPLICIT
+from ..config import ScenarioConfig
+from ..context import LotContext, context_for
+from ..cosim import CoSimulation, RunStatus
+from ..frames import Event, EventKind, Mode
+from ..layout import LaneId, ParkPose
+from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
+                       write_run_folder)
+from ..sumo.adapter import SumoAdapter
+from ..sumo.bridge import check_sumo_settings
+from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
+from ..sumo.network import APPROACH_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
+from ..sumo.seed import sumo_seed
+from ..sumo.streets import Streets
+from .errors import ScenarioError
+from .measures import SpillbackLog, background_summary, lot_cost, read_tripinfo
+from .merge import ACCESS_EDGE, STREET_TYPE, lot_route
+from .prepare import PreparedScenario, prepare_scenario, scenario_command
+
+TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
+NO_FLEET_VERSION = 2
+BACKGROUND_BATCH_STEPS = 1000  # the recording's background positions go out in batches of steps
+
+
+def origin_stream(seed: int) -> np.random.Generator:
+    """The origins' own stream: one more child of the run seed's SeedSequence than arrivals.STREAMS,
+    so that the lot's draws (occupancy, arrival times, lanes, poses) are those of the lot alone."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(len(STREAMS) + 1)[-1])
+
+
+def draw_origins(origins: list[tuple[str, float]], n: int, seed: int) -> list[str]:
+    edges = [e for e, _ in origins]
+    w = np.array([wt for _, wt in origins], dtype=float)
+    picks = origin_stream(seed).choice(len(edges), size=n, p=w / w.sum())
+    return [edges[i] for i in picks]
+
+
+def prefixed_mapping(mapping: LotMapping, prefix: str) -> LotMapping:
+    """A further lot's mapping: its SUMO lane and edge ids carry its prefix."""
+    if not prefix:
+        return mapping
+    return LotMapping({lane: replace(e, lane_id=prefix + e.lane_id) for lane, e in mapping.entrances.items()},
+                      replace(mapping.gate, edge_id=prefix + mapping.gate.edge_id),
+                      tuple(replace(pc, lane_id=prefix + pc.lane_id) for pc in mapping.pieces),
+                      {prefix + lane_id: key for lane_id, key in mapping.aisle_lanes.items()})
+
+
+def route_id(origin: str) -> str:
+    return f"fleet_from_{origin}"
+
+
+def loaded_background(prepared: PreparedScenario) -> int:
+    """Vehicles of the user's route files (vehicles, trips, and flows with a number)."""
+    n = 0
+    for path in prepared.user.routes:
+        for el in ET.parse(path).getroot():
+            if el.tag in ("vehicle", "trip"):
+                n += 1
+            elif el.tag == "flow" and "number" in el.attrib:
+                n += int(el.attrib["number"])
+    return n
+
+
+class StreetCoSimulation(CoSimulation):
+    """One run of the lot in a wider network (module docstring)."""
+
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
+                 recorder=None, gui: bool = False, site: int = 0) -> None:
+        super().__init__(cfg, ctx, detailed, recorder)
+        self.gui = gui  # SUMO in sumo-gui through traci (libsumo has no GUI), to watch the run live
+        sc = cfg.scenario
+        assert sc is not None
+        self.prepared = prepared
+        # which lot of the merged network this is: 0 the config's own, else one of scenario.more_lots,
+        # whose SUMO ids (and vehicle ids) carry its prefix
+        self.prefix, self.frame, self.parking = prepared.merged.site(site)
+        self.junction = sc.junction if site == 0 else prepared.configs[0].scenario.more_lots[site - 1].junction
+        if self.prefix:
+            self._rename_vehicles(self.prefix)
+        self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
+                                  draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed)))
+        self.fleet = set(self.by_id)
+        self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
+        for rec in self.log.records.values():
+            rec.arrival_s = None               # set when it reaches the approach
+        self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
+        self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
+        # vehicles of scenario.fleet_vtypes join the config's own lot, whatever their stops
+        self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()
+        self._vtypes_elsewhere = set() if site == 0 else set(sc.fleet_vtypes)
+        self._lot_areas: set[str] = set()
+        self._route_lot = lot_route(ctx.lot, self.prefix)
+        self._approach = self.prefix + APPROACH_EDGE
+        self._access = self.prefix + ACCESS_EDGE
+        self._first_aisle = self.prefix + aisle_edge(self.entrance_aisle.section)
+        self._tmp = tempfile.TemporaryDirectory(prefix="fleetpark-scenario-")
+        self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
+        self.background = pd.DataFrame()
+        self.streets: Streets | None = None
+        self._background_t: list[float] = []        # the recording's background steps not sent yet
+        self._background_xy: list[np.ndarray] = []
+
+    def _rename_vehicles(self, prefix: str) -> None:
+        """A further lot's vehicles: ids with its prefix (the lots share one SUMO)."""
+        self.arrivals = [replace(a, vehicle_id=prefix + a.vehicle_id) for a in self.arrivals]
+        self.by_id = {a.vehicle_id: a for a in self.arrivals}
+        records = {}
+        for vid, rec in self.log.records.items():
+            rec.vehicle_id = prefix + vid
+            records[rec.vehicle_id] = rec
+        self.log.records = records
+        if self.capture is not None:
+            self._capture_lane = {prefix + vid: i for vid, i in self._capture_lane.items()}
+
+    # ------------------------------------------------------------------ SUMO
+    def open(self, shares: SumoAdapter | None = None) -> SumoAdapter:
+        """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
+        cfg, p = self.cfg, self.prefix
+        check_sumo_settings(cfg)
+        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot), p)
+        road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
+                       placed_type=p + VehicleTypeId.PLACED.value, frame=self.frame)
+        cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo, gui=self.gui)
+        try:
+            adapter = SumoAdapter(cmd, road, gui=self.gui, shares=shares)
+        except Exception as exc:  # SUMO refused the scenario (its message says why)
+            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
+                from None
+        self.streets = streets = Streets(adapter.api)
+        if cfg.policy.lanes == 1:  # 1L: the other lane of the approach is closed, so the queue forms in one
+            open_lane = self.arrivals[0].lane if self.arrivals else LaneId.LEFT
+            closed = LaneId.RIGHT if open_lane is LaneId.LEFT else LaneId.LEFT
+            streets.close_lane(f"{self._approach}_{sumo_lane_index(closed)}")
+        for origin in sorted(set(self.origin_of.values())):
+            edges = streets.route_edges(origin, self._access)
+            if not edges:
+                adapter.close()
+                raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
+            streets.add_route(p + route_id(origin), edges + self._route_lot[1:])
+        for a in sorted(self.arrivals, key=lambda a: a.t_s):
+            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id]), a.t_s)
+        self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
+        return adapter
+
+    def run(self, net=None) -> None:
+        self.begin()
+        try:
+            max_t = self.cfg.timing.max_sim_time_s
+            while self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0:
+                if self.bridge.time_s >= max_t - 1e-9:
+                    self.status = RunStatus.TIMEOUT
+                    break
+                if self.step():
+                    self.status = RunStatus.STALLED
+                    break
+        finally:
+            self.sim_time_s = self.bridge.time_s
+            self.sumo_counters = self.bridge.counters()
+            self.bridge.close()
+            self.end()
+        self.read_background(self.fleet)
+
+    def begin(self, shares: SumoAdapter | None = None) -> None:
+        self.bridge = self.open(shares)
+        if self.recorder is not None:
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+            self.recorder.log_streets(self._street_lanes())
+
+    def end(self) -> None:
+        """After SUMO closed: the last captured steps, and the run's status and waits."""
+        if self.capture is not None:
+            self.capture.drop_unfinished_step()
+            self._hand_over_capture()
+        if self.recorder is not None:
+            self._send_background()
+        if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
+            self.status = RunStatus.TIMEOUT
+        for agent in self.controller.agents:
+            self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+
+    def read_background(self, fleet: set[str]) -> None:
+        """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
+        self.background = read_tripinfo(self.tripinfo, fleet)
+        self._tmp.cleanup()
+
+    # ------------------------------------------------------------------ arrivals through the streets
+    def _note_arrivals(self, t: float, events: list[Event]) -> None:
+        """Vehicles of the user's demand bound for the lot join the fleet when they depart; a fleet
+        vehicle arrives at the lot when it is first seen on the approach."""
+        streets = self.streets
+        assert streets is not None
+        if self._lot_vtypes or self._lot_areas:
+            for vid in streets.departed():
+                if vid in self.fleet:
+                    continue
+                vtype = streets.type_of(vid)
+                if vtype in self._lot_vtypes or (vtype not in self._vtypes_elsewhere
+                                                 and any(s in self._lot_areas for s in streets.stops_at(vid))):
+                    self._join_fleet(vid, t)
+        for vid in streets.on_edge(self._approach):
+            if vid in self.fleet and vid not in self.at_lot:
+                self.at_lot[vid] = len(self.at_lot)
+                a = self.by_id[vid]
+                self.log.records[vid].arrival_s = t
+                streets.enter_approach(vid, sumo_lane_index(a.lane))
+                events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
+                self.n_arrived += 1
+        if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
+            self._sample_queue(t)
+        if self.recorder is not None:
+            frame = self.frame
+            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet)]
+            self._background_t.append(t)
+            self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
+            if len(self._background_t) >= BACKGROUND_BATCH_STEPS:
+                self._send_background()
+
+    def _join_fleet(self, vid: str, t: float) -> None:
+        """A vehicle of the user's demand bound for the lot: routed there from where it departs, ours
+        from now on; its lane and pose drawn like an arrival's, from a stream of its own (the run seed
+        and its index), so the lot's arrivals keep their draws. Once the fleet would outnumber the
+        free spots, a vehicle bound for the lot stays background."""
+        streets = self.streets
+        if len(self.arrivals) >= self.cfg.lot.initially_free:
+            return  # no free spot left for it: it stays background
+        here = streets.road(vid)
+        edges = streets.route_edges(here, self._access)
+        if not edges:
+            return  # no way to the lot from where it starts: it stays background
+        streets.reroute_to(vid, edges + self._route_lot[1:])
+        self.bridge.adopt(vid)
+        i = len(self.arrivals)
+        draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
+        arr = self.cfg.arrivals
+        lane = LaneId.LEFT if (self.cfg.policy.lanes == 2 and draw[0] < arr.left_lane_probability) or \
+            (self.cfg.policy.lanes == 1 and self.cfg.policy.one_lane == self.cfg.lot.lane_names[0]) else LaneId.RIGHT
+        pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE
+        a = Arrival(vid, i, t, lane, pose)
+        self.arrivals.append(a)
+        self.by_id[vid] = a
+        self.fleet.add(vid)
+        self.origin_of[vid] = here
+        self.log.records[vid] = VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value)
+        if self.capture is not None:
+            self._capture_lane[vid] = self.capture.lane_index[lane]
+
+    def _take_over(self, t: float, events: list[Event]) -> None:
+        """Allocation for vehicles at the takeover line, in the lane SUMO has them in; priority is
+        the order of arrival at the approach."""
+        line_m = self.takeover_m + 1e-9
+        streets = self.streets
+        for av in self.bridge.due_for_takeover(line_m):
+            vid = av.vehicle_id
+            lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
+                self._approach, self._first_aisle) else self.by_id[vid].lane
+            arrival = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
+            self.by_id[vid] = arrival
+            if vid in self.at_lot:
+                streets.drop_lane_request(vid)
+            self.bridge.take_over(vid)
+            lane_path = self.ctx.lot.lane(lane)
+            s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)
+            agent, event = self.controller.admit(vid, arrival.index, lane, arrival.pose, s0, t)
+            self.entered.add(vid)
+            rec = self.log.records[vid]
+            rec.enter_lot_s = t
+            rec.lane = self.ctx.lot.lane_name(lane)
+            rec.section, rec.X, rec.Y, rec.spot_id = agent.spot.section, agent.spot.X, agent.spot.Y, agent.spot.spot_id
+            if self.capture is not None:
+                self._capture_lane[vid] = self.capture.lane_index[lane]
+            events.append(event)
+            if self.recorder is not None:
+                self.recorder.log_plan(t, vid, self._plan_xy(agent))
+        self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _send_background(self) -> None:
+        self.recorder.log_background(np.array(self._background_t), self._background_xy)
+        self._background_t, self._background_xy = [], []
+
+    def _street_lanes(self) -> list[np.ndarray]:
+        """Every lane of the merged network but the lot's own, in the lot's frame (for the recording)."""
+        from .merge import read_merged, street_lanes
+
+        return street_lanes(read_merged(self.prepared.merged), self.frame, set(self._route_lot) - {self._access})
+
+    def _sample_queue(self, t: float) -> None:
+        streets = self.streets
+        halting = [(to_gate, streets.road(vid)) for vid, to_gate in self.bridge.outside_distances()
+                   if to_gate >= 0.0 and streets.speed(vid) < 0.1]
+        self.spillback.sample(t, halting)
+
+    def _capture_poses(self, t: float) -> None:
+        """As the lot's, but only fleet vehicles that reached the approach, at SUMO's poses."""
+        cap = self.capture
+        rows = cap.rows
+        n = 0
+        for vid, _ in self.bridge.outside_distances():
+            if vid in self.at_lot:
+                rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
+                n += 1
+        cap.yielding.extend([False] * n)
+        lane_of = self._capture_lane
+        for a in self.controller.agents:
+            if a.mode is Mode.QUEUING:
+                rows.append((t, a.vehicle_id, Mode.QUEUING, None, lane_of[a.vehicle_id], a.s))
+            else:
+                rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
+
+    # ------------------------------------------------------------------ results
+    def trips_frame(self) -> pd.DataFrame:
+        rows = []
+        for a in self.arrivals:
+            r = self.log.records[a.vehicle_id]
+            street = None if r.arrival_s is None else round(r.arrival_s - a.t_s, 9)
+            trip = None if r.parked_s is None else round(r.parked_s - a.t_s, 9)
+            rows.append((a.vehicle_id, self.origin_of[a.vehicle_id], a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
+                         street, trip))
+        return pd.DataFrame(rows, columns=TRIP_COLUMNS)
+
+    def summary(self, wall_time_s: float) -> dict:
+        out = super().summary(wall_time_s)
+        trips = self.trips_frame()
+        done = trips.trip_s.dropna()
+        joined = len(self.arrivals) - self.cfg.arrivals.vehicles  # the user's vehicles that joined the fleet
+        bg = background_summary(self.background, loaded_background(self.prepared) - joined)
+        frame = self.frame
+        out["settings"]["scenario"] = {"junction": self.junction,
+                                       "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                       "merged_network": self.prepared.merged.input_hash,
+                                       "sumo_seed": sumo_seed(self.cfg.run.seed)}
+        out["results"]["scenario"] = {
+            "mean_trip_s": round(float(done.mean()), 6) if len(done) else None,
+            "max_queue_m": self.spillback.max_queue_m(),
+            "queue_edges": sorted(self.spillback.edges),
+            "spilled_into_streets": bool(self.spillback.edges - set(self._route_lot)),
+            "background": bg,
+        }
+        return out
+
+
+def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
+    _atomic(out_dir / "trips.csv", lambda p: sim.trips_frame().to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "spillback.csv", lambda p: sim.spillback.frame().to_csv(p, index=False,
+                                                                              float_format=FLOAT_FORMAT))
+    _atomic(out_dir / "background.csv", lambda p: sim.background.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+
+
+def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
+                        prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
+    """The scenario's own demand on the merged network, with no fleet: (summary, trips, end time)."""
+    mapping = build_lot_mapping(cfg, ctx.lot)
+    road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=prepared.merged.frame)
+    with tempfile.TemporaryDirectory(prefix="fleetpark-nofleet-") as tmp:
+        tripinfo = Path(tmp) / "tripinfo.xml"
+        try:
+            adapter = SumoAdapter(scenario_command(cfg, prepared, cfg.run.seed, tripinfo), road)
+        except Exception as exc:
+            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
+                from None
+        try:
+            while adapter.expected_vehicles() > 0 and adapter.time_s < cfg.timing.max_sim_time_s - 1e-9:
+                adapter.step()
+            end = adapter.time_s
+            counters = adapter.counters()
+        finally:
+            adapter.close()
+        trips = read_tripinfo(tripinfo, set())
+    summary = background_summary(trips, loaded_background(prepared))
+    summary["teleports"] = counters.teleports
+    return summary, trips, end
+
+
+def no_fleet_reference(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario) -> dict:
+    """The background alone on the merged network (reference.py), cached beside it per SUMO seed and step."""
+    path = prepared.merged.directory / f"no_fleet_seed{sumo_seed(cfg.run.seed)}_dt{cfg.timing.dt_s:g}.json"
+    key = {"version": NO_FLEET_VERSION, "max_sim_time_s": cfg.timing.max_sim_time_s}
+    try:
+        cached = json.loads(path.read_text())
+        if cached.get("key") == key:
+            return cached["background"]
+    except (OSError, ValueError):
+        pass
+    from .reference import background_reference
+
+    summary = background_reference(cfg)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps({"key": key, "background": summary}, indent=2) + "\n")
+    tmp.replace(path)
+    return summary
+
+
+def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None,
+                        no_fleet: bool = False, gui: bool = False) -> dict:
+    """One run of the lot in the user's scenario (or of the scenario alone, no_fleet); writes its folder."""
+    start = time.perf_counter()
+    ctx = context_for(cfg)
+    prepared = prepare_scenario(cfg, ctx.lot)
+    if no_fleet:
+        return _run_no_fleet(cfg, ctx, prepared, out_dir, start)
+    recorder = None
+    if record is not None:
+        from ..recording import RunRecorder
+
+        if record.path is not None:
+            Path(record.path).parent.mkdir(parents=True, exist_ok=True)
+        g = ctx.grid
+        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+    if len(prepared.configs) > 1:
+        return _run_lots(cfg, prepared, out_dir, recorder, gui, start)
+    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder, gui=gui)
+    try:
+        sim.run()
+    finally:
+        if recorder is not None:
+            recorder.close()
+    reference = no_fleet_reference(cfg, ctx, prepared) if cfg.scenario.compare_no_fleet else None
+    summary = sim.summary(time.perf_counter() - start)
+    if reference is not None:
+        res = summary["results"]["scenario"]
+        res["background_no_fleet"] = reference
+        res["lot_cost"] = lot_cost(res["background"], reference)
+    if out_dir is not None:
+        log = sim.log
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_scenario_files(out_dir, sim)
+        records = [log.records[a.vehicle_id] for a in sim.arrivals]
+        write_run_folder(out_dir, summary, vehicles_frame(records),
+                         spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                         log.trajectories.to_frame(), events_frame(log.events), log.occupancy)
+    return summary
+
+
+def _run_no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, out_dir: Path | None,
+                  start: float) -> dict:
+    bg, trips, end = run_background_only(cfg, ctx, prepared)
+    from ..config import to_dict
+
+    frame = prepared.merged.frame
+    summary = {"settings": {"seed": cfg.run.seed, "no_fleet": True, "config": to_dict(cfg),
+                            "scenario": {"junction": cfg.scenario.junction,
+                                         "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                         "merged_network": prepared.merged.input_hash,
+                                         "sumo_seed": sumo_seed(cfg.run.seed)}},
+               "results": {"status": "completed", "sim_time_s": round(end, 9),
+                           "wall_time_s": round(time.perf_counter() - start, 4), "scenario": {"background": bg}}}
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        _atomic(out_dir / "background.csv", lambda p: trips.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+        _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2)))
+    return summary
+
+
+def run_together(sims: list[StreetCoSimulation]) -> None:
+    """Several lots in one SUMO: the first lot's adapter runs and steps it, the others share it; each
+    step is the first lot's loop step (SUMO advances), then the others' (their controllers)."""
+    lead = sims[0]
+    lead.begin()
+    for sim in sims[1:]:
+        sim.begin(shares=lead.bridge)
+    try:
+        max_t = lead.cfg.timing.max_sim_time_s
+        while any(s.n_parked < len(s.arrivals) for s in sims) or any(s.bridge.expected_vehicles() > 0 for s in sims):
+            if lead.bridge.time_s >= max_t - 1e-9:
+                for s in sims:
+                    s.status = RunStatus.TIMEOUT
+                break
+            stalled = [s for s in sims if s.step()]
+            if stalled:
+                for s in stalled:
+                    s.status = RunStatus.STALLED
+                break
+    finally:
+        for s in sims:
+            s.sim_time_s = lead.bridge.time_s
+            s.sumo_counters = lead.bridge.counters()
+        lead.bridge.close()  # and the others' adapters
+        for s in sims:
+            s.end()
+    fleet = set().union(*(s.fleet for s in sims))
+    lead.read_background(fleet)
+    for s in sims[1:]:
+        s.background = lead.background
+        s._tmp.cleanup()
+
+
+def _run_lots(cfg: ScenarioConfig, prepared: PreparedScenario, out_dir: Path | None, recorder, gui: bool,
+              start: float) -> dict:
+    """The run with scenario.more_lots: the config's own lot's folder as for one lot, with each
+    further lot's files in lots/<name>/ and every lot's results in summary.json."""
+    from .lots import lot_names
+
+    names = lot_names(cfg)
+    detailed = out_dir is not None
+    sims = [StreetCoSimulation(c, context_for(c), prepared, detailed, recorder if k == 0 else None,
+                               gui and k == 0, site=k) for k, c in enumerate(prepared.configs)]
+    try:
+        run_together(sims)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    reference = no_fleet_reference(cfg, sims[0].ctx, prepared) if cfg.scenario.compare_no_fleet else None
+    wall = time.perf_counter() - start
+    summaries = [s.summary(wall) for s in sims]
+    for k, summ in enumerate(summaries):
+        summ["settings"]["scenario"]["lot"] = names[k]
+        if reference is not None:
+            res = summ["results"]["scenario"]
+            res["background_no_fleet"] = reference
+            res["lot_cost"] = lot_cost(res["background"], reference)
+    top = summaries[0]
+    top["results"]["scenario"]["lots"] = {
+        names[k]: {key: summ["results"][key] for key in ("mtt_s", "mql", "n_vehicles", "n_parked", "deadlocks",
+                                                            "status")}
+        | {key: summ["results"]["scenario"][key] for key in ("mean_trip_s", "max_queue_m", "queue_edges")}
+        | {"seed": summ["settings"]["seed"], "junction": summ["settings"]["scenario"]["junction"]}
+        for k, summ in enumerate(summaries)}
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        for k, (sim, summ) in enumerate(zip(sims, summaries)):
+            folder = out_dir if k == 0 else out_dir / "lots" / names[k]
+            folder.mkdir(parents=True, exist_ok=True)
+            write_scenario_files(folder, sim)
+            records = [sim.log.records[a.vehicle_id] for a in sim.arrivals]
+            write_run_folder(folder, summ, vehicles_frame(records),
+                             spots_frame(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                             sim.log.trajectories.to_frame(), events_frame(sim.log.events), sim.log.occupancy)
+    return top
