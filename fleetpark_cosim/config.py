@@ -600,6 +600,11 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
     if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
         raise ConfigError(problem)
+    if cfg.scenario is not None and cfg.has_departures:
+        key, value = (("demand.stay", cfg.demand.stay) if cfg.demand.stay != "none"
+                      else ("demand.initial_departures", cfg.demand.initial_departures))
+        raise ConfigError(f"{key}: {value!r}: vehicles that leave are not supported in a [scenario] run yet "
+                          f"(use \"none\", or run the lot alone)")
 
 
 __all__ = [

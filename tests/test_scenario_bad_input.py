@@ -126,3 +126,13 @@ def test_two_lots_on_top_of_each_other(tmp_path, capsys) -> None:
     more = f'more_lots = [{{ name = "twin", config = "{CONFIG_DIR / "town.toml"}", junction = "B1" }}]'
     line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}', capsys)
     assert "scenario.more_lots[0].placement" in line and "overlaps" in line
+
+
+def test_vehicles_that_leave_in_a_scenario_run(tmp_path, capsys) -> None:
+    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
+    path.write_text(path.read_text() + '[demand]\nstay = "fixed"\nstay_mean_s = 600.0\n')
+    out = tmp_path / "run"
+    code = main(["run", "--config", str(path), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and not out.exists(), err
+    assert "demand.stay" in err and "'fixed'" in err
