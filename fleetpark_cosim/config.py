@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
 from .geometry import VehicleShape
-from .scenario.settings import OriginConfig, StreetScenarioConfig, check_scenario_values
+from .scenario.settings import DestinationConfig, OriginConfig, StreetScenarioConfig, check_scenario_values
 
 
 class ConfigError(ValueError):
@@ -600,15 +600,15 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
     if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
         raise ConfigError(problem)
-    if cfg.scenario is not None and cfg.has_departures:
+    if cfg.scenario is not None and cfg.has_departures and cfg.scenario.more_lots:
         key, value = (("demand.stay", cfg.demand.stay) if cfg.demand.stay != "none"
                       else ("demand.initial_departures", cfg.demand.initial_departures))
-        raise ConfigError(f"{key}: {value!r}: vehicles that leave are not supported in a [scenario] run yet "
-                          f"(use \"none\", or run the lot alone)")
+        raise ConfigError(f"{key}: {value!r}: vehicles leave only in a [scenario] with one lot "
+                          f"(scenario.more_lots has {len(cfg.scenario.more_lots)})")
 
 
 __all__ = [
-    "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "DemandConfig", "DeparturesConfig", "GridConfig", "LotConfig", "MAX_SEED",
+    "AisleConfig", "ArrivalConfig", "ConfigError", "DeadlockConfig", "DemandConfig", "DeparturesConfig", "DestinationConfig", "GridConfig", "LotConfig", "MAX_SEED",
     "ManeuverConfig",
     "OriginConfig", "PolicyConfig", "RulesConfig", "RunConfig", "ScenarioConfig", "SpotRef", "StreetScenarioConfig",
     "SumoConfig", "TimingConfig",

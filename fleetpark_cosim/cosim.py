@@ -346,9 +346,14 @@ class CoSimulation:
             self.schedule.left += 1
             lane_length = agent.lane_path.length
             front_m = agent.s - agent.ref_offset + self.shape.front_m - lane_length
-            self.bridge.reenter(agent.vehicle_id, EXIT_ROUTE_ID, [EXIT_EDGE], sumo_lane_index(agent.lane),
-                                front_m, agent.moved_m / dt)
+            self._hand_to_sumo(agent, front_m, agent.moved_m / dt, rec.outlet_s)
         self.day.sample(t, self.lot_state, len(self.ctx.lot.always_occupied))
+
+    def _hand_to_sumo(self, agent: Agent, front_m: float, speed_mps: float, t_s: float) -> None:
+        """A vehicle past the outlet enters SUMO's exit road (front bumper at front_m), and SUMO drives
+        it to the road's end."""
+        self.bridge.reenter(agent.vehicle_id, EXIT_ROUTE_ID, [EXIT_EDGE], sumo_lane_index(agent.lane),
+                            front_m, speed_mps)
 
     def _plan_xy(self, agent: Agent) -> np.ndarray:
         """Body-centre points of a vehicle's remaining plan: its lane up to the maneuver start, then the maneuver."""
@@ -364,8 +369,12 @@ class CoSimulation:
         return np.concatenate([np.column_stack([x, y]), maneuver])
 
     def _capture_poses(self, t: float) -> None:
-        """Every vehicle's pose before this step's move, as SUMO shows it: those SUMO drives (by
-        their distance to the gate on the straight approach), then the lot's in priority order."""
+        """Every vehicle's pose before this step's move, as SUMO shows it: those SUMO drives, then the lot's."""
+        self._capture_outside(t)
+        self._capture_lot(t)
+
+    def _capture_outside(self, t: float) -> None:
+        """The vehicles SUMO drives (by their distance to the gate on the straight approach)."""
         cap = self.capture
         rows = cap.rows
         lane_of = self._capture_lane
@@ -378,6 +387,13 @@ class CoSimulation:
             else:  # past the gate and still driven by SUMO
                 rows.append((t, vid, _OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
         cap.yielding.extend([False] * len(outside))
+
+    def _capture_lot(self, t: float) -> None:
+        """The vehicles parked at the start (once), those waiting at the takeover line, then the lot's
+        in priority order."""
+        cap = self.capture
+        rows = cap.rows
+        lane_of = self._capture_lane
         if self._first_capture and self.day is not None:  # the vehicles parked at the start, once
             self._first_capture = False
             for p in self.day.parked_at_start:

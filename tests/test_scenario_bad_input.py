@@ -128,11 +128,56 @@ def test_two_lots_on_top_of_each_other(tmp_path, capsys) -> None:
     assert "scenario.more_lots[0].placement" in line and "overlaps" in line
 
 
-def test_vehicles_that_leave_in_a_scenario_run(tmp_path, capsys) -> None:
-    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
-    path.write_text(path.read_text() + '[demand]\nstay = "fixed"\nstay_mean_s = 600.0\n')
+def _leaving_config(tmp_path: Path, scenario: str) -> Path:
+    path = _config(tmp_path, scenario)
+    near = "".join(f'{{ section = "near", X = {x}, Y = {y} }}, ' for x in (0, 1) for y in (0, 1))
+    text = path.read_text().replace('{ section = "far", X = 21, Y = 1 },', '{ section = "far", X = 21, Y = 1 }, ' + near)
+    path.write_text(text + '[demand]\nstay = "fixed"\nstay_mean_s = 600.0\n'
+                    f'[departures]\nexit_library = "{PROJECT_ROOT / "maneuver_library" / "paper_exits.json"}"\n')
+    return path
+
+
+def _refused_path(path: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> str:
     out = tmp_path / "run"
     code = main(["run", "--config", str(path), "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and not out.exists(), err
-    assert "demand.stay" in err and "'fixed'" in err
+    return err
+
+
+def test_a_destination_edge_that_does_not_exist(tmp_path, capsys) -> None:
+    path = _leaving_config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n'
+                                     f'destinations = [{{ edge = "A0B0" }}, {{ edge = "nowhere" }}]')
+    err = _refused_path(path, capsys, tmp_path)
+    assert "scenario.destinations[1].edge" in err and "'nowhere'" in err
+
+
+def test_a_destination_weight_that_is_not_positive(tmp_path, capsys) -> None:
+    path = _leaving_config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n'
+                                     f'destinations = [{{ edge = "A0B0", weight = 0.0 }}]')
+    err = _refused_path(path, capsys, tmp_path)
+    assert "scenario.destinations[0].weight" in err
+
+
+def test_no_route_from_the_lot_to_a_destination(tmp_path, capsys) -> None:
+    # a one-way street through the junction: its first half leads to the lot, but nothing leads back
+    (tmp_path / "n.nod.xml").write_text('<nodes><node id="n0" x="0" y="0"/><node id="n1" x="200" y="0"/>'
+                                        '<node id="n2" x="400" y="0"/></nodes>')
+    (tmp_path / "n.edg.xml").write_text('<edges><edge id="e01" from="n0" to="n1" numLanes="1"/>'
+                                        '<edge id="e12" from="n1" to="n2" numLanes="1"/></edges>')
+    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    path = _leaving_config(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+                                     f'origins = [{{ edge = "e01" }}]')
+    err = _refused_path(path, capsys, tmp_path)  # back to the origin e01: no way there from the lot
+    assert "scenario.destinations" in err and "'e01'" in err
+    path = _leaving_config(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+                                     f'origins = [{{ edge = "e01" }}]\ndestinations = [{{ edge = "e01" }}]')
+    err = _refused_path(path, capsys, tmp_path)
+    assert "scenario.destinations[0].edge" in err and "no route" in err
+
+
+def test_vehicles_that_leave_with_several_lots(tmp_path, capsys) -> None:
+    more = f'more_lots = [{{ name = "east", config = "{CONFIG_DIR / "town.toml"}", junction = "C2" }}]'
+    err = _refused_path(_leaving_config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}'), capsys, tmp_path)
+    assert "demand.stay" in err and "more_lots" in err

@@ -41,6 +41,9 @@ def street_line(summary: dict) -> str:
     bg = sc["background"]
     cost = sc.get("lot_cost", {}).get("extra_mean_time_loss_s")
     trip = "n/a" if sc["mean_trip_s"] is None else f"{sc['mean_trip_s']:.1f} s"
+    if "n_handed_to_streets" in sc:  # vehicles that leave: their trips from the outlet to their destinations
+        out = "n/a" if sc["mean_trip_out_s"] is None else f"{sc['mean_trip_out_s']:.1f} s"
+        trip += f" | out {sc['n_reached_destination']}/{sc['n_handed_to_streets']} at destination (trip out {out})"
     line = (f"trip {trip} | queue {sc['max_queue_m']:.0f} m ({' '.join(sc['queue_edges']) or '-'}) | "
             f"background {bg['arrived']}/{bg['loaded']} arrived, time loss {bg['mean_time_loss_s']} s"
             + ("" if cost is None else f" ({cost:+.2f} s with the fleet)"))

@@ -34,30 +34,36 @@ from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots
 from ..sumo.adapter import SumoAdapter
 from ..sumo.bridge import check_sumo_settings
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
-from ..sumo.network import APPROACH_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
+from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
 from ..sumo.seed import sumo_seed
 from ..sumo.streets import Streets
 from .errors import ScenarioError
-from .measures import SpillbackLog, background_summary, lot_cost, read_tripinfo
-from .merge import ACCESS_EDGE, STREET_TYPE, lot_route
+from .leaving import ORIGINS_WITH_PIECEWISE_CHILD, TripsOut, assign_destinations, child_stream, draw_edges, exit_route_id
+from .measures import SpillbackLog, background_summary, lot_cost, read_exit_trips, read_tripinfo
+from .merge import ACCESS_EDGE, EGRESS_EDGE, STREET_TYPE, lot_route
 from .prepare import PreparedScenario, prepare_scenario, scenario_command
 
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
+# where vehicles leave, each trip goes on: the request to leave, the outlet, SUMO's insertion on the
+# exit road and its arrival at the destination (docs/scenarios.md, "Vehicles that leave")
+TRIP_OUT_COLUMNS = ["destination", "request_s", "outlet_s", "time_to_leave_s", "sumo_depart_s", "destination_s",
+                    "trip_out_s", "arrival_edge", "trip_out_time_loss_s"]
 NO_FLEET_VERSION = 2
 BACKGROUND_BATCH_STEPS = 1000  # the recording's background positions go out in batches of steps
 
 
-def origin_stream(seed: int) -> np.random.Generator:
+def origin_stream(seed: int, piecewise: bool = False) -> np.random.Generator:
     """The origins' own stream: one more child of the run seed's SeedSequence than arrivals.STREAMS,
-    so that the lot's draws (occupancy, arrival times, lanes, poses) are those of the lot alone."""
+    so that the lot's draws (occupancy, arrival times, lanes, poses) are those of the lot alone. A
+    piecewise demand draws its arrival times from that child (demand.py): the origins then take
+    the first child no stream uses."""
+    if piecewise:
+        return child_stream(seed, ORIGINS_WITH_PIECEWISE_CHILD)
     return np.random.default_rng(np.random.SeedSequence(seed).spawn(len(STREAMS) + 1)[-1])
 
 
-def draw_origins(origins: list[tuple[str, float]], n: int, seed: int) -> list[str]:
-    edges = [e for e, _ in origins]
-    w = np.array([wt for _, wt in origins], dtype=float)
-    picks = origin_stream(seed).choice(len(edges), size=n, p=w / w.sum())
-    return [edges[i] for i in picks]
+def draw_origins(origins: list[tuple[str, float]], n: int, seed: int, piecewise: bool = False) -> list[str]:
+    return draw_edges(origins, n, origin_stream(seed, piecewise))
 
 
 def prefixed_mapping(mapping: LotMapping, prefix: str) -> LotMapping:
@@ -103,8 +109,19 @@ class StreetCoSimulation(CoSimulation):
         if self.prefix:
             self._rename_vehicles(self.prefix)
         self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
-                                  draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed)))
+                                  draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed,
+                                               cfg.demand.profile == "piecewise")))
+        self.n_own = len(self.arrivals)        # the fleet of [arrivals] / [demand], before any joined it
         self.fleet = set(self.by_id)
+        # vehicles that leave (docs/scenarios.md): where each drives to, and its trip there
+        self.destination_of: dict[str, str] = {}
+        self.trips_out = TripsOut()
+        if self.day is not None:
+            start = [p.vehicle_id for p in self.day.parked_at_start]
+            self.fleet.update(start)
+            self.destination_of = assign_destinations(self.origin_of, start, prepared.destinations,
+                                                      prepared.lot_origins[site], cfg.run.seed)
+        self._exit_routes: dict[str, list[str]] = {}   # destination -> the route from the exit road there
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
         for rec in self.log.records.values():
             rec.arrival_s = None               # set when it reaches the approach
@@ -164,6 +181,12 @@ class StreetCoSimulation(CoSimulation):
             streets.add_route(p + route_id(origin), edges + self._route_lot[1:])
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
             adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id]), a.t_s)
+        for dest in sorted(set(self.destination_of.values())):
+            edges = streets.route_edges(p + EGRESS_EDGE, dest)
+            if not edges:
+                adapter.close()
+                raise ScenarioError(f"scenario.destinations: no route from the lot to {dest!r}")
+            self._exit_routes[dest] = [p + EXIT_EDGE, *edges]
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         return adapter
 
@@ -171,7 +194,9 @@ class StreetCoSimulation(CoSimulation):
         self.begin()
         try:
             max_t = self.cfg.timing.max_sim_time_s
-            while self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0:
+            schedule = self.schedule
+            while (self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0
+                   or (schedule is not None and schedule.open)):
                 if self.bridge.time_s >= max_t - 1e-9:
                     self.status = RunStatus.TIMEOUT
                     break
@@ -188,7 +213,9 @@ class StreetCoSimulation(CoSimulation):
     def begin(self, shares: SumoAdapter | None = None) -> None:
         self.bridge = self.open(shares)
         if self.recorder is not None:
-            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied, {}))
+            # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
+            drawn = {p.spot_id for p in self.day.parked_at_start} if self.day is not None else set()
+            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied - drawn, {}))
             self.recorder.log_streets(self._street_lanes())
 
     def end(self) -> None:
@@ -206,6 +233,8 @@ class StreetCoSimulation(CoSimulation):
     def read_background(self, fleet: set[str]) -> None:
         """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
         self.background = read_tripinfo(self.tripinfo, fleet)
+        if self.trips_out.trips:
+            self.trips_out.sumo = read_exit_trips(self.tripinfo, set(self.trips_out.trips), self.prefix + EXIT_EDGE)
         self._tmp.cleanup()
 
     # ------------------------------------------------------------------ arrivals through the streets
@@ -230,6 +259,8 @@ class StreetCoSimulation(CoSimulation):
                 streets.enter_approach(vid, sumo_lane_index(a.lane))
                 events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
                 self.n_arrived += 1
+        if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
+            self.trips_out.note(t, streets.departed(), streets.arrived())
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
         if self.recorder is not None:
@@ -271,32 +302,41 @@ class StreetCoSimulation(CoSimulation):
 
     def _take_over(self, t: float, events: list[Event]) -> None:
         """Allocation for vehicles at the takeover line, in the lane SUMO has them in; priority is
-        the order of arrival at the approach."""
+        the order of arrival at the approach. Where the lot may be full, a vehicle waits at the line."""
         line_m = self.takeover_m + 1e-9
         streets = self.streets
         for av in self.bridge.due_for_takeover(line_m):
             vid = av.vehicle_id
             lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
                 self._approach, self._first_aisle) else self.by_id[vid].lane
-            arrival = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
-            self.by_id[vid] = arrival
+            self.by_id[vid] = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
             if vid in self.at_lot:
                 streets.drop_lane_request(vid)
             self.bridge.take_over(vid)
-            lane_path = self.ctx.lot.lane(lane)
-            s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, av.pose.x + self.controller.ref_offset)
-            agent, event = self.controller.admit(vid, arrival.index, lane, arrival.pose, s0, t)
-            self.entered.add(vid)
-            rec = self.log.records[vid]
-            rec.enter_lot_s = t
-            rec.lane = self.ctx.lot.lane_name(lane)
-            rec.section, rec.X, rec.Y, rec.spot_id = agent.spot.section, agent.spot.X, agent.spot.Y, agent.spot.spot_id
-            if self.capture is not None:
-                self._capture_lane[vid] = self.capture.lane_index[lane]
-            events.append(event)
-            if self.recorder is not None:
-                self.recorder.log_plan(t, vid, self._plan_xy(agent))
+            if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
+                self._held.append((vid, av.pose))  # the lot is full: it waits at the line
+                self.bridge.place(vid, av.pose, on_lane=True)
+                continue
+            self._admit(vid, av.pose, t, events)
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _admit(self, vehicle_id: str, pose, t: float, events: list[Event]) -> None:
+        """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
+        super()._admit(vehicle_id, pose, t, events)
+        lane = self.by_id[vehicle_id].lane
+        self.log.records[vehicle_id].lane = self.ctx.lot.lane_name(lane)
+        if self.capture is not None:
+            self._capture_lane[vehicle_id] = self.capture.lane_index[lane]
+
+    def _hand_to_sumo(self, agent, front_m: float, speed_mps: float, t_s: float) -> None:
+        """A vehicle past the outlet enters the exit road on its route to its destination; SUMO drives
+        it there as it drives its own (its lane changes too: the egress road's right lane leads on)."""
+        vid = agent.vehicle_id
+        dest = self.destination_of[vid]
+        self.bridge.reenter(vid, exit_route_id(dest, self.prefix), self._exit_routes[dest],
+                            sumo_lane_index(agent.lane), front_m, speed_mps)
+        self.streets.drive_as_sumo(vid)
+        self.trips_out.handed(vid, dest, t_s)
 
     def _send_background(self) -> None:
         self.recorder.log_background(np.array(self._background_t), self._background_xy)
@@ -314,25 +354,23 @@ class StreetCoSimulation(CoSimulation):
                    if to_gate >= 0.0 and streets.speed(vid) < 0.1]
         self.spillback.sample(t, halting)
 
-    def _capture_poses(self, t: float) -> None:
-        """As the lot's, but only fleet vehicles that reached the approach, at SUMO's poses."""
+    def _capture_outside(self, t: float) -> None:
+        """As the lot's, but only fleet vehicles that reached the approach, at SUMO's poses, and
+        vehicles that left the lot while they are on its exit road."""
         cap = self.capture
         rows = cap.rows
+        leaving, exit_edge, road = self._leaving, self.prefix + EXIT_EDGE, self.streets.road
         n = 0
         for vid, _ in self.bridge.outside_distances():
-            if vid in self.at_lot:
+            if (vid in self.at_lot and vid not in leaving) or (vid in leaving and road(vid) == exit_edge):
                 rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
                 n += 1
         cap.yielding.extend([False] * n)
-        lane_of = self._capture_lane
-        for a in self.controller.agents:
-            if a.mode is Mode.QUEUING:
-                rows.append((t, a.vehicle_id, Mode.QUEUING, None, lane_of[a.vehicle_id], a.s))
-            else:
-                rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
 
     # ------------------------------------------------------------------ results
     def trips_frame(self) -> pd.DataFrame:
+        """A row per fleet vehicle (and, where vehicles leave, per vehicle parked at the start); where
+        vehicles leave, each row goes on with the trip out (TRIP_OUT_COLUMNS)."""
         rows = []
         for a in self.arrivals:
             r = self.log.records[a.vehicle_id]
@@ -340,13 +378,24 @@ class StreetCoSimulation(CoSimulation):
             trip = None if r.parked_s is None else round(r.parked_s - a.t_s, 9)
             rows.append((a.vehicle_id, self.origin_of[a.vehicle_id], a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
                          street, trip))
-        return pd.DataFrame(rows, columns=TRIP_COLUMNS)
+        if self.day is None:
+            return pd.DataFrame(rows, columns=TRIP_COLUMNS)
+        rows += [(p.vehicle_id, None, None, None, None, None, None, None) for p in self.day.parked_at_start]
+        for i, row in enumerate(rows):
+            vid = row[0]
+            r, out = self.log.records[vid], self.trips_out.trips.get(vid)
+            arrived = out.arrived_s if out is not None else None
+            trip_out = None if arrived is None else round(arrived - out.handed_s, 9)
+            edge, loss = self.trips_out.sumo.get(vid, (None, None))
+            rows[i] = row + (self.destination_of.get(vid), r.request_s, r.outlet_s, r.time_to_leave_s,
+                             out.sumo_depart_s if out is not None else None, arrived, trip_out, edge, loss)
+        return pd.DataFrame(rows, columns=TRIP_COLUMNS + TRIP_OUT_COLUMNS)
 
     def summary(self, wall_time_s: float) -> dict:
         out = super().summary(wall_time_s)
         trips = self.trips_frame()
         done = trips.trip_s.dropna()
-        joined = len(self.arrivals) - self.cfg.arrivals.vehicles  # the user's vehicles that joined the fleet
+        joined = len(self.arrivals) - self.n_own  # the user's vehicles that joined the fleet
         bg = background_summary(self.background, loaded_background(self.prepared) - joined)
         frame = self.frame
         out["settings"]["scenario"] = {"junction": self.junction,
@@ -360,6 +409,8 @@ class StreetCoSimulation(CoSimulation):
             "spilled_into_streets": bool(self.spillback.edges - set(self._route_lot)),
             "background": bg,
         }
+        if self.day is not None:
+            out["results"]["scenario"].update(self.trips_out.results())
         return out
 
 
@@ -451,9 +502,13 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
         out_dir.mkdir(parents=True, exist_ok=True)
         write_scenario_files(out_dir, sim)
         records = [log.records[a.vehicle_id] for a in sim.arrivals]
-        write_run_folder(out_dir, summary, vehicles_frame(records),
+        day = sim.day
+        if day is not None:
+            records += [log.records[p.vehicle_id] for p in day.parked_at_start]
+        write_run_folder(out_dir, summary, vehicles_frame(records, departures=day is not None),
                          spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                         log.trajectories.to_frame(), events_frame(log.events), log.occupancy)
+                         log.trajectories.to_frame(),
+                         events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
     return summary
 
 

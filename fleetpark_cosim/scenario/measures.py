@@ -63,6 +63,18 @@ def read_tripinfo(path: Path, exclude: set[str]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=BACKGROUND_COLUMNS)
 
 
+def read_exit_trips(path: Path, vehicles: set[str], exit_edge: str) -> dict[str, tuple[str, float]]:
+    """SUMO's tripinfo of the trips out of the lot (those of `vehicles` that began on `exit_edge`):
+    vehicle -> (the edge it arrived on, its time loss)."""
+    out = {}
+    if path.is_file() and path.stat().st_size > 0:
+        for el in ET.parse(path).getroot().iter("tripinfo"):
+            a = el.attrib
+            if a["id"] in vehicles and a["departLane"].rsplit("_", 1)[0] == exit_edge and not a.get("vaporized"):
+                out[a["id"]] = (a["arrivalLane"].rsplit("_", 1)[0], float(a["timeLoss"]))
+    return out
+
+
 def background_summary(trips: pd.DataFrame, loaded: int) -> dict:
     """Counts and means of the background's trips (s)."""
     n = len(trips)

@@ -5,7 +5,7 @@ ScenarioError before a run folder is written."""
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ScenarioConfig
@@ -13,6 +13,7 @@ from ..layout import Lot
 from ..sumo.binaries import sumo_binary
 from ..sumo.seed import sumo_seed
 from .errors import ScenarioError
+from .leaving import check_destinations
 from .merge import ACCESS_EDGE, MergedFiles, check_origins, ensure_merged, read_merged
 from .netfile import NetInfo, UserScenario, read_net, read_user_scenario
 
@@ -27,6 +28,8 @@ class PreparedScenario:
     origins: list[tuple[str, float]]
     configs: list[ScenarioConfig]      # every lot's config (lots.py): [cfg] for a single lot
     lot_origins: list[list[tuple[str, float]]]  # each lot's origins (all of them, but with assign = "nearest")
+    destinations: list[tuple[str, float]] = field(default_factory=list)  # scenario.destinations (vehicles
+                                                                        # that leave); empty: their origins
 
 
 def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
@@ -50,7 +53,8 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
         accesses = [prefix + ACCESS_EDGE for prefix in ("", *(p for p, _, _ in merged.more))]
         lot_origins = nearest_lots(origins, accesses, merged_net)
         configs = lot_configs(cfg, [sum(w for _, w in per) for per in lot_origins])
-    return PreparedScenario(user, user_net, merged, origins, configs, lot_origins)
+    destinations = check_destinations(cfg, merged_net, user_net, origins) if cfg.has_departures else []
+    return PreparedScenario(user, user_net, merged, origins, configs, lot_origins, destinations)
 
 
 def check_route_files(user: UserScenario, net: NetInfo) -> None:

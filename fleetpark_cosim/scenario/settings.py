@@ -22,6 +22,14 @@ class OriginConfig:
 
 
 @dataclass(frozen=True)
+class DestinationConfig:
+    """An edge of the user's network where fleet vehicles that leave the lot end their trip, with its share."""
+
+    edge: str = ""
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
 class MoreLotConfig:
     """A further lot in the same network, with its own controller, grid and maneuver library."""
 
@@ -50,6 +58,8 @@ class StreetScenarioConfig:
                                          # on both axes; and no street lane closer than half of it to the lot
     origins: tuple[OriginConfig, ...] = ()  # where fleet vehicles enter; empty: every fringe edge of the
                                          # network (an edge with no incoming edge), equal weights
+    destinations: tuple[DestinationConfig, ...] = ()  # where vehicles that leave the lot drive to (with
+                                         # [demand] stays); empty: back to the vehicle's origin edge
     fleet_vtypes: tuple[str, ...] = ()   # vehicles of the user's route files of these types are fleet
                                          # vehicles too (as is any with a stop at a lot parkingArea)
     street_max_speed_mps: float = 55.55  # a fleet vehicle's top speed in the streets (SUMO's passenger
@@ -86,6 +96,11 @@ def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | N
             return f"scenario.origins[{i}].edge: must name an edge"
         if not o.weight > 0:
             return f"scenario.origins[{i}].weight: must be positive, got {o.weight}"
+    for i, d in enumerate(sc.destinations):
+        if not d.edge:
+            return f"scenario.destinations[{i}].edge: must name an edge"
+        if not d.weight > 0:
+            return f"scenario.destinations[{i}].weight: must be positive, got {d.weight}"
     names = set()
     for i, more in enumerate(sc.more_lots):
         key = f"scenario.more_lots[{i}]"

@@ -10,6 +10,7 @@ LANE_REQUEST_S = 1.0e6   # a lane request that holds until the vehicle is taken 
 # SUMO's default lane-change mode (1621) but for the TraCI request: change only into gaps the new
 # follower can keep (bits 8-9 = 11), instead of squeezing in and adapting speed (10).
 LANE_CHANGE_MODE_POLITE = 1621 + 256
+LANE_CHANGE_MODE_SUMO = 1621  # SUMO's default: a vehicle changes lanes as any of SUMO's own
 
 
 class Streets:
@@ -40,6 +41,14 @@ class Streets:
 
     def departed(self) -> tuple[str, ...]:
         return self._api.simulation.getDepartedIDList()
+
+    def arrived(self) -> tuple[str, ...]:
+        """Vehicles that ended their route in the last step (SUMO removed them)."""
+        return self._api.simulation.getArrivedIDList()
+
+    def drive_as_sumo(self, vehicle_id: str) -> None:
+        """SUMO changes this vehicle's lanes as it does any of its own (a vehicle it drives on a route of ours)."""
+        self._api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
 
     def type_of(self, vehicle_id: str) -> str:
         return self._api.vehicle.getTypeID(vehicle_id)
