@@ -1,0 +1,106 @@
+"""Vehicles that leave the lot inside the town (configs/town_day.toml), with the real SUMO: each
+drives from the lot's exit road through the streets to its destination."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from bodies import overlaps_in_run
+from fleetpark_cosim.config import load_config
+from fleetpark_cosim.context import context_for
+from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.paths import CONFIG_DIR
+from fleetpark_cosim.scenario.cosim import StreetCoSimulation
+from fleetpark_cosim.scenario.prepare import prepare_scenario
+
+pytestmark = pytest.mark.sumo
+TOWN_DAY = CONFIG_DIR / "town_day.toml"
+
+
+@pytest.fixture(scope="module")
+def day_run(tmp_path_factory) -> tuple[dict, Path]:
+    out = tmp_path_factory.mktemp("town_day") / "run"
+    return run_scenario(load_config(TOWN_DAY), out), out
+
+
+def _left(trips: pd.DataFrame) -> pd.DataFrame:
+    return trips[trips.request_s.notna()]
+
+
+def test_every_vehicle_that_asked_to_leave_reaches_its_destination_in_the_town(day_run) -> None:
+    summary, out = day_run
+    r = summary["results"]
+    assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"]
+    assert r["n_departure_requests"] > 40 and r["n_left"] == r["n_departure_requests"]
+    trips = pd.read_csv(out / "trips.csv")
+    left = _left(trips)
+    assert len(left) == r["n_departure_requests"]
+    assert left.outlet_s.notna().all() and (left.outlet_s > left.request_s).all()
+    # SUMO inserted each on the exit road when it was handed over, and its arrived list had it later
+    assert (left.sumo_depart_s >= left.outlet_s - 1e-9).all()
+    assert left.destination_s.notna().all() and (left.trip_out_s > 0).all()
+    # SUMO's tripinfo: the trip out ended on the vehicle's destination edge
+    assert (left.arrival_edge == left.destination).all()
+    sc = r["scenario"]
+    assert sc["n_reached_destination"] == sc["n_handed_to_streets"] == len(left)
+    assert sc["mean_trip_out_s"] == pytest.approx(left.trip_out_s.mean(), abs=1e-6)
+    # by default an arrival drives back to the edge it came from; vehicles parked at the start to an origin
+    arrivals = left[left.origin.notna()]
+    assert len(arrivals) > 0 and (arrivals.destination == arrivals.origin).all()
+    origins = {o.edge for o in load_config(TOWN_DAY).scenario.origins}
+    assert set(left[left.origin.isna()].destination) <= origins
+
+
+def test_in_the_town_day_no_teleport_and_the_background_arrives(day_run) -> None:
+    summary, _ = day_run
+    r = summary["results"]
+    assert r["sumo_teleports"] == 0 and r["sumo_collisions"] == 0
+    bg = r["scenario"]["background"]
+    assert bg["arrived"] == bg["loaded"] == 225
+    # the reference is the background alone: the same vehicles
+    assert r["scenario"]["background_no_fleet"]["arrived"] == 225
+
+
+def test_in_the_town_day_no_two_bodies_overlap(day_run) -> None:
+    _, out = day_run
+    pairs, checked = overlaps_in_run(out)
+    assert checked > 0 and pairs == []
+
+
+def test_destinations_and_a_schedule_that_outlasts_the_arrivals(tmp_path) -> None:
+    """Five arrivals park within minutes and the town's traffic is gone after about 20 minutes, but the
+    vehicles parked at the start ask to leave for 40: the run goes on until the last of them reached
+    its destination, the one edge of scenario.destinations."""
+    base = load_config(TOWN_DAY)
+    sc = {"destinations": [{"edge": "B3C3", "weight": 1.0}], "compare_no_fleet": False}
+    cfg = base.with_overrides(arrivals={"vehicles": 5, "mean_headway_s": 30.0}, scenario=sc)
+    summary = run_scenario(cfg, tmp_path / "run")
+    trips = pd.read_csv(tmp_path / "run" / "trips.csv")
+    background = pd.read_csv(tmp_path / "run" / "background.csv")
+    left = _left(trips)
+    last_request = left.request_s.max()
+    assert last_request > trips.parked_s.max() + 600 and last_request > background.arrival_s.max() + 600
+    assert (left.destination == "B3C3").all() and (left.arrival_edge == "B3C3").all()
+    assert summary["results"]["n_left"] == summary["results"]["n_departure_requests"] == len(left)
+    assert summary["results"]["sim_time_s"] >= left.destination_s.max()
+
+
+def test_destinations_leave_every_other_draw_of_the_run_as_it_was() -> None:
+    """The fleet's arrival times, lanes, poses and origins and the lot's occupancy do not depend on
+    whether vehicles leave or where they go."""
+    base = load_config(TOWN_DAY)
+    stays = base.with_overrides(scenario={"destinations": [{"edge": "B3C3", "weight": 1.0}]})
+    none = base.with_overrides(demand={"stay": "none", "initial_departures": "none"}, lot={"initially_free": 40},
+                               arrivals={"vehicles": 40})
+    sims = []
+    for cfg in (base, stays, none):
+        ctx = context_for(cfg)
+        sims.append(StreetCoSimulation(cfg, ctx, prepare_scenario(cfg, ctx.lot), detailed=False))
+    first = sims[0]
+    for other in sims[1:]:
+        assert other.arrivals == first.arrivals and other.origin_of == first.origin_of
+        assert other.occupied == first.occupied
+    assert set(sims[1].destination_of.values()) == {"B3C3"} and sims[2].destination_of == {}
