@@ -104,3 +104,29 @@ def test_destinations_leave_every_other_draw_of_the_run_as_it_was() -> None:
         assert other.arrivals == first.arrivals and other.origin_of == first.origin_of
         assert other.occupied == first.occupied
     assert set(sims[1].destination_of.values()) == {"B3C3"} and sims[2].destination_of == {}
+
+
+def test_a_full_lot_holds_arrivals_at_the_line_until_a_vehicle_leaves(tmp_path) -> None:
+    """Two free spots and eight arrivals: the others wait at the takeover line (longer than the
+    town's 300 s time to teleport) until vehicles parked at the start leave; none teleports, no two
+    bodies overlap, and every vehicle that left reached its destination."""
+    cfg = load_config(TOWN_DAY).with_overrides(
+        lot={"initially_free": 2}, arrivals={"vehicles": 8, "mean_headway_s": 15.0},
+        demand={"initial_stay_max_s": 12000.0}, departures={"requests_until_s": 1500.0},
+        scenario={"compare_no_fleet": False})
+    out = tmp_path / "run"
+    r = run_scenario(cfg, out)["results"]
+    assert r["status"] == "completed" and r["n_parked"] == 8 and r["sumo_teleports"] == 0
+    trips = pd.read_csv(out / "trips.csv")
+    arrivals = trips[trips.origin.notna()]
+    waits = arrivals.enter_lot_s - arrivals.arrival_s
+    assert waits.max() > 300.0   # held at the line while the lot was full
+    # each held vehicle entered only once a spot had been freed by a vehicle that asked to leave before
+    vehicles = pd.read_csv(out / "vehicles.csv")
+    freed = sorted(vehicles.spot_freed_s.dropna())
+    for k, enter in enumerate(sorted(arrivals.enter_lot_s)[2:]):
+        assert freed[k] <= enter + 1e-9
+    left = _left(trips)
+    assert len(left) == r["n_left"] > 0 and (left.arrival_edge == left.destination).all()
+    pairs, checked = overlaps_in_run(out)
+    assert checked > 0 and pairs == []

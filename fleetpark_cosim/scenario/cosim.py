@@ -122,6 +122,7 @@ class StreetCoSimulation(CoSimulation):
             self.destination_of = assign_destinations(self.origin_of, start, prepared.destinations,
                                                       prepared.lot_origins[site], cfg.run.seed)
         self._exit_routes: dict[str, list[str]] = {}   # destination -> the route from the exit road there
+        self._on_exit_road: set[str] = set()   # handed to SUMO, not yet past the exit road: it keeps its lane
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
         for rec in self.log.records.values():
             rec.arrival_s = None               # set when it reaches the approach
@@ -261,6 +262,8 @@ class StreetCoSimulation(CoSimulation):
                 self.n_arrived += 1
         if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
             self.trips_out.note(t, streets.departed(), streets.arrived())
+        if self._on_exit_road:
+            self._past_exit_road()
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
         if self.recorder is not None:
@@ -330,13 +333,24 @@ class StreetCoSimulation(CoSimulation):
 
     def _hand_to_sumo(self, agent, front_m: float, speed_mps: float, t_s: float) -> None:
         """A vehicle past the outlet enters the exit road on its route to its destination; SUMO drives
-        it there as it drives its own (its lane changes too: the egress road's right lane leads on)."""
+        it there (on the exit road in its lane, then as it drives its own: `_past_exit_road`)."""
         vid = agent.vehicle_id
         dest = self.destination_of[vid]
         self.bridge.reenter(vid, exit_route_id(dest, self.prefix), self._exit_routes[dest],
                             sumo_lane_index(agent.lane), front_m, speed_mps)
-        self.streets.drive_as_sumo(vid)
         self.trips_out.handed(vid, dest, t_s)
+        self._on_exit_road.add(vid)
+
+    def _past_exit_road(self) -> None:
+        """A vehicle that left the lot keeps its lane on the exit road, where the lot's leaving vehicles
+        behind it (which SUMO does not see) may be on the other lane; past it, SUMO changes its lanes as
+        it does its own (only the egress road's right lane leads into the streets)."""
+        exit_edge, road, trips = self.prefix + EXIT_EDGE, self.streets.road, self.trips_out.trips
+        for vid in [v for v in self._on_exit_road if trips[v].sumo_depart_s is not None]:
+            if trips[vid].arrived_s is not None or road(vid) != exit_edge:
+                self._on_exit_road.discard(vid)
+                if trips[vid].arrived_s is None:
+                    self.streets.drive_as_sumo(vid)
 
     def _send_background(self) -> None:
         self.recorder.log_background(np.array(self._background_t), self._background_xy)

@@ -38,7 +38,7 @@ from .placement import approach_start, check_apart, check_placement, exit_end, l
 ACCESS_EDGE = "lot_access"
 EGRESS_EDGE = "lot_egress"
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
-MERGE_VERSION = 3              # bump when the files written here change for the same inputs
+MERGE_VERSION = 4              # bump when the files written here change for the same inputs
 
 
 @dataclass(frozen=True)
@@ -255,18 +255,18 @@ def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps:
     body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
     driver = (f'accel="{_fmt(sumo.accel_mps2)}" decel="{_fmt(sumo.decel_mps2)}" sigma="{_fmt(sumo.sigma)}" '
               f'speedFactor="1" speedDev="0"')
-    never = '<param key="timeToTeleport" value="-1"/>'
+    never = 'timeToTeleport="-1"'  # the vType attribute (SUMO reads no generic param of that name)
     types = [
         f'    <vType id="{prefix}{STREET_TYPE}" vClass="passenger" {body} maxSpeed="{_fmt(street)}" '
-        f'{driver} color="0.2,0.5,1">{never}</vType>',
+        f'{driver} color="0.2,0.5,1" {never}/>',
         f'    <vType id="{prefix}{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
-        f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1">{never}</vType>',
+        f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1" {never}/>',
         f'    <vType id="{prefix}{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
         f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
         f'actionStepLength="{_fmt(placed_action_step_s(cfg.timing.dt_s))}" '
-        f'collisionMinGapFactor="0" color="1,0.6,0">{never}</vType>',
+        f'collisionMinGapFactor="0" color="1,0.6,0" {never}/>',
     ]
     return "\n".join(["<additional>", *types, "</additional>"]) + "\n"
 
