@@ -7,7 +7,9 @@ The loop is the lot's (cosim.CoSimulation) with these differences:
 - a fleet vehicle arrives (its task time starts) when it reaches the lot's approach, where it heads
   for its lane; it is taken over in the lane it is in;
 - the run goes on after the last vehicle parked until the background has left the network;
-- it also logs the spillback, every fleet vehicle's trip, and the background's trips.
+- where vehicles leave, a vehicle past the outlet drives on through the streets to its destination
+  (leaving.py), and the run goes on until it is there;
+- it also logs the spillback, every fleet vehicle's trip (and trip out), and the background's trips.
 """
 
 from __future__ import annotations
@@ -26,8 +28,10 @@ from ..arrivals import STREAMS, Arrival
 from ..capture import EXPLICIT
 from ..config import ScenarioConfig
 from ..context import LotContext, context_for
+from ..controller import Agent
 from ..cosim import CoSimulation, RunStatus
 from ..frames import Event, EventKind, Mode
+from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose
 from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
                        write_run_folder)
@@ -323,7 +327,7 @@ class StreetCoSimulation(CoSimulation):
             self._admit(vid, av.pose, t, events)
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
 
-    def _admit(self, vehicle_id: str, pose, t: float, events: list[Event]) -> None:
+    def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
         super()._admit(vehicle_id, pose, t, events)
         lane = self.by_id[vehicle_id].lane
@@ -331,7 +335,7 @@ class StreetCoSimulation(CoSimulation):
         if self.capture is not None:
             self._capture_lane[vehicle_id] = self.capture.lane_index[lane]
 
-    def _hand_to_sumo(self, agent, front_m: float, speed_mps: float, t_s: float) -> None:
+    def _hand_to_sumo(self, agent: Agent, front_m: float, speed_mps: float, t_s: float) -> None:
         """A vehicle past the outlet enters the exit road on its route to its destination; SUMO drives
         it there (on the exit road in its lane, then as it drives its own: `_past_exit_road`)."""
         vid = agent.vehicle_id
