@@ -46,6 +46,7 @@ def test_every_vehicle_that_asked_to_leave_reaches_its_destination_in_the_town(d
     assert (left.arrival_edge == left.destination).all()
     sc = r["scenario"]
     assert sc["n_reached_destination"] == sc["n_handed_to_streets"] == len(left)
+    assert sc["n_inserted_late"] == ((left.sumo_depart_s > left.outlet_s + 1e-6).sum()) == 0
     assert sc["mean_trip_out_s"] == pytest.approx(left.trip_out_s.mean(), abs=1e-6)
     # by default an arrival drives back to the edge it came from; vehicles parked at the start to an origin
     arrivals = left[left.origin.notna()]

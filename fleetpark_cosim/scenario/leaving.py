@@ -121,7 +121,9 @@ class TripsOut:
         """The summary's trip-out results (s): from the outlet to the destination."""
         out = np.array([t.arrived_s - t.handed_s for t in self.trips.values() if t.arrived_s is not None])
         loss = np.array([v[1] for v in self.sumo.values()])
-        return {"n_handed_to_streets": len(self.trips), "n_reached_destination": len(out),
+        # SUMO inserted these later than they were handed over: the exit road was full back to the outlet
+        late = sum(t.sumo_depart_s is None or t.sumo_depart_s > t.handed_s + 1e-6 for t in self.trips.values())
+        return {"n_handed_to_streets": len(self.trips), "n_reached_destination": len(out), "n_inserted_late": late,
                 "mean_trip_out_s": round(float(out.mean()), 6) if len(out) else None,
                 "max_trip_out_s": round(float(out.max()), 6) if len(out) else None,
                 "mean_trip_out_time_loss_s": round(float(loss.mean()), 3) if len(loss) else None}
