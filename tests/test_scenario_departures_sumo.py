@@ -3,12 +3,14 @@ drives from the lot's exit road through the streets to its destination."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from bodies import overlaps_in_run
+from fleetpark_cosim.cli import main
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
 from fleetpark_cosim.cosim import run_scenario
@@ -22,8 +24,10 @@ TOWN_DAY = CONFIG_DIR / "town_day.toml"
 
 @pytest.fixture(scope="module")
 def day_run(tmp_path_factory) -> tuple[dict, Path]:
+    """`fleetpark run --config configs/town_day.toml`, headless, as a user runs it."""
     out = tmp_path_factory.mktemp("town_day") / "run"
-    return run_scenario(load_config(TOWN_DAY), out), out
+    assert main(["run", "--config", str(TOWN_DAY), "--out", str(out)]) == 0
+    return json.loads((out / "summary.json").read_text()), out
 
 
 def _left(trips: pd.DataFrame) -> pd.DataFrame:
