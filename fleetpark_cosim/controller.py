@@ -258,6 +258,9 @@ class Controller:
         self._tried = 0
         self._stalled_steps = 0
         self._order: CentralOrder | None = None  # a running "central" resolution (deadlock/central.py)
+        # cells of bodies the controller does not move but its vehicles must keep clear of: vehicles
+        # SUMO drives on the exit road past the outlet, inside a wider network (scenario/cosim.py); 0 alone
+        self.outside_bits = 0
 
     # ------------------------------------------------------------------ admission
     def admit(self, vehicle_id: str, index: int, lane: LaneId, pose: ParkPose, s0: float,
@@ -304,6 +307,9 @@ class Controller:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]
         others = union_except(bodies)
+        outside = self.outside_bits
+        if outside:
+            others = [o | outside for o in others]
         out.body_bits = others[0] | bodies[0]
 
         # Algorithm 2's second and third loops in one pass over the priority order: a maneuvering
@@ -353,6 +359,12 @@ class Controller:
         out.reach_bits = reach
         out.reserved_bits = reserved
 
+        if not any(go) and outside:  # every vehicle waits for SUMO's past the outlet: not a deadlock
+            for a in agents:
+                a.wait_steps += 1
+                a.moved_m = a.cmd.moved_m = 0.0
+            out.commands = [a.cmd for a in agents]
+            return out
         if not any(go):
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))

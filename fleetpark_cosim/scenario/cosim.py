@@ -127,6 +127,7 @@ class StreetCoSimulation(CoSimulation):
                                                       prepared.lot_origins[site], cfg.run.seed)
         self._exit_routes: dict[str, list[str]] = {}   # destination -> the route from the exit road there
         self._on_exit_road: set[str] = set()   # handed to SUMO, not yet past the exit road: it keeps its lane
+        self._handed_pose: dict[str, Pose2D] = {}  # where each was handed over (until SUMO inserts it there)
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
         for rec in self.log.records.values():
             rec.arrival_s = None               # set when it reaches the approach
@@ -268,6 +269,8 @@ class StreetCoSimulation(CoSimulation):
             self.trips_out.note(t, streets.departed(), streets.arrived())
         if self._on_exit_road:
             self._past_exit_road()
+        if self.day is not None:
+            self.controller.outside_bits = self._exit_road_bits()
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
         if self.recorder is not None:
@@ -344,6 +347,21 @@ class StreetCoSimulation(CoSimulation):
                             sumo_lane_index(agent.lane), front_m, speed_mps)
         self.trips_out.handed(vid, dest, t_s)
         self._on_exit_road.add(vid)
+        self._handed_pose[vid] = agent.pose()
+
+    def _exit_road_bits(self) -> int:
+        """The grid cells of the vehicles SUMO has (or is about to insert) on the exit road: the lot's
+        leaving vehicles keep clear of them (the exit road may be full back to the outlet)."""
+        trips, poses = self.trips_out.trips, []
+        for vid in self._on_exit_road:
+            inserted = trips[vid].sumo_depart_s is not None
+            poses.append(self.bridge.pose_of(vid) if inserted else self._handed_pose[vid])
+        if not poses:
+            return 0
+        out = 0
+        for bits in self.ctx.grid.bits_of_bodies(np.array([[p.x, p.y, p.heading] for p in poses]), self.shape):
+            out |= bits
+        return out
 
     def _past_exit_road(self) -> None:
         """A vehicle that left the lot keeps its lane on the exit road, where the lot's leaving vehicles
@@ -374,7 +392,7 @@ class StreetCoSimulation(CoSimulation):
 
     def _capture_outside(self, t: float) -> None:
         """As the lot's, but only fleet vehicles that reached the approach, at SUMO's poses, and
-        vehicles that left the lot while they are on its exit road."""
+        vehicles that left the lot while they are on its exit road (or wait to be inserted there)."""
         cap = self.capture
         rows = cap.rows
         leaving, exit_edge, road = self._leaving, self.prefix + EXIT_EDGE, self.streets.road
@@ -382,6 +400,11 @@ class StreetCoSimulation(CoSimulation):
         for vid, _ in self.bridge.outside_distances():
             if (vid in self.at_lot and vid not in leaving) or (vid in leaving and road(vid) == exit_edge):
                 rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
+                n += 1
+        trips = self.trips_out.trips
+        for vid in self._on_exit_road:  # handed over, waiting for SUMO to insert it where it stands
+            if trips[vid].sumo_depart_s is None:
+                rows.append((t, vid, Mode.OUTSIDE, self._handed_pose[vid], EXPLICIT, 0.0))
                 n += 1
         cap.yielding.extend([False] * n)
 
