@@ -16,22 +16,17 @@ library's.
 from __future__ import annotations
 
 import sys
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 from pathlib import Path
 
-import numpy as np
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D
 from ..layout import geometry_hash
 from .cases import ALL_CASES, FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
-from .library import (AUTO, LibraryError, Maneuver, ManeuverInfo, ManeuverLibrary, _build_lock,
-                      _geometry_payload, _metadata)
+from .library import (AUTO, LibraryError, Maneuver, ManeuverLibrary, _build_lock, _geometry_payload,
+                      _metadata, build_all_cases, solve_case)
 from .problem import Limits
-from .scene import optimization_scene
-from .solve import SearchFailed, solve_from
 
 EXIT_KIND = "exit"
 
@@ -55,21 +50,8 @@ def exit_geometry_hash(cfg: ScenarioConfig) -> str:
 def build_exit_case(cfg: ScenarioConfig, case: ManeuverCase) -> Maneuver:
     """Solve one exit case (warm-start search, optimization, checks); raises LibraryError."""
     geo = FrameGeometry.from_config(cfg)
-    start, goal = exit_start_pose(geo, case), exit_end_pose(geo, case, cfg.departures.exit_offset_m)
-    try:
-        sol = solve_from(cfg, geo, start, goal, case.row_sign, optimization_scene(geo, case.row_sign))
-    except SearchFailed as exc:
-        raise LibraryError(f"exit maneuver {case.name}: the warm-start search failed ({exc})") from None
-    ocp = sol.ocp
-    n = len(ocp.controls)
-    t = ocp.h * np.arange(n + 1)
-    steer = np.concatenate([ocp.controls[:, 0], ocp.controls[-1:, 0]])
-    accel = np.concatenate([ocp.controls[:, 1], [0.0]])
-    s = ocp.states
-    info = ManeuverInfo(ocp.status, ocp.success, ocp.iterations, ocp.solve_time_s, ocp.objective,
-                        sol.warm_start_time_s, sol.warm.path.expansions, sol.warm.path.gear_changes,
-                        sol.tightening_m, sol.boundary_m, sol.checks)
-    return Maneuver(case, t, s[:, 0].copy(), s[:, 1].copy(), s[:, 2].copy(), s[:, 3].copy(), steer, accel, info)
+    return solve_case(cfg, geo, case, exit_start_pose(geo, case),
+                      exit_end_pose(geo, case, cfg.departures.exit_offset_m), "exit maneuver")
 
 
 def check_exit(cfg: ScenarioConfig, m: Maneuver) -> CheckReport:
@@ -87,15 +69,7 @@ def _worker(args: tuple[ScenarioConfig, str]) -> Maneuver:
 
 def build_exits(cfg: ScenarioConfig, processes: int | None = None) -> ManeuverLibrary:
     """Solve the 8 exit cases (in parallel processes) into a library of exits."""
-    n = processes if processes is not None else cfg.maneuvers.build_processes
-    if n < 1:
-        raise LibraryError(f"maneuvers.build_processes: must be at least 1, got {n}")
-    jobs = [(cfg, c.name) for c in ALL_CASES]
-    if n == 1:
-        built = [_worker(j) for j in jobs]
-    else:
-        with ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork")) as pool:
-            built = list(pool.map(_worker, jobs))
+    built = build_all_cases(cfg, _worker, processes)
     meta = _metadata(cfg)
     meta["kind"] = EXIT_KIND
     meta["exit_offset_m"] = cfg.departures.exit_offset_m

@@ -20,12 +20,13 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from multiprocessing import get_context
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import casadi as ca
 import numpy as np
 
 from ..config import ScenarioConfig
+from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose, RowSide, geometry_hash
 from .cases import ALL_CASES, FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
@@ -138,11 +139,17 @@ def _geometry_payload(cfg: ScenarioConfig) -> dict:
 def build_case(cfg: ScenarioConfig, case: ManeuverCase) -> Maneuver:
     """Solve one case from scratch (warm-start search, optimization, checks); raises LibraryError."""
     geo = FrameGeometry.from_config(cfg)
-    start, goal = geo.start_pose(case), geo.end_pose_of_case(case)
+    return solve_case(cfg, geo, case, geo.start_pose(case), geo.end_pose_of_case(case), "maneuver")
+
+
+def solve_case(cfg: ScenarioConfig, geo: FrameGeometry, case: ManeuverCase, start: Pose2D, goal: Pose2D,
+               what: str) -> Maneuver:
+    """The maneuver of `case` from start to goal (maneuver frame), solved and checked; `what` names
+    it in the error (a parking or an exit maneuver). Raises LibraryError."""
     try:
         sol = solve_from(cfg, geo, start, goal, case.row_sign, optimization_scene(geo, case.row_sign))
     except SearchFailed as exc:
-        raise LibraryError(f"maneuver {case.name}: the warm-start search failed ({exc})") from None
+        raise LibraryError(f"{what} {case.name}: the warm-start search failed ({exc})") from None
     ocp = sol.ocp
     n = len(ocp.controls)
     t = ocp.h * np.arange(n + 1)
@@ -165,6 +172,21 @@ def check_maneuver(cfg: ScenarioConfig, m: Maneuver) -> CheckReport:
 def _build_worker(args: tuple[ScenarioConfig, str]) -> Maneuver:
     cfg, name = args
     return build_case(cfg, ManeuverCase.from_name(name))
+
+
+def build_all_cases(cfg: ScenarioConfig, worker: Callable[[tuple[ScenarioConfig, str]], Maneuver],
+                    processes: int | None = None) -> list[Maneuver]:
+    """`worker((cfg, case name))` for the 8 cases, in `processes` parallel processes
+    (maneuvers.build_processes by default)."""
+    n = processes if processes is not None else cfg.maneuvers.build_processes
+    if n < 1:
+        raise LibraryError(f"maneuvers.build_processes: must be at least 1, got {n}")
+    jobs = [(cfg, c.name) for c in ALL_CASES]
+    if n == 1:
+        return [worker(j) for j in jobs]
+    # fork: the workers need no re-import and no __main__ guard in the caller's script
+    with ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork")) as pool:
+        return list(pool.map(worker, jobs))
 
 
 @dataclass(frozen=True)
@@ -200,16 +222,7 @@ class ManeuverLibrary:
     @classmethod
     def build(cls, cfg: ScenarioConfig, processes: int | None = None) -> "ManeuverLibrary":
         """Solve all 8 cases (in parallel processes); raises LibraryError if a search fails."""
-        n = processes if processes is not None else cfg.maneuvers.build_processes
-        if n < 1:
-            raise LibraryError(f"maneuvers.build_processes: must be at least 1, got {n}")
-        jobs = [(cfg, c.name) for c in ALL_CASES]
-        if n == 1:
-            built = [_build_worker(j) for j in jobs]
-        else:
-            # fork: the workers need no re-import and no __main__ guard in the caller's script
-            with ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork")) as pool:
-                built = list(pool.map(_build_worker, jobs))
+        built = build_all_cases(cfg, _build_worker, processes)
         return cls({m.case: m for m in built}, library_geometry_hash(cfg), _metadata(cfg))
 
     def failed_cases(self) -> list[ManeuverCase]:
