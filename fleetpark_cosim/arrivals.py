@@ -9,6 +9,7 @@ numbers for paired comparisons).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,10 +45,18 @@ def make_arrivals(cfg: ScenarioConfig, streams: dict[str, np.random.Generator]) 
     lane draws are made in both cases so that 1L and 2L runs of one seed share the other draws.
     """
     arr = cfg.arrivals
-    dt = cfg.timing.dt_s
     n = arr.vehicles
     unit_gaps = streams["arrivals"].exponential(1.0, size=n)
     times = np.cumsum(unit_gaps * arr.mean_headway_s)
+    return arrivals_at(cfg, times, streams)
+
+
+def arrivals_at(cfg: ScenarioConfig, times: Sequence[float], streams: dict[str, np.random.Generator]) -> list[Arrival]:
+    """Vehicles arriving at `times` (s, ascending), rounded up to the step grid (never before the
+    first step, nor before the previous vehicle), with their lanes and poses from the run's streams."""
+    arr = cfg.arrivals
+    dt = cfg.timing.dt_s
+    n = len(times)
     lane_draws = streams["lanes"].random(n)
     pose_draws = streams["poses"].random(n)
     out = []

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .arrivals import STREAMS, Arrival, make_arrivals
+from .arrivals import STREAMS, Arrival, arrivals_at, make_arrivals
 from .config import ConfigError, ScenarioConfig
-from .layout import LaneId, Lot, ParkPose
+from .layout import Lot, ParkPose
 
 DEMAND_STREAMS = ("piecewise_arrivals", "stays", "initial_stays", "initial_poses")
 
@@ -58,23 +58,9 @@ def make_demand_arrivals(cfg: ScenarioConfig, streams: dict[str, np.random.Gener
     """The run's arrivals: the paper's constant-rate process, or the piecewise profile's."""
     if cfg.demand.profile == "constant":
         return make_arrivals(cfg, streams)
-    dem, arr, dt = cfg.demand, cfg.arrivals, cfg.timing.dt_s
-    times = piecewise_times(dem.times_s, dem.rates_per_h, dem.end_s, dstreams["piecewise_arrivals"])
-    n = len(times)
-    lane_draws = streams["lanes"].random(n)
-    pose_draws = streams["poses"].random(n)
-    out: list[Arrival] = []
-    last_step = 0
-    for i in range(n):
-        step = max(math.ceil(times[i] / dt - 1e-9), last_step, 1)  # on the step grid, as make_arrivals
-        last_step = step
-        if cfg.policy.lanes == 1:
-            lane = LaneId.LEFT if cfg.policy.one_lane == cfg.lot.lane_names[0] else LaneId.RIGHT
-        else:
-            lane = LaneId.LEFT if lane_draws[i] < arr.left_lane_probability else LaneId.RIGHT
-        pose = ParkPose.FORWARD if pose_draws[i] < arr.forward_probability else ParkPose.REVERSE
-        out.append(Arrival(f"v{i:03d}", i, round(step * dt, 9), lane, pose))
-    return out
+    dem = cfg.demand
+    return arrivals_at(cfg, piecewise_times(dem.times_s, dem.rates_per_h, dem.end_s, dstreams["piecewise_arrivals"]),
+                       streams)
 
 
 def draw_stays(cfg: ScenarioConfig, kind: str, n: int, rng: np.random.Generator) -> np.ndarray:
