@@ -129,20 +129,9 @@ class CoSimulation:
     def run(self, net) -> None:
         self.bridge = open_lot_sumo(self.cfg, self.ctx.lot, net, self.arrivals, self.cfg.run.seed)
         if self.recorder is not None:
-            # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
-            drawn = {p.spot_id for p in self.day.parked_at_start} if self.day is not None else set()
-            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied - drawn, {}))
+            self._log_static_spots()
         try:
-            n = len(self.arrivals)
-            max_t = self.cfg.timing.max_sim_time_s
-            schedule = self.schedule
-            while self.n_parked < n or (schedule is not None and schedule.open):
-                if self.bridge.time_s >= max_t - 1e-9:
-                    self.status = RunStatus.TIMEOUT
-                    break
-                if self.step():
-                    self.status = RunStatus.STALLED
-                    break
+            self._step_until_done()
         finally:
             self.sim_time_s = self.bridge.time_s
             self.sumo_counters = self.bridge.counters()
@@ -152,6 +141,26 @@ class CoSimulation:
                 self._hand_over_capture()
         for agent in self.controller.agents:  # vehicles still in the lot when the run ended
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+
+    def _log_static_spots(self) -> None:
+        # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
+        drawn = {p.spot_id for p in self.day.parked_at_start} if self.day is not None else set()
+        self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied - drawn, {}))
+
+    def _busy(self) -> bool:
+        """Whether the run has more to do: vehicles still to park, or departures still to come."""
+        return self.n_parked < len(self.arrivals) or (self.schedule is not None and self.schedule.open)
+
+    def _step_until_done(self) -> None:
+        """Steps while the run is busy, until it times out or stalls (its status says which)."""
+        max_t = self.cfg.timing.max_sim_time_s
+        while self._busy():
+            if self.bridge.time_s >= max_t - 1e-9:
+                self.status = RunStatus.TIMEOUT
+                break
+            if self.step():
+                self.status = RunStatus.STALLED
+                break
 
     def step(self) -> bool:
         """One 0.1 s step in the fixed order of the module docstring; True if the run is stalled."""
@@ -241,6 +250,7 @@ class CoSimulation:
         """Allocation mode for vehicles at the takeover line."""
         line_m = self.takeover_m + 1e-9
         for av in self.bridge.due_for_takeover(line_m):
+            self._before_takeover(av.vehicle_id)
             self.bridge.take_over(av.vehicle_id)
             if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
                 self._held.append((av.vehicle_id, av.pose))  # the lot is full: it waits at the line
@@ -248,6 +258,9 @@ class CoSimulation:
                 continue
             self._admit(av.vehicle_id, av.pose, t, events)
         self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+
+    def _before_takeover(self, vehicle_id: str) -> None:
+        """What a vehicle's arrival learns just before it is taken over (a lot alone: nothing)."""
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """Allocation mode for one vehicle at the takeover line, rear axle at `pose`."""

@@ -199,16 +199,7 @@ class StreetCoSimulation(CoSimulation):
     def run(self, net=None) -> None:
         self.begin()
         try:
-            max_t = self.cfg.timing.max_sim_time_s
-            schedule = self.schedule
-            while (self.n_parked < len(self.arrivals) or self.bridge.expected_vehicles() > 0
-                   or (schedule is not None and schedule.open)):
-                if self.bridge.time_s >= max_t - 1e-9:
-                    self.status = RunStatus.TIMEOUT
-                    break
-                if self.step():
-                    self.status = RunStatus.STALLED
-                    break
+            self._step_until_done()
         finally:
             self.sim_time_s = self.bridge.time_s
             self.sumo_counters = self.bridge.counters()
@@ -216,12 +207,14 @@ class StreetCoSimulation(CoSimulation):
             self.end()
         self.read_background(self.fleet)
 
+    def _busy(self) -> bool:
+        """The lot's work, and until the background has left the network."""
+        return super()._busy() or self.bridge.expected_vehicles() > 0
+
     def begin(self, shares: SumoAdapter | None = None) -> None:
         self.bridge = self.open(shares)
         if self.recorder is not None:
-            # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
-            drawn = {p.spot_id for p in self.day.parked_at_start} if self.day is not None else set()
-            self.recorder.log_static(spots_frame(self.ctx.lot, self.occupied - drawn, {}))
+            self._log_static_spots()
             self.recorder.log_streets(self._street_lanes())
 
     def end(self) -> None:
@@ -310,25 +303,15 @@ class StreetCoSimulation(CoSimulation):
         if self.capture is not None:
             self._capture_lane[vid] = self.capture.lane_index[lane]
 
-    def _take_over(self, t: float, events: list[Event]) -> None:
-        """Allocation for vehicles at the takeover line, in the lane SUMO has them in; priority is
-        the order of arrival at the approach. Where the lot may be full, a vehicle waits at the line."""
-        line_m = self.takeover_m + 1e-9
+    def _before_takeover(self, vehicle_id: str) -> None:
+        """Its lane is the one SUMO has it in, its priority its order of arrival at the approach."""
         streets = self.streets
-        for av in self.bridge.due_for_takeover(line_m):
-            vid = av.vehicle_id
-            lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
-                self._approach, self._first_aisle) else self.by_id[vid].lane
-            self.by_id[vid] = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
-            if vid in self.at_lot:
-                streets.drop_lane_request(vid)
-            self.bridge.take_over(vid)
-            if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
-                self._held.append((vid, av.pose))  # the lot is full: it waits at the line
-                self.bridge.place(vid, av.pose, on_lane=True)
-                continue
-            self._admit(vid, av.pose, t, events)
-        self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+        vid = vehicle_id
+        lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
+            self._approach, self._first_aisle) else self.by_id[vid].lane
+        self.by_id[vid] = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
+        if vid in self.at_lot:
+            streets.drop_lane_request(vid)
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
@@ -583,7 +566,7 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
         sim.begin(shares=lead.bridge)
     try:
         max_t = lead.cfg.timing.max_sim_time_s
-        while any(s.n_parked < len(s.arrivals) for s in sims) or any(s.bridge.expected_vehicles() > 0 for s in sims):
+        while any(s._busy() for s in sims):
             if lead.bridge.time_s >= max_t - 1e-9:
                 for s in sims:
                     s.status = RunStatus.TIMEOUT
