@@ -6,12 +6,14 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import Callable
 
 from ..config import load_config
 from ..outdir import ensure_writable_dir
 from ..paths import DEFAULT_CONFIG
 from .export import export_csv
-from .library import LibraryError, ManeuverLibrary, check_maneuver, library_path
+from .checks import CheckReport
+from .library import LibraryError, Maneuver, ManeuverLibrary, check_maneuver, library_path
 
 _HEADER = f"{'case':<24}{'samples':>8}{'duration_s':>11}{'path_m':>8}{'gears':>6}{'clearance_m':>12}  status"
 
@@ -22,36 +24,44 @@ def _row(m, report) -> str:
             f"{m.gear_changes:>6d}{report.min_clearance_m:>12.3f}  {status}")
 
 
-def build_handler(args: argparse.Namespace) -> int:
-    """Solve every case, print the check table, write the library only if every check passes."""
-    cfg = load_config(args.config)
-    t0 = time.perf_counter()
-    lib = ManeuverLibrary.build(cfg)
+def _write_checked(lib: ManeuverLibrary, path: Path, what: str, label: str, t0: float) -> int:
+    """Print a built library's check table; write it only if every check passed (`what` names its
+    maneuvers in the error, `label` the library in the last line)."""
     print(_HEADER)
     for m in lib:
         print(_row(m, m.info.checks))
     failed = lib.failed_cases()
     if failed:
-        raise LibraryError(f"maneuver build failed its checks for {', '.join(c.name for c in failed)}; "
+        raise LibraryError(f"{what} build failed its checks for {', '.join(c.name for c in failed)}; "
                            f"library not written")
-    path = library_path(cfg)
     lib.save(path)
-    print(f"wrote {path} (library {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
+    print(f"wrote {path} ({label} {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
     return 0
+
+
+def _recheck(lib: ManeuverLibrary, check: Callable[[Maneuver], CheckReport], what: str) -> int:
+    """Re-run every check on a stored library and print its table; 1 if any fails."""
+    print(_HEADER)
+    ok = True
+    for m in lib:
+        report = check(m)
+        ok &= report.passed
+        print(_row(m, report))
+    print(f"{what} {lib.library_id}: {'all checks passed' if ok else 'CHECKS FAILED'}")
+    return 0 if ok else 1
+
+
+def build_handler(args: argparse.Namespace) -> int:
+    """Solve every case, print the check table, write the library only if every check passes."""
+    cfg = load_config(args.config)
+    t0 = time.perf_counter()
+    return _write_checked(ManeuverLibrary.build(cfg), library_path(cfg), "maneuver", "library", t0)
 
 
 def check_handler(args: argparse.Namespace) -> int:
     """Re-run every check on the stored library; exit 1 if any fails."""
     cfg = load_config(args.config)
-    lib = ManeuverLibrary.load(cfg)
-    print(_HEADER)
-    ok = True
-    for m in lib:
-        report = check_maneuver(cfg, m)
-        ok &= report.passed
-        print(_row(m, report))
-    print(f"library {lib.library_id}: {'all checks passed' if ok else 'CHECKS FAILED'}")
-    return 0 if ok else 1
+    return _recheck(ManeuverLibrary.load(cfg), lambda m: check_maneuver(cfg, m), "library")
 
 
 def build_exits_handler(args: argparse.Namespace) -> int:
@@ -60,18 +70,7 @@ def build_exits_handler(args: argparse.Namespace) -> int:
 
     cfg = load_config(args.config)
     t0 = time.perf_counter()
-    lib = build_exits(cfg)
-    print(_HEADER)
-    for m in lib:
-        print(_row(m, m.info.checks))
-    failed = lib.failed_cases()
-    if failed:
-        raise LibraryError(f"exit maneuver build failed its checks for {', '.join(c.name for c in failed)}; "
-                           f"library not written")
-    path = exit_library_path(cfg)
-    lib.save(path)
-    print(f"wrote {path} (exit library {lib.library_id}, {time.perf_counter() - t0:.1f} s)")
-    return 0
+    return _write_checked(build_exits(cfg), exit_library_path(cfg), "exit maneuver", "exit library", t0)
 
 
 def check_exits_handler(args: argparse.Namespace) -> int:
@@ -79,15 +78,7 @@ def check_exits_handler(args: argparse.Namespace) -> int:
     from .exits import check_exit, load_exits
 
     cfg = load_config(args.config)
-    lib = load_exits(cfg)
-    print(_HEADER)
-    ok = True
-    for m in lib:
-        report = check_exit(cfg, m)
-        ok &= report.passed
-        print(_row(m, report))
-    print(f"exit library {lib.library_id}: {'all checks passed' if ok else 'CHECKS FAILED'}")
-    return 0 if ok else 1
+    return _recheck(load_exits(cfg), lambda m: check_exit(cfg, m), "exit library")
 
 
 def export_handler(args: argparse.Namespace) -> int:
