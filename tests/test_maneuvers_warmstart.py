@@ -1,4 +1,4 @@
-"""The warm-start search checks nodes in batches: the same search as checking one node at a time."""
+"""The warm-start search: batched checks give the search of single checks, and its heuristic's free space is exact."""
 
 from __future__ import annotations
 
@@ -68,3 +68,37 @@ def test_batched_checks_give_the_search_of_single_checks(searches, monkeypatch) 
     kinds = [o[0] for o in outcomes[1]]
     assert "found" in kinds
     assert ("failed", "the search space was exhausted without reaching the goal") in outcomes[1]
+
+
+def _clearance_reference(p: np.ndarray, scene) -> float:
+    """Signed distance of point p to the nearest obstacle (negative inside), one obstacle at a time."""
+    d = min((hp.b - float(np.dot(hp.a, p)) for hp in scene.half_planes), default=np.inf)
+    for poly in scene.polygons:
+        edges = [(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
+        inside = max(float(np.dot(p - a, np.array([(b - a)[1], -(b - a)[0]]) / np.linalg.norm(b - a)))
+                     for a, b in edges)
+        if inside < 0:
+            d = min(d, inside)
+            continue
+        for a, b in edges:
+            t = min(max(float(np.dot(p - a, b - a) / np.dot(b - a, b - a)), 0.0), 1.0)
+            d = min(d, float(np.linalg.norm(p - (a + t * (b - a)))))
+    return d
+
+
+def test_the_heuristic_free_space_is_the_points_clear_of_every_obstacle(searches) -> None:
+    """`_points_clear` measures a polygon only from the points near it: the same answer as measuring
+    every point against every obstacle, on points of the two re-plans' scenes and at the clearance
+    the heuristic uses, a negative one and none."""
+    rng = np.random.default_rng(3)
+    for args, _ in searches:
+        scene = args[2]
+        corners = np.concatenate([np.asarray(p) for p in scene.polygons])
+        near = corners[rng.integers(len(corners), size=300)] + rng.normal(scale=0.7, size=(300, 2))
+        wide = rng.uniform(corners.min(axis=0) - 8.0, corners.max(axis=0) + 8.0, size=(300, 2))
+        points = np.concatenate([near, wide])
+        reference = np.array([_clearance_reference(p, scene) for p in points])
+        for clearance in (0.6, 0.0, -0.1):
+            clear = warmstart._points_clear(points, scene, clearance)
+            np.testing.assert_array_equal(clear, reference >= clearance)
+            assert clear.any() and not clear.all()

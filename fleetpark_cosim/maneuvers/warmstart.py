@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from itertools import compress
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,10 +132,9 @@ class CollisionChecker:
         c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
         half_l, hw, off = s.length_m / 2.0, s.half_width_m, s.center_offset_m
         cx, cy = poses[:, 0] + off * c, poses[:, 1] + off * sn     # body centre
-        ok = np.ones(len(poses), dtype=bool)
         q = self.n_axes
         if not q:
-            return ok
+            return np.ones(len(poses), dtype=bool)
         proj = self.rx * c + self.ry * sn                            # (rows, P): every row on the body's u
         # the body's half extent along each axis, and its centre's projection on it: (axes, P)
         along = np.abs(proj[:q]) * half_l
@@ -142,7 +142,9 @@ class CollisionChecker:
         centre = self.ax * cx + self.ay * cy
         j = self.n_hp
         if j:
-            ok &= (centre[:j] + along[:j] + across[:j] <= self.hp_b).all(axis=0)
+            ok = (centre[:j] + along[:j] + across[:j] <= self.hp_b).all(axis=0)
+        else:
+            ok = np.ones(len(poses), dtype=bool)
         if self.n_poly:
             m, n_p = self.n_poly, len(poses)
             bc, ext = centre[j:], along[j:] + across[j:]
@@ -168,20 +170,31 @@ def collision_free(poses: np.ndarray, scene: Scene, shape: VehicleShape, extra_m
     return ok
 
 
-def _point_clearance(points: np.ndarray, scene: Scene) -> np.ndarray:
-    """Signed distance (m) of points (P, 2) to the nearest obstacle (negative inside)."""
-    d = np.full(len(points), np.inf)
+def _points_clear(points: np.ndarray, scene: Scene, clearance: float) -> np.ndarray:
+    """Boolean (P,): each point (P, 2) is at least `clearance` (m) from every obstacle (inside: negative).
+
+    A polygon is measured only from the points in its bounding box grown by the clearance (a point
+    outside it is farther than that from the polygon); those points get the same arithmetic as if
+    every point were measured, so the answer is the same, at a fraction of the cost.
+    """
+    ok = np.ones(len(points), dtype=bool)
     for hp in scene.half_planes:
-        d = np.minimum(d, hp.b - points @ np.asarray(hp.a))
+        ok &= hp.b - points @ np.asarray(hp.a) >= clearance
+    reach = max(clearance, 0.0) + 1e-9
     for poly in scene.polygons:
+        (x0, y0), (x1, y1) = poly.min(axis=0) - reach, poly.max(axis=0) + reach
+        near = np.flatnonzero((points[:, 0] >= x0) & (points[:, 0] <= x1) & (points[:, 1] >= y0) & (points[:, 1] <= y1))
+        if not len(near):
+            continue
+        pts = points[near]
         e = np.roll(poly, -1, axis=0) - poly
         n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.linalg.norm(e, axis=1)[:, None]
-        inside = ((points[:, None, :] - poly[None]) * n[None]).sum(-1).max(axis=1)
+        inside = ((pts[:, None, :] - poly[None]) * n[None]).sum(-1).max(axis=1)
         ab = e[None]
-        t = np.clip(((points[:, None, :] - poly[None]) * ab).sum(-1) / (e * e).sum(-1)[None], 0, 1)
-        dist = np.linalg.norm(points[:, None, :] - (poly[None] + t[..., None] * ab), axis=-1).min(axis=1)
-        d = np.minimum(d, np.where(inside < 0, inside, dist))
-    return d
+        t = np.clip(((pts[:, None, :] - poly[None]) * ab).sum(-1) / (e * e).sum(-1)[None], 0, 1)
+        dist = np.linalg.norm(pts[:, None, :] - (poly[None] + t[..., None] * ab), axis=-1).min(axis=1)
+        ok[near] &= np.where(inside < 0, inside, dist) >= clearance
+    return ok
 
 
 class _Heuristic:
@@ -194,7 +207,7 @@ class _Heuristic:
         gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny), indexing="ij")
         pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
         r = min(shape.half_width_m, shape.rear_m)
-        free = (_point_clearance(pts, scene) >= r - res).reshape(nx, ny)
+        free = _points_clear(pts, scene, r - res).reshape(nx, ny)
         gi, gj = self._cell(goal.x, goal.y)
         gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
         free[gi, gj] = True
@@ -256,6 +269,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     prim_steer = np.concatenate([steer_set, steer_set])
     prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
     templ = _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)  # (n_prim, n_sub, 3)
+    prim_indices = range(len(templ))
     start_arr = np.array([[start.x, start.y, start.heading]])
     search_check = CollisionChecker(scene, shape, st.extra_margin_m)
     final_check = CollisionChecker(scene, shape, 0.0)
@@ -302,15 +316,13 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     # not depend on the others in its batch, so the search is the same as checking one at a time.
     checked: dict[int, tuple[np.ndarray, list[int], list]] = {}
 
-    def live(i: int) -> bool:
-        return i not in checked and best_g.get(nodes[i][7], math.inf) >= g_of[i] - 1e-9
-
     def check_batch(first: int) -> None:
         batch = [first]
         for _, i in heap[:CHECK_BATCH * 2]:
             if len(batch) == CHECK_BATCH:
                 break
-            if i != first and live(i):
+            # live: not checked yet, and still the best way known to its lattice cell
+            if i != first and i not in checked and best_g.get(nodes[i][7], math.inf) >= g_of[i] - 1e-9:
                 batch.append(i)
         n = len(batch)
         xs = np.array([nodes[i][0] for i in batch])[:, None, None]
@@ -325,13 +337,16 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         ok = search_check.free(arcs.reshape(-1, 3)).reshape(arcs.shape[:3]).all(2)
         ends = arcs[:, :, -1].tolist()
         for j, (i, row) in enumerate(zip(batch, ok.tolist())):
-            checked[i] = (arcs[j], [p for p, free in enumerate(row) if free], ends[j])
+            checked[i] = (arcs[j], list(compress(prim_indices, row)), ends[j])
 
+    # what the loop reads per primitive, bound to locals (faster to read than attributes or globals)
+    inf, floor, isfinite, get_best = math.inf, math.floor, math.isfinite, best_g.get
+    steer_change_cost, gear_change_cost = st.steer_change_cost_m, st.gear_change_cost_m
     while heap:
         _, idx = heapq.heappop(heap)
         x, y, th, gear, steer, _, _, k = nodes[idx]
         g = g_of[idx]
-        if best_g.get(k, math.inf) < g - 1e-9:
+        if get_best(k, inf) < g - 1e-9:
             continue
         expansions += 1
         if expansions > st.max_expansions:
@@ -350,21 +365,21 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         for p in free_prims:
             nx_, ny_, nth = ends[p]
             pg = gear_of[p]
-            cost = base_cost[p] + st.steer_change_cost_m * abs(steer_of[p] - steer) / max_steer
+            cost = base_cost[p] + steer_change_cost * abs(steer_of[p] - steer) / max_steer
             if gear != 0 and pg != gear:
-                cost += st.gear_change_cost_m
+                cost += gear_change_cost
             ng = g + cost
-            k = (math.floor(nx_ * inv_xy + 0.5), math.floor(ny_ * inv_xy + 0.5),
-                 math.floor(((nth + pi) % tau - pi) * inv_th + 0.5) % bins)
-            if ng >= best_g.get(k, math.inf) - 1e-9:
+            k = (floor(nx_ * inv_xy + 0.5), floor(ny_ * inv_xy + 0.5),
+                 floor(((nth + pi) % tau - pi) * inv_th + 0.5) % bins)
+            if ng >= get_best(k, inf) - 1e-9:
                 continue
             # both terms are lower bounds of the remaining path length: the point-robot distance, and
             # the arc length needed to turn the remaining heading at the minimum radius
-            i, j = int(round((nx_ - h_x0) / h_res)), int(round((ny_ - h_y0) / h_res))
+            i, j = round((nx_ - h_x0) / h_res), round((ny_ - h_y0) / h_res)
             if not (0 <= i < h_ni and 0 <= j < h_nj):
                 continue
             hh = max(h_rows[i][j], r_min * abs((nth - goal_h + pi) % tau - pi))
-            if not math.isfinite(hh):
+            if not isfinite(hh):
                 continue
             best_g[k] = ng
             nodes.append((nx_, ny_, nth, pg, steer_of[p], idx, arcs[p], k))
