@@ -173,9 +173,12 @@ class ManeuverConfig:
                                          # (its default); an iteration that needs more goes to the
                                          # restoration phase. 1e10 ends the rare diverging solves sooner,
                                          # but changes some re-plans' outcomes (docs/maneuvers.md)
-    replan_max_multiplier: float = 1e10  # a re-plan's IPOPT solve whose largest constraint multiplier passes
-                                         # this is diverging and fails at once (the successful re-plans
-                                         # measured stayed below 7e4; docs/maneuvers.md)
+    replan_max_multiplier: float = 1e9   # a re-plan's IPOPT solve whose largest constraint multiplier passes
+                                         # this is diverging and fails at once (no successful re-plan of the
+                                         # two measured grids passed 4.5e7; docs/maneuvers.md)
+    replan_max_resto_iter: int = 40      # a re-plan's IPOPT solve that stays this many successive iterations
+                                         # in the restoration phase fails (the successful ones of those grids
+                                         # stayed at most 23; docs/maneuvers.md)
     corridor_half_length_m: float = 10.0  # a maneuver's body stays within this distance (m) along the
                                           # aisle of the target spot's centre
     min_samples: int = 50                # samples per maneuver are chosen from the warm start's duration,
@@ -584,6 +587,8 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
     _positive("maneuvers.replan_max_hessian_perturbation", man.replan_max_hessian_perturbation)
     _positive("maneuvers.replan_max_multiplier", man.replan_max_multiplier)
+    if man.replan_max_resto_iter < 1:
+        raise ConfigError(f"maneuvers.replan_max_resto_iter: must be at least 1, got {man.replan_max_resto_iter}")
     if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
         raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
     for i, step in enumerate(cfg.deadlock.resolve):

@@ -48,6 +48,7 @@ def test_paper_config_holds_the_spec_values():
      "maneuvers.replan_max_hessian_perturbation: must be positive, got 0.0"),
     ("maneuvers", "replan_max_hessian_perturbation", float("inf"),
      "maneuvers.replan_max_hessian_perturbation: expected a finite number, got inf"),
+    ("maneuvers", "replan_max_resto_iter", 0, "maneuvers.replan_max_resto_iter: must be at least 1, got 0"),
     ("maneuvers", "replan_time_limit_s", 10.0, "unknown key 'maneuvers.replan_time_limit_s'"),
 ])
 def test_bad_values_name_their_key(section, key, value, needle):

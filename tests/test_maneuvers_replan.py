@@ -114,12 +114,13 @@ def test_the_iteration_budget_decides_not_the_clock(world):
     np.testing.assert_array_equal(a.poses, b.poses)
 
 
-def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch):
-    """maneuvers.replan_max_hessian_perturbation reaches IPOPT's options (the library keeps IPOPT's default)."""
+def test_replan_hands_its_hessian_regularization_and_restoration_caps_to_ipopt(world, monkeypatch):
+    """maneuvers.replan_max_hessian_perturbation and replan_max_resto_iter reach IPOPT's options (the
+    library keeps IPOPT's defaults)."""
     replan_module = importlib.import_module("fleetpark_cosim.maneuvers.replan")  # the package exports the function
 
     cfg, lot, _ = world
-    cfg = cfg.with_overrides(maneuvers={"replan_max_hessian_perturbation": 1e9})
+    cfg = cfg.with_overrides(maneuvers={"replan_max_hessian_perturbation": 1e9, "replan_max_resto_iter": 17})
     seen = []
 
     def capture(*args, options, **kwargs):
@@ -132,7 +133,9 @@ def test_replan_hands_its_hessian_regularization_cap_to_ipopt(world, monkeypatch
     assert not res.ok and "stop here" in res.reason
     assert seen[0].max_hessian_perturbation == 1e9 and seen[0].max_iter == 50
     assert seen[0].ipopt()["ipopt.max_hessian_perturbation"] == 1e9
+    assert seen[0].ipopt()["ipopt.max_resto_iter"] == 17
     assert SolverOptions().ipopt()["ipopt.max_hessian_perturbation"] == 1e20
+    assert SolverOptions().ipopt()["ipopt.max_resto_iter"] == 3000000
 
 
 # A deadlocked vehicle of FS(17), 2L, 1/lambda = 4 s, seed 1802160804, and the grid boxes of the 21
@@ -182,13 +185,13 @@ def test_a_replan_is_the_same_whatever_openblas_thread_count_the_environment_set
 
 def test_a_solve_whose_multipliers_pass_the_limit_ends_as_diverging(world):
     """maneuvers.replan_max_multiplier: the same re-plan succeeds under the default limit (its
-    multipliers stay far below 1e10) and stops as diverging at its first iterate above a limit of 1."""
+    multipliers stay far below 1e9) and stops as diverging at its first iterate above a limit of 1."""
     cfg, lot, lib = world
     spot = lot.spot_at("far", 6, 1)
     m = lib.get(ManeuverCase(LaneId.LEFT, spot.row_side(LaneId.LEFT), ParkPose.REVERSE))
     start = Pose2D(*place_maneuver(m, lot, spot)[20])
     other = _other_car(cfg, lot, spot, LaneId.RIGHT, 9.0)
-    assert cfg.maneuvers.replan_max_multiplier == 1e10
+    assert cfg.maneuvers.replan_max_multiplier == 1e9
     ok = replan(cfg, lot, start, spot, ParkPose.FORWARD, [other], max_iter=cfg.maneuvers.replan_max_iter)
     assert ok.ok, ok.reason
     tight = cfg.with_overrides(maneuvers={"replan_max_multiplier": 1.0})

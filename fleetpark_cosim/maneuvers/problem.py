@@ -46,6 +46,7 @@ class SolverOptions:
     max_iter: int = 3000
     max_wall_time_s: float = 1e6        # IPOPT's own wall-clock limit: effectively none (work is bounded by max_iter)
     max_hessian_perturbation: float = 1e20  # IPOPT's largest inertia-correction regularization (its default)
+    max_resto_iter: int = 3000000       # successive iterations in IPOPT's restoration phase (its default)
     h_min_s: float = 0.02               # bounds of the sampling time
     h_max_s: float = 1.0
 
@@ -53,7 +54,8 @@ class SolverOptions:
         return {"ipopt.tol": self.tol, "ipopt.constr_viol_tol": self.constr_viol_tol,
                 "ipopt.acceptable_tol": self.acceptable_tol, "ipopt.max_iter": self.max_iter,
                 "ipopt.max_wall_time": self.max_wall_time_s,
-                "ipopt.max_hessian_perturbation": self.max_hessian_perturbation, "ipopt.print_level": 0,
+                "ipopt.max_hessian_perturbation": self.max_hessian_perturbation,
+                "ipopt.max_resto_iter": self.max_resto_iter, "ipopt.print_level": 0,
                 "ipopt.sb": "yes", "print_time": False}
 
 
@@ -132,8 +134,8 @@ class _DivergenceStop(ca.Callback):
     """IPOPT iteration callback: stop (status User_Requested_Stop) once the largest constraint
     multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
     same iteration on every machine. In the diverging re-plans of docs/maneuvers.md the multipliers
-    climb from 1e7 to 1e15 in four iterations, right before IPOPT's inertia correction spends tens of
-    seconds in one iteration; the successful re-plans measured stayed below 7e4."""
+    climb past 1e10 within a few iterations, right before IPOPT's inertia correction spends seconds
+    in one iteration; no successful re-plan measured passed 4.5e7."""
 
     def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
         ca.Callback.__init__(self)

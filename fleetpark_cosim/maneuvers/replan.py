@@ -6,7 +6,8 @@ stand (v = 0) at its start pose, as it does in a deadlock. The work is bounded b
 wall time (the search's expansions, IPOPT's iterations, the refinement re-solves), so a re-plan
 gives the same answer on any machine under any load. `maneuvers.replan_max_hessian_perturbation`
 caps IPOPT's inertia-correction regularization: an iteration that needs more goes to the
-restoration phase.
+restoration phase; `maneuvers.replan_max_multiplier` and `maneuvers.replan_max_resto_iter` end a
+solve that diverges or stays in the restoration phase (both fail fast).
 """
 
 from __future__ import annotations
@@ -106,7 +107,8 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
     try:
         sol = solve_from(cfg, geo, local_start, goal, row_sign, scene, polys, search=REPLAN_SEARCH,
                          options=SolverOptions(h_max_s=REPLAN_H_MAX_S, max_iter=max_iter,
-                                               max_hessian_perturbation=cfg.maneuvers.replan_max_hessian_perturbation),
+                                               max_hessian_perturbation=cfg.maneuvers.replan_max_hessian_perturbation,
+                                               max_resto_iter=cfg.maneuvers.replan_max_resto_iter),
                          initial_tightening_m=INITIAL_TIGHTENING_M, initial_boundary_m=INITIAL_BOUNDARY_M,
                          # a diverging solve fails at once; the next resolution (central) takes over
                          max_multiplier=cfg.maneuvers.replan_max_multiplier,
