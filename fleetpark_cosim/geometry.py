@@ -119,6 +119,18 @@ def any_polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> boo
     """
     if len(a) == 0 or len(b) == 0:
         return False
+    # Only polygons whose circumscribed circles (about their vertex means) meet can overlap: the
+    # others are apart by more than tol, so the test below would find them separated. Testing
+    # only the rows and columns with such a pair gives the same answer with fewer pairs (a swept
+    # body of some 60 poses against the few vehicles next to it).
+    ca, cb = a.mean(axis=1), b.mean(axis=1)
+    ra = np.sqrt(((a - ca[:, None]) ** 2).sum(axis=2)).max(axis=1)
+    rb = np.sqrt(((b - cb[:, None]) ** 2).sum(axis=2)).max(axis=1)
+    gap = np.hypot(ca[:, None, 0] - cb[None, :, 0], ca[:, None, 1] - cb[None, :, 1]) - ra[:, None] - rb[None, :]
+    may = gap <= 1e-6
+    if not may.any():
+        return False
+    a, b = a[may.any(axis=1)], b[may.any(axis=0)]
     separated = _separated_on_normals_of(a, b, tol) | _separated_on_normals_of(b, a, tol).T
     return not bool(separated.all())
 

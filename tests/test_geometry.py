@@ -36,3 +36,21 @@ def test_no_polygons_on_either_side_is_no_overlap() -> None:
     one = Rect(0.0, 1.0, 0.0, 1.0).corners()[None]
     assert not any_polygons_overlap(one[:0], one)
     assert not any_polygons_overlap(one, one[:0])
+
+
+def test_a_swept_body_against_bodies_near_and_far_agrees_with_the_pairwise_test() -> None:
+    """60 poses along an arc (a swept body, as the "proceed" resolution checks) against bodies
+    scattered around it: only pairs whose circumscribed circles meet are tested exactly, with the
+    same answer as testing every pair."""
+    rng = np.random.default_rng(11)
+    t = np.linspace(0.0, 6.0, 60)
+    swept = body_corners(5.0 + t, 5.0 + 0.3 * t, np.full(60, 0.3), SHAPE)
+    outcomes = set()
+    for _ in range(300):
+        nb = int(rng.integers(1, 8))
+        b = body_corners(rng.uniform(0, 18, nb), rng.uniform(0, 12, nb), rng.uniform(-3.2, 3.2, nb), SHAPE)
+        expected = any(polygons_overlap(p, q) for p in swept for q in b)
+        assert any_polygons_overlap(swept, b) == expected
+        assert any_polygons_overlap(b, swept) == expected
+        outcomes.add(expected)
+    assert outcomes == {True, False}
