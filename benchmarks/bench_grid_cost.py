@@ -6,33 +6,58 @@
 From DIR's results table: per-run worker wall time p50 / p99 / max and the runs above 10 s; the
 projection of the paper's full sweep (52,800 runs: 2200 per RS setting, 100 per IS / FS setting)
 as each setting's mean worker time times its run count, in core-hours and in hours on --workers
-workers. Then, for --alone-runs runs of every setting, SUMO alone (the same arrivals through the
-same network, nobody taking over; what `fleetpark bench` compares against) in this process: the
-ratio of those runs' mean worker time to SUMO alone's mean wall time. Run it on an idle machine.
+workers.
+
+Then the ratio to SUMO alone (the same arrivals through the same network, nobody taking over; what
+`fleetpark bench` compares against), for --alone-runs runs of every setting. Each of those runs is
+timed twice in --workers worker processes, as a sweep's worker times it (from its spec to its
+summary, setup included): once co-simulated and once with SUMO alone, the two jobs of a run
+queued next to each other. Both sides then see the same machine: the same number of busy
+processes (on this 2-core machine a second busy process slows a run by 10-14 %), the same caches
+warm, and the same moment's load. The ratio is the co-simulated runs' mean time over SUMO
+alone's. Run it on an idle machine.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import time
 
 import numpy as np
 
 from fleetpark_cosim.arrivals import make_arrivals, run_streams
 from fleetpark_cosim.context import context_for
+from fleetpark_cosim.paths import CONFIG_DIR
 from fleetpark_cosim.sumo.alone import run_sumo_alone
 from fleetpark_cosim.sumo.network import ensure_network
 from fleetpark_cosim.sweep import load_sweep_config, read_results
-from fleetpark_cosim.paths import CONFIG_DIR
+from fleetpark_cosim.sweep.runner import execute
+from fleetpark_cosim.sweep.spec import RunSpec
 
 PAPER_RUNS = {"rs": 2200, "is": 100, "fs": 100}
+
+
+def timed_job(job: tuple[str, RunSpec]) -> tuple[str, str, float, int]:
+    """(mode, run key, wall time from spec to summary, deadlocks): a co-simulated run, or SUMO alone."""
+    mode, spec = job
+    start = time.perf_counter()
+    deadlocks = 0
+    if mode == "cosim":
+        deadlocks = int(execute(spec)["results"]["deadlocks"])
+    else:
+        cfg = spec.config()
+        ctx = context_for(cfg)
+        net = ensure_network(cfg, ctx.lot)
+        run_sumo_alone(cfg, ctx.lot, net, make_arrivals(cfg, run_streams(cfg.run.seed)), cfg.run.seed)
+    return mode, spec.key, time.perf_counter() - start, deadlocks
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep_dir")
-    parser.add_argument("--alone-runs", type=int, default=2, help="runs per setting timed with SUMO alone")
-    parser.add_argument("--workers", type=int, default=2, help="workers of the projected wall time")
+    parser.add_argument("--alone-runs", type=int, default=2, help="runs per setting timed against SUMO alone")
+    parser.add_argument("--workers", type=int, default=2, help="worker processes (and of the projected wall time)")
     parser.add_argument("--config", default=str(CONFIG_DIR / "paper_sweep.toml"), help="the sweep's file")
     args = parser.parse_args()
     df = read_results(args.sweep_dir)
@@ -44,26 +69,28 @@ def main() -> None:
     core_s = sum(PAPER_RUNS[p] * m for p, m in zip(per_setting["policy"], per_setting["worker_wall_s"]))
     print(f"paper sweep ({sum(PAPER_RUNS[p] for p in per_setting['policy'])} runs) projected: "
           f"{core_s / 3600:.2f} core-hours, {core_s / 3600 / args.workers:.2f} h with {args.workers} workers")
-    base = load_sweep_config(args.config).load_base()
-    sample = df.sort_values("run_index").groupby("setting_key").head(args.alone_runs)
-    alone, cosim, calm = [], [], []
-    for row in sample.itertuples():
-        cfg = base.with_overrides(policy={"name": row.policy, "dp": int(row.dp) if row.dp == row.dp else 0,
-                                          "lanes": int(row.lanes)},
-                                  arrivals={"mean_headway_s": float(row.mean_headway_s)}, run={"seed": int(row.seed)})
-        ctx = context_for(cfg)
-        net = ensure_network(cfg, ctx.lot)
-        t0 = time.perf_counter()
-        run_sumo_alone(cfg, ctx.lot, net, make_arrivals(cfg, run_streams(cfg.run.seed)), cfg.run.seed)
-        alone.append(time.perf_counter() - t0)
-        cosim.append(row.worker_wall_s)
-        calm.append(row.deadlocks == 0)
-    cosim, alone, calm = np.array(cosim), np.array(alone), np.array(calm)
-    print(f"{len(sample)} runs ({args.alone_runs} per setting): mean worker time {cosim.mean():.3f} s, SUMO alone "
-          f"{alone.mean():.3f} s on the same arrivals: ratio {cosim.mean() / alone.mean():.2f}; median of the "
-          f"per-run ratios {np.median(cosim / alone):.2f}; the {int(calm.sum())} runs without a deadlock "
-          f"{cosim[calm].mean() / alone[calm].mean():.2f}, the {int((~calm).sum())} with one "
-          f"{cosim[~calm].mean() / alone[~calm].mean():.2f}")
+
+    sweep = load_sweep_config(args.config)
+    wanted = set(df.sort_values("run_index").groupby("setting_key").head(args.alone_runs)["run_key"])
+    specs = [s for s in sweep.grid.run_specs(sweep.load_base()) if s.key in wanted]
+    jobs = [(mode, s) for s in specs for mode in ("cosim", "alone")]
+    times: dict[str, dict[str, float]] = {"cosim": {}, "alone": {}}
+    deadlocks: dict[str, int] = {}
+    with mp.get_context("spawn").Pool(args.workers) as pool:
+        for mode, key, wall, n in pool.imap_unordered(timed_job, jobs):
+            times[mode][key] = wall
+            if mode == "cosim":
+                deadlocks[key] = n
+    keys = sorted(times["cosim"])
+    cosim = np.array([times["cosim"][k] for k in keys])
+    alone = np.array([times["alone"][k] for k in keys])
+    calm = np.array([deadlocks[k] == 0 for k in keys])
+    recorded = df.set_index("run_key").loc[keys, "worker_wall_s"].to_numpy(float)
+    print(f"{len(keys)} runs ({args.alone_runs} per setting) on {args.workers} workers: mean time co-simulated "
+          f"{cosim.mean():.3f} s (the sweep recorded {recorded.mean():.3f} s), SUMO alone {alone.mean():.3f} s: "
+          f"ratio {cosim.mean() / alone.mean():.2f}; median of the per-run ratios {np.median(cosim / alone):.2f}; "
+          f"the {int(calm.sum())} runs without a deadlock {cosim[calm].mean() / alone[calm].mean():.2f}, the "
+          f"{int((~calm).sum())} with one {cosim[~calm].mean() / alone[~calm].mean():.2f}")
 
 
 if __name__ == "__main__":
