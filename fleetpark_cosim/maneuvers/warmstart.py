@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import heapq
 import math
-from itertools import compress
 from dataclasses import dataclass
+from itertools import compress
 
 import numpy as np
 
@@ -171,7 +171,8 @@ def collision_free(poses: np.ndarray, scene: Scene, shape: VehicleShape, extra_m
 
 
 def _points_clear(points: np.ndarray, scene: Scene, clearance: float) -> np.ndarray:
-    """Boolean (P,): each point (P, 2) is at least `clearance` (m) from every obstacle (inside: negative).
+    """Boolean (P,): each point (P, 2) is at least `clearance` (m) from every obstacle (a point inside
+    one is at a negative distance from it).
 
     A polygon is measured only from the points in its bounding box grown by the clearance (a point
     outside it is farther than that from the polygon); those points get the same arithmetic as if
