@@ -15,17 +15,15 @@ library's.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
-
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D
 from ..layout import geometry_hash
-from .cases import ALL_CASES, FrameGeometry, ManeuverCase
+from .cases import FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
-from .library import (AUTO, LibraryError, Maneuver, ManeuverLibrary, _build_lock, _geometry_payload,
-                      _metadata, build_all_cases, solve_case)
+from .library import (AUTO, LibraryError, Maneuver, ManeuverLibrary, _geometry_payload, _metadata,
+                      build_all_cases, build_if_missing, check_built, solve_case)
 from .problem import Limits
 
 EXIT_KIND = "exit"
@@ -88,27 +86,13 @@ def exit_library_path(cfg: ScenarioConfig) -> Path:
 def load_exits(cfg: ScenarioConfig) -> ManeuverLibrary:
     """The exit library of cfg, refused unless built for its geometry ("auto": built on first use)."""
     path = exit_library_path(cfg)
-    if cfg.departures.exit_library == AUTO and not path.is_file():
-        with _build_lock(path):
-            if not path.is_file():
-                print(f"building the exit maneuvers for geometry {exit_geometry_hash(cfg)} into {path}",
-                      file=sys.stderr)
-                built = build_exits(cfg)
-                failed = built.failed_cases()
-                if failed:
-                    raise LibraryError(f"exit maneuver build failed its checks for "
-                                       f"{', '.join(c.name for c in failed)}; library not written")
-                built.save(path)
+    if cfg.departures.exit_library == AUTO:
+        build_if_missing(path, lambda: build_exits(cfg), "the exit maneuvers", exit_geometry_hash(cfg),
+                         "exit maneuver")
     lib = ManeuverLibrary.read(path)
-    expected = exit_geometry_hash(cfg)
     if lib.metadata.get("kind") != EXIT_KIND:
         raise LibraryError(f"{path}: not an exit maneuver library; run `fleetpark maneuvers build-exits`")
-    if lib.geometry_hash != expected:
-        raise LibraryError(f"{path}: built for geometry {lib.geometry_hash}, the config has {expected}; "
-                           f"run `fleetpark maneuvers build-exits` to rebuild it")
-    missing = [c.name for c in ALL_CASES if c not in lib.maneuvers]
-    if missing:
-        raise LibraryError(f"{path}: missing exit cases {', '.join(missing)}; run `fleetpark maneuvers build-exits`")
+    check_built(lib, path, exit_geometry_hash(cfg), "build-exits", "exit cases")
     return lib
 
 

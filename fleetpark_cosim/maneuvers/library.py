@@ -273,25 +273,11 @@ class ManeuverLibrary:
         there is none yet (under a lock, so that concurrent runs build it once).
         """
         path = library_path(cfg)
-        if cfg.maneuvers.library == AUTO and not path.is_file():
-            with _build_lock(path):
-                if not path.is_file():
-                    print(f"building the maneuver library for geometry {library_geometry_hash(cfg)} "
-                          f"into {path}", file=sys.stderr)
-                    built = cls.build(cfg)
-                    failed = built.failed_cases()
-                    if failed:
-                        raise LibraryError(f"maneuver build failed its checks for "
-                                           f"{', '.join(c.name for c in failed)}; library not written")
-                    built.save(path)
+        if cfg.maneuvers.library == AUTO:
+            build_if_missing(path, lambda: cls.build(cfg), "the maneuver library", library_geometry_hash(cfg),
+                             "maneuver")
         lib = cls.read(path)
-        expected = library_geometry_hash(cfg)
-        if lib.geometry_hash != expected:
-            raise LibraryError(f"{path}: built for geometry {lib.geometry_hash}, the config has {expected}; "
-                               f"run `fleetpark maneuvers build` to rebuild it")
-        missing = [c.name for c in ALL_CASES if c not in lib.maneuvers]
-        if missing:
-            raise LibraryError(f"{path}: missing cases {', '.join(missing)}; run `fleetpark maneuvers build`")
+        check_built(lib, path, library_geometry_hash(cfg), "build", "cases")
         return lib
 
 
@@ -303,6 +289,38 @@ def library_path(cfg: ScenarioConfig) -> Path:
     if cfg.maneuvers.library == AUTO:
         return cfg.resolve_path(cfg.maneuvers.cache_dir) / f"{library_geometry_hash(cfg)}.json"
     return cfg.resolve_path(cfg.maneuvers.library)
+
+
+def build_if_missing(path: Path, build: Callable[[], "ManeuverLibrary"], what: str, geometry: str,
+                     kind: str) -> None:
+    """Build a library of the cache ("auto") and store it at `path` unless it is there, under a lock so
+    that concurrent runs build it once; a build that fails its checks is not written.
+
+    what: the library as the message names it ("the maneuver library"); kind: the build's name in
+    the error ("maneuver")."""
+    if path.is_file():
+        return
+    with _build_lock(path):
+        if not path.is_file():
+            print(f"building {what} for geometry {geometry} into {path}", file=sys.stderr)
+            built = build()
+            failed = built.failed_cases()
+            if failed:
+                raise LibraryError(f"{kind} build failed its checks for "
+                                   f"{', '.join(c.name for c in failed)}; library not written")
+            built.save(path)
+
+
+def check_built(lib: "ManeuverLibrary", path: Path, expected: str, command: str, cases: str) -> None:
+    """Refuse a library read from `path` unless it was built for geometry `expected` and has every case.
+
+    command: the `fleetpark maneuvers` command that rebuilds it; cases: how the error names them."""
+    if lib.geometry_hash != expected:
+        raise LibraryError(f"{path}: built for geometry {lib.geometry_hash}, the config has {expected}; "
+                           f"run `fleetpark maneuvers {command}` to rebuild it")
+    missing = [c.name for c in ALL_CASES if c not in lib.maneuvers]
+    if missing:
+        raise LibraryError(f"{path}: missing {cases} {', '.join(missing)}; run `fleetpark maneuvers {command}`")
 
 
 @contextlib.contextmanager
