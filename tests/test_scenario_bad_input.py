@@ -35,6 +35,17 @@ def _config(tmp_path: Path, scenario: str) -> Path:
     return path
 
 
+def _one_way_street(tmp_path: Path) -> Path:
+    """A one-way street e01 -> n1 -> e12 (netconvert): through junction n1, no way back."""
+    (tmp_path / "n.nod.xml").write_text('<nodes><node id="n0" x="0" y="0"/><node id="n1" x="200" y="0"/>'
+                                        '<node id="n2" x="400" y="0"/></nodes>')
+    (tmp_path / "n.edg.xml").write_text('<edges><edge id="e01" from="n0" to="n1" numLanes="1"/>'
+                                        '<edge id="e12" from="n1" to="n2" numLanes="1"/></edges>')
+    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    return tmp_path / "n.net.xml"
+
+
 def _refused(tmp_path: Path, scenario: str, capsys: pytest.CaptureFixture[str]) -> str:
     out = tmp_path / "run"
     code = main(["run", "--config", str(_config(tmp_path, scenario)), "--out", str(out)])
@@ -64,13 +75,8 @@ def test_a_lot_placed_over_the_streets(tmp_path, capsys) -> None:
 
 def test_no_route_from_an_origin_to_the_lot(tmp_path, capsys) -> None:
     # a one-way street through the junction: from its second half nothing leads back to the lot
-    (tmp_path / "n.nod.xml").write_text('<nodes><node id="n0" x="0" y="0"/><node id="n1" x="200" y="0"/>'
-                                        '<node id="n2" x="400" y="0"/></nodes>')
-    (tmp_path / "n.edg.xml").write_text('<edges><edge id="e01" from="n0" to="n1" numLanes="1"/>'
-                                        '<edge id="e12" from="n1" to="n2" numLanes="1"/></edges>')
-    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
-                   cwd=tmp_path, check=True, capture_output=True)
-    line = _refused(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+    net = _one_way_street(tmp_path)
+    line = _refused(tmp_path, f'net = "{net}"\njunction = "n1"\n'
                               f'origins = [{{ edge = "e01" }}, {{ edge = "e12" }}]', capsys)
     assert "scenario.origins[1].edge" in line and "no route from 'e12'" in line
 
@@ -161,17 +167,12 @@ def test_a_destination_weight_that_is_not_positive(tmp_path, capsys) -> None:
 
 def test_no_route_from_the_lot_to_a_destination(tmp_path, capsys) -> None:
     # a one-way street through the junction: its first half leads to the lot, but nothing leads back
-    (tmp_path / "n.nod.xml").write_text('<nodes><node id="n0" x="0" y="0"/><node id="n1" x="200" y="0"/>'
-                                        '<node id="n2" x="400" y="0"/></nodes>')
-    (tmp_path / "n.edg.xml").write_text('<edges><edge id="e01" from="n0" to="n1" numLanes="1"/>'
-                                        '<edge id="e12" from="n1" to="n2" numLanes="1"/></edges>')
-    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
-                   cwd=tmp_path, check=True, capture_output=True)
-    path = _leaving_config(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+    net = _one_way_street(tmp_path)
+    path = _leaving_config(tmp_path, f'net = "{net}"\njunction = "n1"\n'
                                      f'origins = [{{ edge = "e01" }}]')
     err = _refused_path(path, capsys, tmp_path)  # back to the origin e01: no way there from the lot
     assert "scenario.destinations" in err and "'e01'" in err
-    path = _leaving_config(tmp_path, f'net = "{tmp_path / "n.net.xml"}"\njunction = "n1"\n'
+    path = _leaving_config(tmp_path, f'net = "{net}"\njunction = "n1"\n'
                                      f'origins = [{{ edge = "e01" }}]\ndestinations = [{{ edge = "e01" }}]')
     err = _refused_path(path, capsys, tmp_path)
     assert "scenario.destinations[0].edge" in err and "no route" in err
