@@ -5,6 +5,7 @@ World frame: metres, x to the right, y up, heading in radians counter-clockwise 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,16 +55,20 @@ def body_corners(x: np.ndarray | float, y: np.ndarray | float, heading: np.ndarr
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     heading = np.asarray(heading, dtype=float)
-    c, s = np.cos(heading), np.sin(heading)
-    local = np.array([
-        [-shape.rear_m, -shape.half_width_m],
-        [shape.front_m, -shape.half_width_m],
-        [shape.front_m, shape.half_width_m],
-        [-shape.rear_m, shape.half_width_m],
-    ])
-    px = x[..., None] + c[..., None] * local[:, 0] - s[..., None] * local[:, 1]
-    py = y[..., None] + s[..., None] * local[:, 0] + c[..., None] * local[:, 1]
+    c, s = np.cos(heading)[..., None], np.sin(heading)[..., None]
+    lx, ly = _corner_offsets(shape)
+    px = x[..., None] + c * lx - s * ly
+    py = y[..., None] + s * lx + c * ly
     return np.stack([px, py], axis=-1)
+
+
+@functools.lru_cache(maxsize=16)
+def _corner_offsets(shape: VehicleShape) -> tuple[np.ndarray, np.ndarray]:
+    """The body's corners in its own frame (rear axle at the origin), x and y, in body_corners' order."""
+    lx = np.array([-shape.rear_m, shape.front_m, shape.front_m, -shape.rear_m])
+    ly = np.array([-shape.half_width_m, -shape.half_width_m, shape.half_width_m, shape.half_width_m])
+    lx.flags.writeable = ly.flags.writeable = False
+    return lx, ly
 
 
 def rear_axle_to_center(x: np.ndarray | float, y: np.ndarray | float, heading: np.ndarray | float,
@@ -123,25 +128,42 @@ def any_polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> boo
     # others are apart by more than tol, so the test below would find them separated. Testing
     # only the rows and columns with such a pair gives the same answer with fewer pairs (a swept
     # body of some 60 poses against the few vehicles next to it).
-    ca, cb = a.mean(axis=1), b.mean(axis=1)
-    ra = np.sqrt(((a - ca[:, None]) ** 2).sum(axis=2)).max(axis=1)
-    rb = np.sqrt(((b - cb[:, None]) ** 2).sum(axis=2)).max(axis=1)
+    ca, cb = np.add.reduce(a, axis=1) / a.shape[1], np.add.reduce(b, axis=1) / b.shape[1]
+    ra = np.sqrt(np.maximum.reduce(((a - ca[:, None]) ** 2).sum(axis=2), axis=1))
+    rb = np.sqrt(np.maximum.reduce(((b - cb[:, None]) ** 2).sum(axis=2), axis=1))
     gap = np.hypot(ca[:, None, 0] - cb[None, :, 0], ca[:, None, 1] - cb[None, :, 1]) - ra[:, None] - rb[None, :]
     may = gap <= 1e-6
-    if not may.any():
+    rows = may.any(axis=1)
+    if not rows.any():
         return False
-    a, b = a[may.any(axis=1)], b[may.any(axis=0)]
-    separated = _separated_on_normals_of(a, b, tol) | _separated_on_normals_of(b, a, tol).T
-    return not bool(separated.all())
+    a, b = a[rows], b[may.any(axis=0)]
+    # A pair overlaps unless an edge normal of one of the two separates them: the normals of a
+    # first, and those of b only if a's leave a pair.
+    separated = _separated_on_normals_of(a, b, tol)
+    if separated.all():
+        return False
+    return not bool((separated | _separated_on_normals_of(b, a, tol).T).all())
 
 
 def _separated_on_normals_of(a: np.ndarray, b: np.ndarray, tol: float) -> np.ndarray:
-    """(A, B) bool: some edge normal of polygon a[i] separates it from b[j]."""
-    edges = np.roll(a, -1, axis=1) - a                                   # (A, n, 2)
-    nx, ny = -edges[..., 1], edges[..., 0]                               # (A, n) normals
-    own = a[:, None, :, 0] * nx[..., None] + a[:, None, :, 1] * ny[..., None]            # (A, n, n)
-    other = (b[None, None, :, :, 0] * nx[:, :, None, None]
-             + b[None, None, :, :, 1] * ny[:, :, None, None])                            # (A, n, B, m)
-    own_min, own_max = own.min(axis=2)[..., None], own.max(axis=2)[..., None]           # (A, n, 1)
-    other_min, other_max = other.min(axis=3), other.max(axis=3)                         # (A, n, B)
-    return ((own_max <= other_min + tol) | (other_max <= own_min + tol)).any(axis=1)
+    """(A, B) bool: some edge normal of polygon a[i] separates it from b[j].
+
+    The arrays are laid out vertex (or edge) first, C-contiguous, with the longer of the polygon
+    axes innermost: the minima and maxima over a polygon's few vertices and the any over its
+    edges reduce over the leading axis, and every operation runs along a long inner axis (numpy's
+    fast cases; a short or strided inner axis costs several times more)."""
+    ax, ay = np.ascontiguousarray(a[..., 0].T), np.ascontiguousarray(a[..., 1].T)   # (n vertices, A)
+    nx = ay - np.concatenate([ay[1:], ay[:1]])       # edge k's normal (-edge y, edge x): (n edges, A)
+    ny = np.concatenate([ax[1:], ax[:1]]) - ax
+    own = ax[:, None] * nx[None] + ay[:, None] * ny[None]                # (n vertices, n edges, A)
+    own_min, own_max = np.minimum.reduce(own), np.maximum.reduce(own)    # (n, A)
+    bx, by = np.ascontiguousarray(b[..., 0].T), np.ascontiguousarray(b[..., 1].T)   # (m vertices, B)
+    if len(b) > len(a):  # (m, n, A, B)
+        other = bx[:, None, None, :] * nx[None, :, :, None] + by[:, None, None, :] * ny[None, :, :, None]
+        own_min, own_max = own_min[..., None], own_max[..., None]
+    else:                # (m, n, B, A)
+        other = bx[:, None, :, None] * nx[None, :, None, :] + by[:, None, :, None] * ny[None, :, None, :]
+        own_min, own_max = own_min[:, None], own_max[:, None]
+    other_min, other_max = np.minimum.reduce(other), np.maximum.reduce(other)
+    separated = np.logical_or.reduce((own_max <= other_min + tol) | (other_max <= own_min + tol))
+    return separated if len(b) > len(a) else separated.T

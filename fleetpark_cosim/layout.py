@@ -199,10 +199,10 @@ class LanePath:
         y = np.empty_like(s)
         h = np.empty_like(s)
         idx = np.clip(np.searchsorted(self._starts, s, side="right") - 1, 0, len(self.pieces) - 1)
-        for i, piece in enumerate(self.pieces):
+        for i in range(int(idx.min()), int(idx.max()) + 1):  # the pieces s reaches (a few of many)
             m = idx == i
             if m.any():
-                x[m], y[m], h[m] = piece.at(s[m] - self._starts[i])
+                x[m], y[m], h[m] = self.pieces[i].at(s[m] - self._starts[i])
         before = s < 0
         if before.any():
             x0, y0, h0 = self.pieces[0].at(np.zeros(1))
