@@ -158,7 +158,8 @@ def _separated_on_normals_of(a: np.ndarray, b: np.ndarray, tol: float) -> np.nda
     own = ax[:, None] * nx[None] + ay[:, None] * ny[None]                # (n vertices, n edges, A)
     own_min, own_max = np.minimum.reduce(own), np.maximum.reduce(own)    # (n, A)
     bx, by = np.ascontiguousarray(b[..., 0].T), np.ascontiguousarray(b[..., 1].T)   # (m vertices, B)
-    if len(b) > len(a):  # (m, n, A, B)
+    b_inner = len(b) > len(a)
+    if b_inner:          # (m, n, A, B)
         other = bx[:, None, None, :] * nx[None, :, :, None] + by[:, None, None, :] * ny[None, :, :, None]
         own_min, own_max = own_min[..., None], own_max[..., None]
     else:                # (m, n, B, A)
@@ -166,4 +167,4 @@ def _separated_on_normals_of(a: np.ndarray, b: np.ndarray, tol: float) -> np.nda
         own_min, own_max = own_min[:, None], own_max[:, None]
     other_min, other_max = np.minimum.reduce(other), np.maximum.reduce(other)
     separated = np.logical_or.reduce((own_max <= other_min + tol) | (other_max <= own_min + tol))
-    return separated if len(b) > len(a) else separated.T
+    return separated if b_inner else separated.T
