@@ -12,6 +12,7 @@ directory.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 import types
@@ -343,18 +344,25 @@ def to_dict(cfg: Any) -> dict[str, Any]:
     return data
 
 
+@functools.cache
+def _field_types(cls: type) -> dict[str, Any]:
+    """A config dataclass's field names and their resolved types, in field order (resolving the
+    string annotations is most of a config's build time, and a sweep builds one per run)."""
+    hints = typing.get_type_hints(cls)
+    return {f.name: hints[f.name] for f in fields(cls)}
+
+
 def _build(cls: type, data: Any, prefix: str) -> Any:
     if not isinstance(data, dict):
         raise ConfigError(f"{prefix or 'config'}: expected a table, got {data!r}")
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in fields(cls)}
+    types_of = _field_types(cls)
     for key in data:
-        if key not in names:
+        if key not in types_of:
             raise ConfigError(f"unknown key '{prefix}{key}'")
     kwargs = {}
-    for f in fields(cls):
-        if f.name in data:
-            kwargs[f.name] = _coerce(hints[f.name], data[f.name], f"{prefix}{f.name}")
+    for name, tp in types_of.items():
+        if name in data:
+            kwargs[name] = _coerce(tp, data[name], f"{prefix}{name}")
     return cls(**kwargs)
 
 
