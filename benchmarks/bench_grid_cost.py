@@ -15,7 +15,9 @@ summary, setup included): once co-simulated and once with SUMO alone, the two jo
 queued next to each other. Both sides then see the same machine: the same number of busy
 processes (on this 2-core machine a second busy process slows a run by 10-14 %), the same caches
 warm, and the same moment's load. The ratio is the co-simulated runs' mean time over SUMO
-alone's. Run it on an idle machine.
+alone's. The paper sweep is projected once more from these interleaved times, co-simulated and
+SUMO alone: the second is what SUMO by itself costs for that sweep on this machine, the floor under
+any co-simulation of it. --csv keeps every timed run. Run it on an idle machine.
 """
 
 from __future__ import annotations
@@ -56,8 +58,10 @@ def timed_job(job: tuple[str, RunSpec]) -> tuple[str, str, float, int]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep_dir")
-    parser.add_argument("--alone-runs", type=int, default=2, help="runs per setting timed against SUMO alone")
+    parser.add_argument("--alone-runs", type=int, default=2,
+                        help="runs per setting timed against SUMO alone (0: the sweep's own figures only)")
     parser.add_argument("--workers", type=int, default=2, help="worker processes (and of the projected wall time)")
+    parser.add_argument("--csv", help="write each timed run's times (s) and deadlocks to this CSV file")
     parser.add_argument("--config", default=str(CONFIG_DIR / "paper_sweep.toml"), help="the sweep's file")
     args = parser.parse_args()
     df = read_results(args.sweep_dir)
@@ -70,6 +74,8 @@ def main() -> None:
     print(f"paper sweep ({sum(PAPER_RUNS[p] for p in per_setting['policy'])} runs) projected: "
           f"{core_s / 3600:.2f} core-hours, {core_s / 3600 / args.workers:.2f} h with {args.workers} workers")
 
+    if args.alone_runs < 1:
+        return
     sweep = load_sweep_config(args.config)
     wanted = set(df.sort_values("run_index").groupby("setting_key").head(args.alone_runs)["run_key"])
     specs = [s for s in sweep.grid.run_specs(sweep.load_base()) if s.key in wanted]
@@ -86,6 +92,17 @@ def main() -> None:
     alone = np.array([times["alone"][k] for k in keys])
     calm = np.array([deadlocks[k] == 0 for k in keys])
     recorded = df.set_index("run_key").loc[keys, "worker_wall_s"].to_numpy(float)
+    timed = df.set_index("run_key").loc[keys, ["setting_key", "policy"]].assign(cosim=cosim, alone=alone)
+    if args.csv:
+        timed.assign(deadlocks=[deadlocks[k] for k in keys]).to_csv(args.csv)
+    # The same projection from these interleaved times, and from SUMO alone's: what SUMO by itself
+    # costs for the paper's sweep on this machine, the floor of any co-simulation of it.
+    means = timed.groupby(["setting_key", "policy"])[["cosim", "alone"]].mean().reset_index()
+    weights = means["policy"].map(PAPER_RUNS).to_numpy(float)
+    for mode in ("cosim", "alone"):
+        core_h = float((weights * means[mode]).sum()) / 3600
+        print(f"paper sweep projected from these {'co-simulated' if mode == 'cosim' else 'SUMO-alone'} times: "
+              f"{core_h:.2f} core-hours, {core_h / args.workers:.2f} h with {args.workers} workers")
     print(f"{len(keys)} runs ({args.alone_runs} per setting) on {args.workers} workers: mean time co-simulated "
           f"{cosim.mean():.3f} s (the sweep recorded {recorded.mean():.3f} s), SUMO alone {alone.mean():.3f} s: "
           f"ratio {cosim.mean() / alone.mean():.2f}; median of the per-run ratios {np.median(cosim / alone):.2f}; "
