@@ -30,19 +30,18 @@ def _axes(polys: np.ndarray) -> np.ndarray:
 
 
 def _separated_on_axes_of(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(len(a), len(b)) bool: an edge direction of a[i] separates a[i] from b[j]."""
-    ax = _axes(a)                                      # (A, 2, 2)
-    own = np.einsum("ikd,ied->iek", a, ax)             # (A, 2, 4)
-    other = np.einsum("jkd,ied->ijek", b, ax)          # (A, B, 2, 4)
-    lo, hi = own.min(-1)[:, None], own.max(-1)[:, None]
-    return ((hi <= other.min(-1) + TOL_M) | (other.max(-1) <= lo + TOL_M)).any(-1)
+    """(P,) bool for pairs of rectangles a[p], b[p]: an edge direction of a[p] separates the two."""
+    ax = _axes(a)                                      # (P, 2, 2)
+    own = np.einsum("pkd,ped->pek", a, ax)             # (P, 2, 4)
+    other = np.einsum("pkd,ped->pek", b, ax)           # (P, 2, 4)
+    return ((own.max(-1) <= other.min(-1) + TOL_M) | (other.max(-1) <= own.min(-1) + TOL_M)).any(-1)
 
 
-def overlapping_pairs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(len(a), len(b)) bool: rectangles a[i] and b[j] overlap (no separating axis, by more than TOL_M)."""
-    if len(a) == 0 or len(b) == 0:
-        return np.zeros((len(a), len(b)), dtype=bool)
-    return ~(_separated_on_axes_of(a, b) | _separated_on_axes_of(b, a).T)
+def overlapping(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(P,) bool: rectangles a[p] and b[p] overlap (no separating axis, by more than TOL_M)."""
+    if len(a) == 0:
+        return np.zeros(0, dtype=bool)
+    return ~(_separated_on_axes_of(a, b) | _separated_on_axes_of(b, a))
 
 
 def overlaps_in_run(out: Path) -> tuple[list[str], int]:
@@ -71,21 +70,36 @@ def overlaps_in_run(out: Path) -> tuple[list[str], int]:
     if leaves:
         parked_until = vehicles.loc[final.index, "request_s"].to_numpy(float).copy()
         parked_until[np.isnan(parked_until)] = never
-    found: list[str] = []
-    checked = 0
-    for t, step in traj.groupby("t_s", sort=True):
-        moving = step[step["mode"] != "parked"]
-        ids = moving["vehicle_id"].to_numpy()
-        r = rectangles(moving["x"].to_numpy(float), moving["y"].to_numpy(float), moving["heading"].to_numpy(float))
+    # the moving rows, grouped by time step: sorted once (stable, so rows keep their file order
+    # within a step) and sliced, rather than one DataFrame per step
+    rows = traj[traj["mode"] != "parked"]
+    t_rows = rows["t_s"].to_numpy(float)
+    order = np.argsort(t_rows, kind="stable")
+    t_rows, ids_all = t_rows[order], rows["vehicle_id"].to_numpy()[order]
+    rects_all = rectangles(rows["x"].to_numpy(float)[order], rows["y"].to_numpy(float)[order],
+                           rows["heading"].to_numpy(float)[order])
+    cuts = np.flatnonzero(np.diff(t_rows)) + 1
+    # the close pairs of every step (centres within 5.2 m, the bodies' diagonal), then one exact
+    # test of all of them: (first rectangle, second rectangle, message), in step order
+    firsts: list[np.ndarray] = []
+    seconds: list[np.ndarray] = []
+    messages: list[str] = []
+    for lo, hi in zip(np.concatenate([[0], cuts]), np.concatenate([cuts, [len(t_rows)]])):
+        t = float(t_rows[lo])
+        ids, r = ids_all[lo:hi], rects_all[lo:hi]
         others = np.concatenate([static[t < static_until - 1e-9],
                                  final_rects[(parked_at < t - 1e-9) & (t < parked_until - 1e-9)]])
         centres, ocentres = r.mean(axis=1), others.mean(axis=1)
         near = np.linalg.norm(centres[:, None] - centres[None], axis=-1) < 5.2
         near &= np.triu(np.ones_like(near), 1).astype(bool)
         near_o = np.linalg.norm(centres[:, None] - ocentres[None], axis=-1) < 5.2
-        checked += int(near.sum() + near_o.sum())
-        for i, j in zip(*np.nonzero(near & overlapping_pairs(r, r))):
-            found.append(f"{ids[i]} and {ids[j]} overlap at t={t}")
-        for i, _ in zip(*np.nonzero(near_o & overlapping_pairs(r, others))):
-            found.append(f"{ids[i]} overlaps a parked car at t={t}")
-    return found, checked
+        i, j = np.nonzero(near)
+        firsts.append(r[i]), seconds.append(r[j])
+        messages += [f"{ids[a]} and {ids[b]} overlap at t={t}" for a, b in zip(i, j)]
+        i, k = np.nonzero(near_o)
+        firsts.append(r[i]), seconds.append(others[k])
+        messages += [f"{ids[a]} overlaps a parked car at t={t}" for a in i]
+    if not messages:
+        return [], 0
+    hit = overlapping(np.concatenate(firsts), np.concatenate(seconds))
+    return [m for m, h in zip(messages, hit) if h], len(messages)

@@ -8,9 +8,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from bodies import overlaps_in_run
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.cosim import run_scenario
-from fleetpark_cosim.geometry import VehicleShape, body_corners, polygons_overlap
+from fleetpark_cosim.geometry import VehicleShape, body_corners
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.adapter import SumoAdapter
 
@@ -70,30 +71,10 @@ def assert_every_vehicle_parked_in_its_free_spot(summary, out):
 
 
 def assert_no_two_bodies_overlap(out):
-    """Exact polygons at every step: moving vehicles with each other and with every parked car."""
-    shape = load_config(DEFAULT_CONFIG).vehicle.shape
-    traj = pd.read_parquet(out / "trajectories.parquet")
-    spots = pd.read_csv(out / "spots.csv")
-    vehicles = pd.read_csv(out / "vehicles.csv").set_index("vehicle_id")
-    parked_static = [center_corners(s.x_center, s.y_center, np.pi / 2, shape)
-                     for s in spots.itertuples() if s.initially_occupied]
-    final = traj[traj["mode"] == "parked"].set_index("vehicle_id")
-    final_corners = {vid: center_corners(r.x, r.y, r.heading, shape) for vid, r in final.iterrows()}
-    checked = 0
-    for t, step in traj.groupby("t_s"):
-        polys = [(r.vehicle_id, center_corners(r.x, r.y, r.heading, shape)) for r in step.itertuples()]
-        others = list(parked_static)
-        others += [c for vid, c in final_corners.items() if vehicles.loc[vid, "parked_s"] < t - 1e-9]
-        for i, (vi, pi) in enumerate(polys):
-            ci = pi.mean(axis=0)
-            for vj, pj in polys[i + 1:]:
-                if np.linalg.norm(ci - pj.mean(axis=0)) < 5.2:
-                    assert not polygons_overlap(pi, pj), f"{vi} and {vj} overlap at t={t}"
-                    checked += 1
-            for pk in others:
-                if np.linalg.norm(ci - pk.mean(axis=0)) < 5.2:
-                    assert not polygons_overlap(pi, pk), f"{vi} overlaps a parked car at t={t}"
-                    checked += 1
+    """Exact polygons at every step: moving vehicles with each other and with every parked car
+    (tests/bodies.py, written apart from the package's geometry)."""
+    found, checked = overlaps_in_run(out)
+    assert found == []
     assert checked > 100  # the vehicles did come close to each other and to parked cars
 
 
