@@ -27,6 +27,7 @@ import multiprocessing as mp
 import time
 
 import numpy as np
+import pandas as pd
 
 from fleetpark_cosim.arrivals import make_arrivals, run_streams
 from fleetpark_cosim.context import context_for
@@ -38,6 +39,16 @@ from fleetpark_cosim.sweep.runner import execute
 from fleetpark_cosim.sweep.spec import RunSpec
 
 PAPER_RUNS = {"rs": 2200, "is": 100, "fs": 100}
+
+
+def paper_core_hours(runs: pd.DataFrame, column: str) -> float:
+    """The paper sweep's cost: each setting's mean of `column` (s per run) times its run count there."""
+    means = runs.groupby(["setting_key", "policy"])[column].mean().reset_index()
+    return float((means["policy"].map(PAPER_RUNS) * means[column]).sum()) / 3600
+
+
+def projected(what: str, core_h: float, workers: int) -> str:
+    return f"paper sweep projected{what}: {core_h:.2f} core-hours, {core_h / workers:.2f} h with {workers} workers"
 
 
 def timed_job(job: tuple[str, RunSpec]) -> tuple[str, str, float, int]:
@@ -69,10 +80,8 @@ def main() -> None:
     print(f"{len(df)} runs: status {df['run_status'].value_counts().to_dict()}; worker wall per run "
           f"p50 {np.percentile(w, 50):.2f} s, p99 {np.percentile(w, 99):.2f} s, max {w.max():.2f} s, "
           f"{int((w > 10.0).sum())} above 10 s; total {w.sum():.0f} worker-s")
-    per_setting = df.groupby(["setting_key", "policy"])["worker_wall_s"].mean().reset_index()
-    core_s = sum(PAPER_RUNS[p] * m for p, m in zip(per_setting["policy"], per_setting["worker_wall_s"]))
-    print(f"paper sweep ({sum(PAPER_RUNS[p] for p in per_setting['policy'])} runs) projected: "
-          f"{core_s / 3600:.2f} core-hours, {core_s / 3600 / args.workers:.2f} h with {args.workers} workers")
+    n_paper = sum(PAPER_RUNS[p] for p in df.drop_duplicates("setting_key")["policy"])
+    print(projected(f" ({n_paper} runs)", paper_core_hours(df, "worker_wall_s"), args.workers))
 
     if args.alone_runs < 1:
         return
@@ -88,21 +97,18 @@ def main() -> None:
             if mode == "cosim":
                 deadlocks[key] = n
     keys = sorted(times["cosim"])
-    cosim = np.array([times["cosim"][k] for k in keys])
-    alone = np.array([times["alone"][k] for k in keys])
-    calm = np.array([deadlocks[k] == 0 for k in keys])
-    recorded = df.set_index("run_key").loc[keys, "worker_wall_s"].to_numpy(float)
-    timed = df.set_index("run_key").loc[keys, ["setting_key", "policy"]].assign(cosim=cosim, alone=alone)
+    timed = df.set_index("run_key").loc[keys, ["setting_key", "policy", "worker_wall_s"]].assign(
+        cosim=[times["cosim"][k] for k in keys], alone=[times["alone"][k] for k in keys],
+        deadlocks=[deadlocks[k] for k in keys])
     if args.csv:
-        timed.assign(deadlocks=[deadlocks[k] for k in keys]).to_csv(args.csv)
+        timed.drop(columns="worker_wall_s").to_csv(args.csv)
     # The same projection from these interleaved times, and from SUMO alone's: what SUMO by itself
     # costs for the paper's sweep on this machine, the floor of any co-simulation of it.
-    means = timed.groupby(["setting_key", "policy"])[["cosim", "alone"]].mean().reset_index()
-    weights = means["policy"].map(PAPER_RUNS).to_numpy(float)
-    for mode in ("cosim", "alone"):
-        core_h = float((weights * means[mode]).sum()) / 3600
-        print(f"paper sweep projected from these {'co-simulated' if mode == 'cosim' else 'SUMO-alone'} times: "
-              f"{core_h:.2f} core-hours, {core_h / args.workers:.2f} h with {args.workers} workers")
+    print(projected(" from these co-simulated times", paper_core_hours(timed, "cosim"), args.workers))
+    print(projected(" from these SUMO-alone times", paper_core_hours(timed, "alone"), args.workers))
+    cosim, alone = timed["cosim"].to_numpy(float), timed["alone"].to_numpy(float)
+    calm = (timed["deadlocks"] == 0).to_numpy()
+    recorded = timed["worker_wall_s"].to_numpy(float)
     print(f"{len(keys)} runs ({args.alone_runs} per setting) on {args.workers} workers: mean time co-simulated "
           f"{cosim.mean():.3f} s (the sweep recorded {recorded.mean():.3f} s), SUMO alone {alone.mean():.3f} s: "
           f"ratio {cosim.mean() / alone.mean():.2f}; median of the per-run ratios {np.median(cosim / alone):.2f}; "

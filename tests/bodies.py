@@ -94,10 +94,12 @@ def overlaps_in_run(out: Path) -> tuple[list[str], int]:
         near &= np.triu(np.ones_like(near), 1).astype(bool)
         near_o = np.linalg.norm(centres[:, None] - ocentres[None], axis=-1) < 5.2
         i, j = np.nonzero(near)
-        firsts.append(r[i]), seconds.append(r[j])
+        firsts.append(r[i])
+        seconds.append(r[j])
         messages += [f"{ids[a]} and {ids[b]} overlap at t={t}" for a, b in zip(i, j)]
         i, k = np.nonzero(near_o)
-        firsts.append(r[i]), seconds.append(others[k])
+        firsts.append(r[i])
+        seconds.append(others[k])
         messages += [f"{ids[a]} overlaps a parked car at t={t}" for a in i]
     if not messages:
         return [], 0
