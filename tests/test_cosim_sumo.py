@@ -118,15 +118,13 @@ def test_trajectories_cover_each_vehicle_from_insertion_to_parking(run_1l):
     assert settings["seed"] == 7 and settings["layout_id"] and settings["maneuver_library_id"]
 
 
-def test_same_seed_gives_byte_identical_csvs(run_1l, tmp_path):
+def test_same_seed_gives_byte_identical_files(run_1l, tmp_path):
+    """On one machine: every file but summary.json (which records the wall time), to the last byte."""
     _, out = run_1l
     again = tmp_path / "again"
     run_scenario(short_config(run={"seed": 7}), again)
-    for name in ("vehicles.csv", "spots.csv", "events.csv"):
+    for name in ("vehicles.csv", "spots.csv", "events.csv", "trajectories.parquet", "occupancy.npz"):
         assert (out / name).read_bytes() == (again / name).read_bytes(), name
-    a = pd.read_parquet(out / "trajectories.parquet")
-    b = pd.read_parquet(again / "trajectories.parquet")
-    pd.testing.assert_frame_equal(a, b)
 
 
 def test_without_mirroring_the_lot_vehicles_leave_sumo_early_and_the_run_is_the_same(run_2l, tmp_path,
@@ -144,10 +142,8 @@ def test_without_mirroring_the_lot_vehicles_leave_sumo_early_and_the_run_is_the_
     lean = tmp_path / "lean"
     run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2},
                               sumo={"mirror_lot": False}), lean)
-    for name in ("vehicles.csv", "spots.csv", "events.csv"):
+    for name in ("vehicles.csv", "spots.csv", "events.csv", "trajectories.parquet", "occupancy.npz"):
         assert (out / name).read_bytes() == (lean / name).read_bytes(), name
-    pd.testing.assert_frame_equal(pd.read_parquet(out / "trajectories.parquet"),
-                                  pd.read_parquet(lean / "trajectories.parquet"))
     vehicles = pd.read_csv(lean / "vehicles.csv").set_index("vehicle_id")
     assert set(left) == set(vehicles.index)
     for vid, row in vehicles.iterrows():   # out of SUMO at the latest one step into its maneuver

@@ -16,6 +16,7 @@ import pandas as pd
 import pytest
 
 from bodies import overlaps_in_run
+from run_compare import value_differences
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.cosim import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
@@ -125,9 +126,8 @@ def test_mixed_run_gives_the_published_result(mixed):
     r = mixed[0]["results"]
     pub = _published(MIXED)
     assert r["status"] == "completed" and pub["status"] == "ok"
-    assert r["mtt_s"] == pytest.approx(pub["mtt_s"], abs=1e-9) and r["mql"] == pub["mql"]
-    for key in ("deadlocks", "deadlocks_proceed", "deadlocks_alternative", "deadlocks_replan"):
-        assert r[key] == pub[key], key
+    assert value_differences("results", r, pub, ("mtt_s", "mql", "deadlocks", "deadlocks_proceed",
+                                                 "deadlocks_alternative", "deadlocks_replan")) == []
 
 
 # FS(20), 2L, 1/lambda = 4 s: two vehicles bound for column 20 of the near section (maneuvers that

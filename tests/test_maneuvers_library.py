@@ -6,6 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
+from run_compare import TIME_TOLERANCE_S, pose_differences
 from fleetpark_cosim.config import ConfigError, load_config
 from fleetpark_cosim.layout import LaneId, ParkPose, RowSide
 from fleetpark_cosim.maneuvers import (ALL_CASES, FrameGeometry, LibraryError, ManeuverCase, ManeuverError,
@@ -90,9 +91,11 @@ def test_resolve_one_case_from_scratch(cfg, lib):
     fresh = build_case(cfg, case)
     assert fresh.info.checks.passed, fresh.info.checks.failures
     stored = lib.get(case)
+    # the search's choices exactly, what IPOPT computed within the tolerances that hold between processors
     assert fresh.n_samples == stored.n_samples
     assert fresh.gear_changes == stored.gear_changes
-    assert fresh.duration_s == pytest.approx(stored.duration_s, rel=1e-3)
+    assert pose_differences("re-solved against stored", np.asarray(fresh.states), np.asarray(stored.states)) == []
+    assert fresh.duration_s == pytest.approx(stored.duration_s, abs=TIME_TOLERANCE_S)
 
 
 def test_spot_narrower_than_the_car_is_a_config_error(cfg):
