@@ -1,7 +1,9 @@
 """The run folder (SPEC "The data a run leaves"): what a run collects and how it is written.
 
 Files: summary.json, vehicles.csv, spots.csv, trajectories.parquet, events.csv, occupancy.npz.
-CSV floats are written with a fixed format, so one seed gives byte-identical CSVs.
+CSV floats are written with a fixed format, so one seed gives byte-identical CSVs. They are times
+(steps of the time grid, drawn stays) and the lot's geometry, never a pose or an optimizer's result,
+so the CSVs are the same on any machine too (docs/results.md, "Reproducibility").
 """
 
 from __future__ import annotations

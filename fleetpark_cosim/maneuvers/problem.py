@@ -133,7 +133,7 @@ class _Structure:
 class _DivergenceStop(ca.Callback):
     """IPOPT iteration callback: stop (status User_Requested_Stop) once the largest constraint
     multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
-    same iteration on every machine. In the diverging re-plans of docs/maneuvers.md the multipliers
+    same iteration under any load. In the diverging re-plans of docs/maneuvers.md the multipliers
     climb past 1e10 within a few iterations, right before IPOPT's inertia correction spends seconds
     in one iteration; no successful re-plan measured passed 4.5e7."""
 

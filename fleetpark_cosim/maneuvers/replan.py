@@ -4,7 +4,8 @@ The problem is the library's (same model, bounds, free space and checks) in the 
 the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
 stand (v = 0) at its start pose, as it does in a deadlock. The work is bounded by counts, not by
 wall time (the search's expansions, IPOPT's iterations, the refinement re-solves), so a re-plan
-gives the same answer on any machine under any load. `maneuvers.replan_max_hessian_perturbation`
+gives the same answer under any load; on another processor its poses differ in their last bits
+(docs/results.md, "Reproducibility"). `maneuvers.replan_max_hessian_perturbation`
 caps IPOPT's inertia-correction regularization: an iteration that needs more goes to the
 restoration phase; `maneuvers.replan_max_multiplier` and `maneuvers.replan_max_resto_iter` end a
 solve that diverges or stays in the restoration phase (both fail fast).
