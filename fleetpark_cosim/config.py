@@ -384,7 +384,13 @@ def _coerce(tp: Any, value: Any, key: str) -> Any:
         options = [a for a in get_args(tp) if a is not type(None)]
         if len(options) == 1 and len(get_args(tp)) == 2:  # an optional section
             return None if value is None else _coerce(options[0], value, key)
-        raise ConfigError(f"{key}: unsupported type")
+        # a value of one of several kinds (e.g. a list of numbers or a keyword): the first that fits
+        for option in options:
+            try:
+                return _coerce(option, value, key)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{key}: {value!r} is none of the expected kinds")
     if tp is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"{key}: expected true or false, got {value!r}")

@@ -69,16 +69,30 @@ class RunLog:
     max_queue: int = 0
 
 
+def run_end_s(begin_s: float, end_s: float | None, max_sim_time_s: float) -> float:
+    """Where a run ends on SUMO's clock: timing.max_sim_time_s after its begin, or at the scenario's
+    end if that comes first."""
+    limit = begin_s + max_sim_time_s
+    return limit if end_s is None else min(limit, end_s)
+
+
 class CoSimulation:
     """One run: SUMO, the controller, and the log, stepped together."""
 
-    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, detailed: bool, recorder=None) -> None:
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, detailed: bool, recorder=None,
+                 begin_s: float = 0.0, end_s: float | None = None) -> None:
         self.cfg = cfg
         self.ctx = ctx
+        # SUMO's clock where the run begins (arrivals and departures are drawn from there) and, in a
+        # wider scenario, where it ends (None: at timing.max_sim_time_s after its begin)
+        self.begin_s, self.end_s = begin_s, end_s
+        self.until_s = run_end_s(begin_s, end_s, cfg.timing.max_sim_time_s)
         streams = run_streams(cfg.run.seed)
         self.occupied = initial_occupancy(ctx.lot, cfg.lot.initially_free, streams["occupancy"])
         dstreams = demand_streams(cfg.run.seed)
         self.arrivals: list[Arrival] = make_demand_arrivals(cfg, streams, dstreams)
+        if begin_s:
+            self.arrivals = [replace(a, t_s=round(a.t_s + begin_s, 9)) for a in self.arrivals]
         self.by_id = {a.vehicle_id: a for a in self.arrivals}
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
@@ -133,7 +147,7 @@ class CoSimulation:
         try:
             self._step_until_done()
         finally:
-            self.sim_time_s = self.bridge.time_s
+            self.sim_time_s = self.bridge.time_s - self.begin_s
             self.sumo_counters = self.bridge.counters()
             self.bridge.close()
             if self.capture is not None:
@@ -153,9 +167,8 @@ class CoSimulation:
 
     def _step_until_done(self) -> None:
         """Steps while the run is busy, until it times out or stalls (its status says which)."""
-        max_t = self.cfg.timing.max_sim_time_s
         while self._busy():
-            if self.bridge.time_s >= max_t - 1e-9:
+            if self.bridge.time_s >= self.until_s - 1e-9:
                 self.status = RunStatus.TIMEOUT
                 break
             if self.step():
@@ -290,10 +303,10 @@ class CoSimulation:
         """Stays, the vehicles parked at the start, the schedule of requests, the day's log."""
         cfg = self.cfg
         until = cfg.departures.requests_until_s or cfg.timing.max_sim_time_s
-        self.schedule = DepartureSchedule(until)
+        self.schedule = DepartureSchedule(self.begin_s + until)
         self.stays = arrival_stays(cfg, self.arrivals, dstreams)
         initial = parked_at_start(cfg, self.ctx.lot, self.occupied, dstreams)
-        self.day = DayLog(initial, cfg.timing.dt_s)
+        self.day = DayLog(initial, cfg.timing.dt_s, self.begin_s)
         self._parked_info: dict[str, tuple] = {}   # parked vehicle -> (spot, pose, lane it arrived on)
         lot = self.ctx.lot
         for p in initial:
@@ -302,7 +315,7 @@ class CoSimulation:
                                 spot_id=spot.spot_id, parked_at_start=True, stay_s=p.departure_s)
             self.log.records[p.vehicle_id] = rec
             self._parked_info[p.vehicle_id] = (spot, p.pose, None)
-            self.schedule.schedule(p.vehicle_id, p.departure_s)
+            self.schedule.schedule(p.vehicle_id, self.begin_s + p.departure_s)
         for vid, stay in self.stays.items():
             self.log.records[vid].stay_s = round(stay, 6)
         self._request_order = 0

@@ -26,10 +26,14 @@ class DayLog:
 
     parked_at_start: list[ParkedAtStart]
     dt_s: float
+    begin_s: float = 0.0                                      # SUMO's clock at the start of the day
     event_leaving: list[bool] = field(default_factory=list)   # per logged event: its vehicle was leaving
     occupancy_t_s: list[float] = field(default_factory=list)
     occupancy: list[int] = field(default_factory=list)       # spots held (parked, assigned or being left)
     _next_sample_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        self._next_sample_s = self.begin_s
 
     def sample(self, t_s: float, lot_state: LotState, always_occupied: int) -> None:
         """Note the occupancy once every OCCUPANCY_SAMPLE_S (the spots not free, lot.always_occupied aside)."""
@@ -44,7 +48,7 @@ class DayLog:
         entered = np.array([r.enter_lot_s for r in records.values() if r.enter_lot_s is not None], dtype=float)
         out = np.array([r.outlet_s for r in records.values() if r.outlet_s is not None], dtype=float)
         hours = max(1, math.ceil(sim_time_s / HOUR_S - 1e-9))
-        bins = np.arange(hours + 1) * HOUR_S
+        bins = self.begin_s + np.arange(hours + 1) * HOUR_S
         return {
             "n_departure_requests": schedule.requested, "n_left": schedule.left,
             "n_parked_at_start_leaving": sum(p.departure_s is not None for p in self.parked_at_start),

@@ -102,16 +102,11 @@ def test_neither_or_both_of_sumocfg_and_net(tmp_path, capsys) -> None:
     assert "scenario.sumocfg or scenario.net" in line
 
 
-def test_access_and_egress_roads_that_would_cross(tmp_path, capsys) -> None:
-    # an exit road shorter than the approach: the egress road from its end to the junction crosses
-    # the approach
-    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
-    path.write_text(path.read_text().replace("exit_length_m = 50.0", "exit_length_m = 20.0"))
-    out = tmp_path / "run"
-    code = main(["run", "--config", str(path), "--out", str(out)])
-    err = capsys.readouterr().err
-    assert code == 2 and len(err.strip().splitlines()) == 1 and not out.exists(), err
-    assert "lot.exit_length_m" in err and "cross" in err
+def test_access_and_egress_roads_that_would_cross_a_street(tmp_path, capsys) -> None:
+    # the lot placed in the block after the next east of its junction: its roads would run across the
+    # street x = 400
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\nplacement = [520.0, 230.0, 0.0]', capsys)
+    assert "scenario.placement" in line and "crosses or touches the street edge" in line
 
 
 def test_a_further_lot_at_a_junction_that_does_not_exist(tmp_path, capsys) -> None:
@@ -129,8 +124,9 @@ def test_a_further_lot_placed_over_the_streets(tmp_path, capsys) -> None:
 
 
 def test_two_lots_on_top_of_each_other(tmp_path, capsys) -> None:
-    more = f'more_lots = [{{ name = "twin", config = "{CONFIG_DIR / "town.toml"}", junction = "B1" }}]'
-    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}', capsys)
+    here = "placement = [320.0, 240.0, 0.0]"   # a free place up and right of B1
+    more = f'more_lots = [{{ name = "twin", config = "{CONFIG_DIR / "town.toml"}", junction = "B1", {here} }}]'
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{here}\n{more}', capsys)
     assert "scenario.more_lots[0].placement" in line and "overlaps" in line
 
 

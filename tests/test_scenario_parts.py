@@ -11,7 +11,7 @@ from fleetpark_cosim.config import ConfigError, load_config, to_dict
 from fleetpark_cosim.paths import CONFIG_DIR, DEFAULT_CONFIG
 from fleetpark_cosim.scenario.frame import LotFrame
 from fleetpark_cosim.scenario.measures import SpillbackLog
-from fleetpark_cosim.scenario.placement import _segment_rect_distance, _segments_cross
+from fleetpark_cosim.scenario.placement import beyond, leaving_direction, rounded, segment_distances
 from fleetpark_cosim.sumo.convert import heading_to_sumo_angle
 
 
@@ -53,13 +53,38 @@ def test_the_queue_is_the_chain_of_halting_vehicles_from_the_gate() -> None:
     assert log.max_queue_m() == pytest.approx(104.7) and log.edges == {"approach", "lot_access", "B0B1"}
 
 
-def test_segments_and_the_lots_rectangle() -> None:
-    rect = [(0.0, 0.0), (10.0, 0.0), (10.0, 5.0), (0.0, 5.0)]
-    assert _segment_rect_distance((-5.0, 2.0), (15.0, 2.0), rect) == 0.0     # crosses it
-    assert _segment_rect_distance((2.0, 2.0), (3.0, 3.0), rect) == 0.0       # inside
-    assert _segment_rect_distance((-5.0, 8.0), (15.0, 8.0), rect) == pytest.approx(3.0)
-    assert _segments_cross((0, 0), (2, 2), (0, 2), (2, 0))
-    assert not _segments_cross((0, 0), (1, 1), (2, 0), (3, 1))
+def test_segment_distances_are_zero_where_segments_cross() -> None:
+    p0, p1 = np.array([[-5.0, 2.0], [-5.0, 8.0]]), np.array([[15.0, 2.0], [15.0, 8.0]])
+    q0, q1 = np.array([[0.0, 0.0]]), np.array([[0.0, 5.0]])
+    d = segment_distances(p0, p1, q0, q1)
+    assert d[0, 0] == 0.0                              # crosses it
+    assert d[1, 0] == pytest.approx(3.0)               # passes 3 m above its end
+
+
+def test_a_rounded_corner_is_an_arc_tangent_to_both_legs() -> None:
+    pts = np.array(rounded([(0.0, 0.0), (20.0, 0.0), (20.0, 20.0)], 10.0, 3.0))
+    centre = np.array([10.0, 10.0])                    # radius 10 fits: each leg is 20 m
+    arc = pts[1:-1]
+    assert np.allclose(np.hypot(*(arc - centre).T), 10.0)
+    assert np.allclose(arc[0], (10.0, 0.0)) and np.allclose(arc[-1], (20.0, 10.0))
+    # legs too short for the radius: a smaller one; too short for the least radius: none
+    tight = np.array(rounded([(0.0, 0.0), (4.0, 0.0), (4.0, 4.0)], 10.0, 3.0))
+    assert np.allclose(np.hypot(*(tight[1:-1] - (0.0, 4.0)).T), 4.0)
+    assert rounded([(0.0, 0.0), (2.0, 0.0), (2.0, 2.0)], 10.0, 3.0) is None
+
+
+def test_the_roads_leave_between_the_streets_towards_the_lot() -> None:
+    legs = [0.0, math.pi / 2, math.pi, -math.pi / 2, 0.0, math.pi]   # a cross, each street both ways
+    assert leaving_direction(legs, math.radians(30.0)) == pytest.approx(math.radians(45.0))
+    assert leaving_direction(legs, math.radians(200.0)) == pytest.approx(math.radians(225.0))
+    # a narrow gap (20 degrees) is passed over for the nearest wide one
+    narrow = [0.0, math.radians(20.0), math.pi]
+    assert leaving_direction(narrow, math.radians(10.0)) == pytest.approx(math.radians(100.0))
+
+
+def test_beyond_cuts_a_polyline_where_it_leaves_a_circle() -> None:
+    out = beyond(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), np.zeros(2), 5.0)
+    assert np.allclose(out, [[5.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
 
 
 def test_a_lot_alone_has_no_scenario_section_in_its_summary_config() -> None:

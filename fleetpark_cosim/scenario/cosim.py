@@ -29,7 +29,7 @@ from ..capture import EXPLICIT
 from ..config import ScenarioConfig
 from ..context import LotContext, context_for
 from ..controller import Agent
-from ..cosim import CoSimulation, RunStatus
+from ..cosim import CoSimulation, RunStatus, run_end_s
 from ..frames import Event, EventKind, Mode
 from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose
@@ -38,14 +38,16 @@ from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots
 from ..sumo.adapter import SumoAdapter
 from ..sumo.bridge import check_sumo_settings
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
-from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
+from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, lot_edges, sumo_lane_index
 from ..sumo.seed import sumo_seed
 from ..sumo.streets import Streets
 from .errors import ScenarioError
 from .leaving import ORIGINS_WITH_PIECEWISE_CHILD, TripsOut, assign_destinations, child_stream, draw_edges, exit_route_id
-from .measures import SpillbackLog, background_summary, lot_cost, read_exit_trips, read_tripinfo
-from .merge import ACCESS_EDGE, EGRESS_EDGE, STREET_TYPE, lot_route
-from .prepare import PreparedScenario, prepare_scenario, scenario_command
+from .measures import (LoadedVehicles, SpillbackLog, background_summary, lot_cost, read_exit_trips, read_statistics,
+                       read_tripinfo)
+from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_edges, exit_route_head, lot_route
+from .merge import STREET_TYPE
+from .prepare import PreparedScenario, prepare_scenario, scenario_command, statistics_path
 
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
 # where vehicles leave, each trip goes on: the request to leave, the outlet, SUMO's insertion on the
@@ -80,20 +82,8 @@ def prefixed_mapping(mapping: LotMapping, prefix: str) -> LotMapping:
                       {prefix + lane_id: key for lane_id, key in mapping.aisle_lanes.items()})
 
 
-def route_id(origin: str) -> str:
-    return f"fleet_from_{origin}"
-
-
-def loaded_background(prepared: PreparedScenario) -> int:
-    """Vehicles of the user's route files (vehicles, trips, and flows with a number)."""
-    n = 0
-    for path in prepared.user.routes:
-        for el in ET.parse(path).getroot():
-            if el.tag in ("vehicle", "trip"):
-                n += 1
-            elif el.tag == "flow" and "number" in el.attrib:
-                n += int(el.attrib["number"])
-    return n
+def route_id(origin: str, lane: LaneId) -> str:
+    return f"fleet_from_{origin}_{lane.value}"
 
 
 class StreetCoSimulation(CoSimulation):
@@ -101,7 +91,8 @@ class StreetCoSimulation(CoSimulation):
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
                  recorder=None, gui: bool = False, site: int = 0) -> None:
-        super().__init__(cfg, ctx, detailed, recorder)
+        # the scenario's own clock: arrivals start at its begin, and its end ends the run
+        super().__init__(cfg, ctx, detailed, recorder, begin_s=prepared.user.begin_s, end_s=prepared.user.end_s)
         self.gui = gui  # SUMO in sumo-gui through traci (libsumo has no GUI), to watch the run live
         sc = cfg.scenario
         assert sc is not None
@@ -125,7 +116,8 @@ class StreetCoSimulation(CoSimulation):
             self.fleet.update(start)
             self.destination_of = assign_destinations(self.origin_of, start, prepared.destinations,
                                                       prepared.lot_origins[site], cfg.run.seed)
-        self._exit_routes: dict[str, list[str]] = {}   # destination -> the route from the exit road there
+        # (destination, lane on the exit road) -> the route from the exit road there
+        self._exit_routes: dict[tuple[str, LaneId], list[str]] = {}
         self._on_exit_road: set[str] = set()   # handed to SUMO, not yet past the exit road: it keeps its lane
         self._handed_pose: dict[str, Pose2D] = {}  # where each was handed over (until SUMO inserts it there)
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
@@ -137,12 +129,17 @@ class StreetCoSimulation(CoSimulation):
         self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()
         self._vtypes_elsewhere = set() if site == 0 else set(sc.fleet_vtypes)
         self._lot_areas: set[str] = set()
-        self._route_lot = lot_route(ctx.lot, self.prefix)
+        self._lot_edges = {self.prefix + e.edge_id for e in lot_edges(ctx.lot)}
+        self._driveway = driveway_edges(ctx.lot, self.prefix)
+        self._on_driveway: set[str] = set()    # fleet vehicles seen on the access road (they keep their lanes)
         self._approach = self.prefix + APPROACH_EDGE
         self._access = self.prefix + ACCESS_EDGE
         self._first_aisle = self.prefix + aisle_edge(self.entrance_aisle.section)
         self._tmp = tempfile.TemporaryDirectory(prefix="fleetpark-scenario-")
         self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
+        self.loaded = LoadedVehicles()
+        self.persons: dict = {}
+        self.all_fleet: set[str] = set()   # every lot's fleet (set when the run ends)
         self.background = pd.DataFrame()
         self.streets: Streets | None = None
         self._background_t: list[float] = []        # the recording's background steps not sent yet
@@ -165,7 +162,8 @@ class StreetCoSimulation(CoSimulation):
         """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
         cfg, p = self.cfg, self.prefix
         check_sumo_settings(cfg)
-        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot), p)
+        lefthand = self.prepared.lefthand
+        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot, lefthand), p)
         road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
                        placed_type=p + VehicleTypeId.PLACED.value, frame=self.frame)
         cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo, gui=self.gui)
@@ -175,24 +173,24 @@ class StreetCoSimulation(CoSimulation):
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
         self.streets = streets = Streets(adapter.api)
-        if cfg.policy.lanes == 1:  # 1L: the other lane of the approach is closed, so the queue forms in one
-            open_lane = self.arrivals[0].lane if self.arrivals else LaneId.LEFT
-            closed = LaneId.RIGHT if open_lane is LaneId.LEFT else LaneId.LEFT
-            streets.close_lane(f"{self._approach}_{sumo_lane_index(closed)}")
-        for origin in sorted(set(self.origin_of.values())):
-            edges = streets.route_edges(origin, self._access)
+        # a vehicle's lane is its route's branch of the driveway (driveway.py); under 1L every
+        # arrival's lane is the open one
+        lot = self.ctx.lot
+        for origin, lane in sorted({(self.origin_of[a.vehicle_id], a.lane) for a in self.arrivals}):
+            edges = streets.route_edges(origin, self._access, p + STREET_TYPE)
             if not edges:
                 adapter.close()
                 raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
-            streets.add_route(p + route_id(origin), edges + self._route_lot[1:])
+            streets.add_route(p + route_id(origin, lane), edges + lot_route(lot, p, lane)[1:])
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
-            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id]), a.t_s)
+            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id], a.lane), a.t_s)
         for dest in sorted(set(self.destination_of.values())):
-            edges = streets.route_edges(p + EGRESS_EDGE, dest)
+            edges = streets.route_edges(p + EGRESS_EDGE, dest, p + STREET_TYPE)
             if not edges:
                 adapter.close()
                 raise ScenarioError(f"scenario.destinations: no route from the lot to {dest!r}")
-            self._exit_routes[dest] = [p + EXIT_EDGE, *edges]
+            for lane in LaneId:
+                self._exit_routes[(dest, lane)] = exit_route_head(p, lane) + edges[1:]
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         return adapter
 
@@ -201,7 +199,7 @@ class StreetCoSimulation(CoSimulation):
         try:
             self._step_until_done()
         finally:
-            self.sim_time_s = self.bridge.time_s
+            self.sim_time_s = self.bridge.time_s - self.begin_s
             self.sumo_counters = self.bridge.counters()
             self.bridge.close()
             self.end()
@@ -232,6 +230,8 @@ class StreetCoSimulation(CoSimulation):
     def read_background(self, fleet: set[str]) -> None:
         """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
         self.background = read_tripinfo(self.tripinfo, fleet)
+        self.persons = read_statistics(statistics_path(self.tripinfo))
+        self.all_fleet = fleet
         if self.trips_out.trips:
             self.trips_out.sumo = read_exit_trips(self.tripinfo, set(self.trips_out.trips), self.prefix + EXIT_EDGE)
         self._tmp.cleanup()
@@ -242,6 +242,7 @@ class StreetCoSimulation(CoSimulation):
         vehicle arrives at the lot when it is first seen on the approach."""
         streets = self.streets
         assert streets is not None
+        self.loaded.note(streets.loaded(), streets.vehicle_class)
         if self._lot_vtypes or self._lot_areas:
             for vid in streets.departed():
                 if vid in self.fleet:
@@ -250,12 +251,15 @@ class StreetCoSimulation(CoSimulation):
                 if vtype in self._lot_vtypes or (vtype not in self._vtypes_elsewhere
                                                  and any(s in self._lot_areas for s in streets.stops_at(vid))):
                     self._join_fleet(vid, t)
+        for vid in streets.on_edge(self._access):
+            if vid in self.fleet and vid not in self._on_driveway:
+                self._on_driveway.add(vid)
+                streets.keep_lane(vid)   # no lane changes on the lot's roads (driveway.py)
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
                 a = self.by_id[vid]
                 self.log.records[vid].arrival_s = t
-                streets.enter_approach(vid, sumo_lane_index(a.lane))
                 events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
                 self.n_arrived += 1
         if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
@@ -283,16 +287,17 @@ class StreetCoSimulation(CoSimulation):
         if len(self.arrivals) >= self.cfg.lot.initially_free:
             return  # no free spot left for it: it stays background
         here = streets.road(vid)
-        edges = streets.route_edges(here, self._access)
+        streets.join_class(vid, self.cfg.scenario.fleet_vclass)   # the lot's roads allow the fleet's class alone
+        edges = streets.route_edges(here, self._access, self.prefix + STREET_TYPE)
         if not edges:
             return  # no way to the lot from where it starts: it stays background
-        streets.reroute_to(vid, edges + self._route_lot[1:])
-        self.bridge.adopt(vid)
         i = len(self.arrivals)
         draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
         arr = self.cfg.arrivals
         lane = LaneId.LEFT if (self.cfg.policy.lanes == 2 and draw[0] < arr.left_lane_probability) or \
             (self.cfg.policy.lanes == 1 and self.cfg.policy.one_lane == self.cfg.lot.lane_names[0]) else LaneId.RIGHT
+        streets.reroute_to(vid, edges + lot_route(self.ctx.lot, self.prefix, lane)[1:])
+        self.bridge.adopt(vid)
         pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE
         a = Arrival(vid, i, t, lane, pose)
         self.arrivals.append(a)
@@ -307,11 +312,9 @@ class StreetCoSimulation(CoSimulation):
         """Its lane is the one SUMO has it in, its priority its order of arrival at the approach."""
         streets = self.streets
         vid = vehicle_id
-        lane = lane_from_sumo_index(streets.lane_index(vid)) if streets.road(vid) in (
+        lane = lane_from_sumo_index(streets.lane_index(vid), self.prepared.lefthand) if streets.road(vid) in (
             self._approach, self._first_aisle) else self.by_id[vid].lane
         self.by_id[vid] = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
-        if vid in self.at_lot:
-            streets.drop_lane_request(vid)
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
@@ -326,8 +329,8 @@ class StreetCoSimulation(CoSimulation):
         it there (on the exit road in its lane, then as it drives its own: `_past_exit_road`)."""
         vid = agent.vehicle_id
         dest = self.destination_of[vid]
-        self.bridge.reenter(vid, exit_route_id(dest, self.prefix), self._exit_routes[dest],
-                            sumo_lane_index(agent.lane), front_m, speed_mps)
+        self.bridge.reenter(vid, exit_route_id(dest, self.prefix, agent.lane), self._exit_routes[(dest, agent.lane)],
+                            sumo_lane_index(agent.lane, self.prepared.lefthand), front_m, speed_mps)
         self.trips_out.handed(vid, dest, t_s)
         self._on_exit_road.add(vid)
         self._handed_pose[vid] = agent.pose()
@@ -365,7 +368,7 @@ class StreetCoSimulation(CoSimulation):
         """Every lane of the merged network but the lot's own, in the lot's frame (for the recording)."""
         from .merge import read_merged, street_lanes
 
-        return street_lanes(read_merged(self.prepared.merged), self.frame, set(self._route_lot) - {self._access})
+        return street_lanes(read_merged(self.prepared.merged), self.frame, self._lot_edges)
 
     def _sample_queue(self, t: float) -> None:
         streets = self.streets
@@ -419,18 +422,19 @@ class StreetCoSimulation(CoSimulation):
         out = super().summary(wall_time_s)
         trips = self.trips_frame()
         done = trips.trip_s.dropna()
-        joined = len(self.arrivals) - self.n_own  # the user's vehicles that joined the fleet
-        bg = background_summary(self.background, loaded_background(self.prepared) - joined)
+        bg = background_summary(self.background, self.loaded.background(self.all_fleet), self.persons)
         frame = self.frame
         out["settings"]["scenario"] = {"junction": self.junction,
                                        "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                       "placement_auto": self.prepared.merged.auto_placed and self.prefix == "",
                                        "merged_network": self.prepared.merged.input_hash,
-                                       "sumo_seed": sumo_seed(self.cfg.run.seed)}
+                                       "sumo_seed": sumo_seed(self.cfg.run.seed),
+                                       "begin_s": self.begin_s, "end_s": self.end_s}
         out["results"]["scenario"] = {
             "mean_trip_s": round(float(done.mean()), 6) if len(done) else None,
             "max_queue_m": self.spillback.max_queue_m(),
             "queue_edges": sorted(self.spillback.edges),
-            "spilled_into_streets": bool(self.spillback.edges - set(self._route_lot)),
+            "spilled_into_streets": bool(self.spillback.edges - self._driveway),
             "background": bg,
         }
         if self.day is not None:
@@ -448,8 +452,11 @@ def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
 def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
                         prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
     """The scenario's own demand on the merged network, with no fleet: (summary, trips, end time)."""
-    mapping = build_lot_mapping(cfg, ctx.lot)
+    mapping = build_lot_mapping(cfg, ctx.lot, prepared.lefthand)
     road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=prepared.merged.frame)
+    user = prepared.user
+    until = run_end_s(user.begin_s, user.end_s, cfg.timing.max_sim_time_s)
+    loaded = LoadedVehicles()
     with tempfile.TemporaryDirectory(prefix="fleetpark-nofleet-") as tmp:
         tripinfo = Path(tmp) / "tripinfo.xml"
         try:
@@ -457,15 +464,18 @@ def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
         except Exception as exc:
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
+        streets = Streets(adapter.api)
         try:
-            while adapter.expected_vehicles() > 0 and adapter.time_s < cfg.timing.max_sim_time_s - 1e-9:
+            while adapter.expected_vehicles() > 0 and adapter.time_s < until - 1e-9:
                 adapter.step()
+                loaded.note(streets.loaded(), streets.vehicle_class)
             end = adapter.time_s
             counters = adapter.counters()
         finally:
             adapter.close()
         trips = read_tripinfo(tripinfo, set())
-    summary = background_summary(trips, loaded_background(prepared))
+        persons = read_statistics(statistics_path(tripinfo))
+    summary = background_summary(trips, loaded.classes, persons)
     summary["teleports"] = counters.teleports
     return summary, trips, end
 
@@ -565,9 +575,8 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
     for sim in sims[1:]:
         sim.begin(shares=lead.bridge)
     try:
-        max_t = lead.cfg.timing.max_sim_time_s
         while any(s._busy() for s in sims):
-            if lead.bridge.time_s >= max_t - 1e-9:
+            if lead.bridge.time_s >= lead.until_s - 1e-9:
                 for s in sims:
                     s.status = RunStatus.TIMEOUT
                 break
@@ -578,7 +587,7 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
                 break
     finally:
         for s in sims:
-            s.sim_time_s = lead.bridge.time_s
+            s.sim_time_s = lead.bridge.time_s - lead.begin_s
             s.sumo_counters = lead.bridge.counters()
         lead.bridge.close()  # and the others' adapters
         for s in sims:
@@ -586,7 +595,7 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
     fleet = set().union(*(s.fleet for s in sims))
     lead.read_background(fleet)
     for s in sims[1:]:
-        s.background = lead.background
+        s.background, s.persons, s.all_fleet = lead.background, lead.persons, lead.all_fleet
         s._tmp.cleanup()
 
 

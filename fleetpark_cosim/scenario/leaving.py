@@ -18,8 +18,9 @@ import numpy as np
 from ..arrivals import STREAMS
 from ..config import ScenarioConfig
 from ..demand import DEMAND_STREAMS
+from ..layout import LaneId
 from .errors import ScenarioError
-from .merge import EGRESS_EDGE
+from .driveway import EGRESS_EDGE
 from .netfile import NetInfo
 
 # children of the run seed's SeedSequence after the lot's (arrivals.STREAMS) and the demand's streams
@@ -52,11 +53,11 @@ def check_destinations(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
             key = f"scenario.destinations[{i}].edge"
             if edge not in user_net.edges:
                 raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
-            if not merged.reaches(EGRESS_EDGE, edge):
+            if not merged.reaches(EGRESS_EDGE, edge, sc.fleet_vclass):
                 raise ScenarioError(f"{key}: no route from the lot at junction {sc.junction!r} to {edge!r}")
         return out
     for edge, _ in origins:
-        if not merged.reaches(EGRESS_EDGE, edge):
+        if not merged.reaches(EGRESS_EDGE, edge, sc.fleet_vclass):
             raise ScenarioError(f"scenario.destinations: vehicles that leave drive back to their origin, but no "
                                 f"route leads from the lot to origin {edge!r}; list scenario.destinations")
     return []
@@ -76,8 +77,8 @@ def assign_destinations(origin_of: dict[str, str], parked_at_start: list[str], d
     return out
 
 
-def exit_route_id(destination: str, prefix: str = "") -> str:
-    return f"{prefix}fleet_to_{destination}"
+def exit_route_id(destination: str, prefix: str = "", lane: LaneId = LaneId.RIGHT) -> str:
+    return f"{prefix}fleet_to_{destination}_{lane.value}"
 
 
 @dataclass

@@ -96,11 +96,12 @@ def lot_names(cfg: ScenarioConfig) -> list[str]:
 __all__ = ["lot_configs", "lot_names", "lot_seed", "more_sites", "split_vehicles"]
 
 
-def nearest_lots(origins: list[tuple[str, float]], accesses: list[str], net) -> list[list[tuple[str, float]]]:
+def nearest_lots(origins: list[tuple[str, float]], accesses: list[str], net,
+                 vclass: str | None = None) -> list[list[tuple[str, float]]]:
     """Each lot's origins under assign = "nearest": an origin goes to the lot whose access road its
     shortest route (metres, over the merged network) reaches first; ties to the earlier lot."""
     per_lot: list[list[tuple[str, float]]] = [[] for _ in accesses]
     for edge, weight in origins:
-        lengths = [net.route_length(edge, access) for access in accesses]
+        lengths = [net.route_length(edge, access, vclass) for access in accesses]
         per_lot[lengths.index(min(lengths))].append((edge, weight))
     return per_lot

@@ -11,7 +11,7 @@ import pandas as pd
 
 HALTING_MPS = 0.1   # SUMO's own halting threshold (a vehicle slower than this is waiting)
 SPILLBACK_COLUMNS = ["t_s", "queue_m", "vehicles", "edges"]
-BACKGROUND_COLUMNS = ["vehicle_id", "depart_s", "arrival_s", "duration_s", "time_loss_s", "route_length_m"]
+BACKGROUND_COLUMNS = ["vehicle_id", "vtype", "depart_s", "arrival_s", "duration_s", "time_loss_s", "route_length_m"]
 
 
 @dataclass
@@ -58,8 +58,8 @@ def read_tripinfo(path: Path, exclude: set[str]) -> pd.DataFrame:
             vid = el.attrib["id"]
             if vid in exclude:
                 continue
-            rows.append((vid, float(el.attrib["depart"]), float(el.attrib["arrival"]), float(el.attrib["duration"]),
-                         float(el.attrib["timeLoss"]), float(el.attrib["routeLength"])))
+            rows.append((vid, el.attrib.get("vType", ""), float(el.attrib["depart"]), float(el.attrib["arrival"]),
+                         float(el.attrib["duration"]), float(el.attrib["timeLoss"]), float(el.attrib["routeLength"])))
     return pd.DataFrame(rows, columns=BACKGROUND_COLUMNS)
 
 
@@ -75,13 +75,57 @@ def read_exit_trips(path: Path, vehicles: set[str], exit_edge: str) -> dict[str,
     return out
 
 
-def background_summary(trips: pd.DataFrame, loaded: int) -> dict:
-    """Counts and means of the background's trips (s)."""
+@dataclass
+class LoadedVehicles:
+    """The vehicles SUMO loaded during a run (its own count: flows as their vehicles are made), with
+    the vehicle class of each; read every step (simulation.getLoadedIDList)."""
+
+    classes: dict[str, str] = field(default_factory=dict)   # vehicle -> its vehicle class
+
+    def note(self, loaded: tuple[str, ...], class_of) -> None:
+        for vid in loaded:
+            self.classes[vid] = class_of(vid)
+
+    def background(self, fleet: set[str]) -> dict[str, str]:
+        return {vid: cls for vid, cls in self.classes.items() if vid not in fleet}
+
+
+def read_statistics(path: Path) -> dict:
+    """SUMO's statistic output (its own counts at the end of the run): persons loaded and walking."""
+    out = {"persons_loaded": 0, "persons_running": 0, "persons_jammed": 0, "walks": 0,
+           "mean_walk_time_loss_s": None}
+    if not (path.is_file() and path.stat().st_size > 0):
+        return out
+    root = ET.parse(path).getroot()
+    persons = root.find("persons")
+    if persons is not None:
+        out.update(persons_loaded=int(persons.attrib.get("loaded", 0)),
+                   persons_running=int(persons.attrib.get("running", 0)),
+                   persons_jammed=int(persons.attrib.get("jammed", 0)))
+    walks = root.find("pedestrianStatistics")
+    if walks is not None and int(walks.attrib.get("number", 0)):
+        out.update(walks=int(walks.attrib["number"]), mean_walk_time_loss_s=round(float(walks.attrib["timeLoss"]), 3))
+    return out
+
+
+def background_summary(trips: pd.DataFrame, loaded: dict[str, str], persons: dict | None = None) -> dict:
+    """Counts and means of the background's trips (s): in all and by vehicle class. `loaded`:
+    background vehicle -> class (LoadedVehicles); `persons`: read_statistics."""
     n = len(trips)
-    return {"loaded": loaded, "arrived": n,
-            "mean_travel_time_s": round(float(trips.duration_s.mean()), 3) if n else None,
-            "mean_time_loss_s": round(float(trips.time_loss_s.mean()), 3) if n else None,
-            "total_time_loss_s": round(float(trips.time_loss_s.sum()), 3) if n else None}
+    out = {"loaded": len(loaded), "arrived": n,
+           "mean_travel_time_s": round(float(trips.duration_s.mean()), 3) if n else None,
+           "mean_time_loss_s": round(float(trips.time_loss_s.mean()), 3) if n else None,
+           "total_time_loss_s": round(float(trips.time_loss_s.sum()), 3) if n else None}
+    cls = trips.vehicle_id.map(lambda v: loaded.get(v, "")) if n else pd.Series(dtype=str)
+    by_class = {}
+    for name in sorted(set(loaded.values())):
+        mine = trips[cls == name] if n else trips
+        by_class[name] = {"loaded": sum(c == name for c in loaded.values()), "arrived": len(mine),
+                          "mean_time_loss_s": round(float(mine.time_loss_s.mean()), 3) if len(mine) else None}
+    out["by_class"] = by_class
+    if persons is not None:
+        out["persons"] = persons
+    return out
 
 
 def lot_cost(with_fleet: dict, without: dict) -> dict:

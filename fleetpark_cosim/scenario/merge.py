@@ -7,11 +7,16 @@ network's coordinates (the lot's frame, frame.py) and joined to the user's junct
     lot_access    <junction>       approach_start  from the junction to the straight approach
     lot_egress    exit_end         <junction>      from the lot's exit back to the junction
 
-netconvert reads the user's .net.xml and these plain files and writes merged.net.xml; the user's
-files are never written. Beside it: the lot's parkingAreas and the fleet's vehicle types in the
-network's coordinates, a .sumocfg of the merged scenario that opens in sumo-gui, and a stamp with
-the hash of every input (the lot, the placement, the user's files' bytes): a folder whose stamp
-matches is used as it is.
+netconvert reads the user's .net.xml and these plain files and writes merged.net.xml as it
+builds it (nothing is edited afterwards); the user's files are never written. The lot's roads allow
+the fleet's vehicle class alone (`scenario.fleet_vclass`), so no background vehicle can route
+through the lot, and every street lane a passenger car may use admits that class too. How the
+roads meet the junction is junction.py; a signal program of the user's for that junction is
+adapted to its new links (signals.py). Beside the network: the lot's parkingAreas and the fleet's
+vehicle types in the network's coordinates, a .sumocfg of the merged scenario that opens in
+sumo-gui, and a stamp with the hash of every input (the lot, the placement, the user's files'
+bytes): a folder whose stamp matches is used as it is. A new build is loaded in SUMO for a few
+steps (loadcheck.py) before its stamp is written, so a network SUMO cannot run is refused then.
 """
 
 from __future__ import annotations
@@ -32,13 +37,16 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
                             input_hash, lot_edges, node_positions, parking_xml, placed_action_step_s)
 from .errors import ScenarioError
 from .frame import LotFrame
+from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_xml, lot_route
+from .junction import STREET_VCLASS, crossings_xml, street_links
+from .loadcheck import check_loads
 from .netfile import NetInfo, UserScenario, read_net
-from .placement import approach_start, check_apart, check_placement, exit_end, lot_frame
+from .placement import JunctionSite, check_apart, check_placement, lot_roads, placement_problem
+from .placement_search import search_placement
+from .signals import adapted_signal_files
 
-ACCESS_EDGE = "lot_access"
-EGRESS_EDGE = "lot_egress"
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
-MERGE_VERSION = 4              # bump when the files written here change for the same inputs
+MERGE_VERSION = 5              # bump when the files written here change for the same inputs
 
 
 @dataclass(frozen=True)
@@ -49,7 +57,7 @@ class Site:
     cfg: ScenarioConfig
     lot: Lot
     junction: str
-    placement: tuple[float, ...]
+    placement: tuple[float, ...] | str
     prefix: str = ""
     key: str = "scenario"     # how bad input about it is named
 
@@ -65,17 +73,20 @@ class MergedFiles:
     frame: LotFrame
     input_hash: str
     more: tuple[tuple[str, LotFrame, Path], ...] = ()   # every further lot: (prefix, frame, parkingAreas)
+    additional: tuple[Path, ...] = ()   # the user's additional files as the run loads them (signals.py)
+    auto_placed: bool = False           # the config's own lot was placed by the search
 
     def site(self, index: int) -> tuple[str, LotFrame, Path]:
         """(prefix, frame, parkingAreas file) of lot `index`: 0 the config's own, then more_lots."""
         return ("", self.frame, self.parking) if index == 0 else self.more[index - 1]
 
 
-def merged_files(directory: Path, frame: LotFrame, key: str,
-                 more: tuple[tuple[str, LotFrame], ...] = ()) -> MergedFiles:
+def merged_files(directory: Path, frame: LotFrame, key: str, more: tuple[tuple[str, LotFrame], ...] = (),
+                 additional: tuple[Path, ...] = (), auto_placed: bool = False) -> MergedFiles:
     return MergedFiles(directory, directory / "merged.net.xml", directory / "lot.parking.add.xml",
                        directory / "fleet.add.xml", directory / "merged.sumocfg", directory / "merged.stamp.json",
-                       frame, key, tuple((p, f, directory / f"{p}lot.parking.add.xml") for p, f in more))
+                       frame, key, tuple((p, f, directory / f"{p}lot.parking.add.xml") for p, f in more),
+                       additional, auto_placed)
 
 
 def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame,
@@ -83,31 +94,86 @@ def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame,
     sc = to_dict(cfg.scenario)
     payload = {"merge": MERGE_VERSION, "lot": input_hash(cfg), "user": user.content_hash(),
                "frame": [frame.x_m, frame.y_m, frame.rotation_deg], "junction": sc["junction"],
-               "access_speed": sc["access_speed_mps"], "street_speed": sc["street_max_speed_mps"]}
+               "access_speed": sc["access_speed_mps"], "street_speed": sc["street_max_speed_mps"],
+               "roads": [sc["road_lead_m"], sc["road_turn_radius_m"]], "vclass": sc["fleet_vclass"]}
     if more:  # absent for one lot: its folder stays where it was
         payload["more"] = [[site.prefix, input_hash(site.cfg), site.junction,
                             [f.x_m, f.y_m, f.rotation_deg]] for site, f in more]
     return geometry_hash(payload)
 
 
+def _placement_key(site: Site, user: UserScenario, before: list[tuple[Site, LotFrame]]) -> str:
+    sc = to_dict(site.cfg.scenario)
+    return geometry_hash({"merge": MERGE_VERSION, "lot": input_hash(site.cfg), "user": user.content_hash(),
+                          "junction": site.junction, "search": [sc[k] for k in (
+                              "clearance_m", "placement_search_m", "placement_rotation_step_deg", "road_lead_m",
+                              "road_turn_radius_m")],
+                          "before": [[input_hash(o.cfg), o.junction, [f.x_m, f.y_m, f.rotation_deg]]
+                                     for o, f in before]})
+
+
+def _site_frame(site: Site, user: UserScenario, net: NetInfo, before: list[tuple[Site, LotFrame]],
+                cache_dir: Path) -> LotFrame:
+    """Where the site's lot lies: its placement, checked; or ("auto") the search's, cached by its inputs."""
+    def roads_of(s: Site, frame: LotFrame):
+        return lot_roads(s.cfg, s.lot, frame, JunctionSite.of(net, s.junction, s.cfg.lot.lane_width_m))
+
+    roads_before = [(o, f, roads_of(o, f)) for o, f in before]
+
+    def clash(frame: LotFrame) -> str | None:
+        for other, other_frame, roads in roads_before:
+            try:
+                check_apart(other.cfg, other.lot, other_frame, site.cfg, site.lot, frame, site.key, roads,
+                            roads_of(site, frame))
+            except ScenarioError as exc:
+                return str(exc)
+        return None
+
+    if site.placement != "auto":
+        x, y, rot = site.placement
+        frame = LotFrame(float(x), float(y), float(rot))
+        check_placement(site.cfg, site.lot, net, frame, site.junction, site.key)
+        problem = clash(frame)
+        if problem:
+            raise ScenarioError(problem)
+        return frame
+    path = cache_dir / "placements" / f"{_placement_key(site, user, before)}.json"
+    try:
+        x, y, rot = json.loads(path.read_text())["placement"]
+        return LotFrame(x, y, rot)
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    try:
+        frame = search_placement(site.cfg, site.lot, net, site.junction, clash)
+    except ScenarioError as exc:
+        raise ScenarioError(str(exc).replace("scenario.placement", f"{site.key}.placement", 1)) from None
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _write(path, json.dumps({"placement": [frame.x_m, frame.y_m, frame.rotation_deg]}) + "\n")
+    return frame
+
+
 def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInfo,
                   more: list[Site] = ()) -> MergedFiles:
-    """The merged network's folder for these inputs, built unless its stamp matches; placements checked."""
+    """The merged network's folder for these inputs, built unless its stamp matches; placements
+    found ("auto") or checked."""
     sc = cfg.scenario
     assert sc is not None
     sites = [Site(cfg, lot, sc.junction, sc.placement), *more]
-    frames = []
+    build_dir = cfg.resolve_path(sc.build_dir)
+    placed: list[tuple[Site, LotFrame]] = []
     for site in sites:
         if site.junction not in net.junctions:
             raise ScenarioError(f"{site.key}.junction: {site.junction!r} is not a junction of {user.net.name}")
-        frame = lot_frame(site.cfg, site.lot, net, site.junction, site.placement)
-        check_placement(site.cfg, site.lot, net, frame, site.junction, site.key)
-        for other, other_frame in zip(sites, frames):
-            check_apart(other.cfg, other.lot, other_frame, site.cfg, site.lot, frame, site.key)
-        frames.append(frame)
-    key = merge_hash(cfg, user, frames[0], list(zip(sites[1:], frames[1:])))
-    directory = cfg.resolve_path(sc.build_dir) / key
-    files = merged_files(directory, frames[0], key, tuple((s.prefix, f) for s, f in zip(sites[1:], frames[1:])))
+        if not any(e.lanes_allowing(STREET_VCLASS) for e in net.edges.values()
+                   if site.junction in (e.from_node, e.to_node)):
+            raise ScenarioError(f"{site.key}.junction: no street a car may use meets junction {site.junction!r}")
+        placed.append((site, _site_frame(site, user, net, placed, build_dir)))
+    frames = [f for _, f in placed]
+    key = merge_hash(cfg, user, frames[0], placed[1:])
+    directory = build_dir / key
+    signals = adapted_signal_files(user, net, directory, {s.junction for s in sites})
+    files = merged_files(directory, frames[0], key, tuple((s.prefix, f) for s, f in placed[1:]),
+                         tuple(signals.get(p, p) for p in user.additional), sc.placement == "auto")
     if _stamp_hash(files.stamp) == key:
         return files
     directory.mkdir(parents=True, exist_ok=True)
@@ -123,12 +189,17 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
     sc = cfg.scenario
     assert sc is not None
     d = files.directory
-    plain: dict[str, list[str]] = {"nod": [], "edg": [], "con": []}
+    plain: dict[str, list[str]] = {"nod": [], "edg": ["streets.edg.xml"], "con": []}
+    _write(d / "streets.edg.xml", street_permissions_xml(user_net, sc.fleet_vclass))
     for site, frame in zip(sites, frames):
         p = site.prefix
-        _write(d / f"{p}lot.nod.xml", _nodes_xml(site.cfg, site.lot, frame, p))
-        _write(d / f"{p}lot.edg.xml", _edges_xml(site.cfg, site.lot, frame, site.junction, p, sc.access_speed_mps))
-        _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p))
+        roads = lot_roads(site.cfg, site.lot, frame, JunctionSite.of(user_net, site.junction,
+                                                                     site.cfg.lot.lane_width_m))
+        driveway = driveway_xml(site.cfg, site.lot, frame, site.junction, p, sc.fleet_vclass, sc.access_speed_mps,
+                                roads.access, roads.egress, user_net.lefthand, _fmt)
+        _write(d / f"{p}lot.nod.xml", _nodes_xml(site.lot, frame, p, driveway[0]))
+        _write(d / f"{p}lot.edg.xml", _edges_xml(site.cfg, site.lot, frame, p, sc.fleet_vclass, driveway[1]))
+        _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p, roads, driveway[2]))
         for kind in plain:
             plain[kind].append(f"{p}lot.{kind}.xml")
     out = d / "merged.net.xml.new"
@@ -142,50 +213,47 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
     if result.returncode != 0:
         raise ScenarioError(f"scenario.junction: netconvert could not join the lot at {sc.junction!r}: "
                             f"{' '.join(result.stderr.split())[:300]}")
-    strip_internal_links(out, {site.prefix + j for site in sites for j in lot_junctions(site.lot)})
     os.replace(out, files.net)
-    _write(files.parking, _parking_xml(lot, cfg.vehicle.length_m, frames[0]))
+    merged_net = read_net(files.net, "scenario (merged network)")
+    lefthand = merged_net.lefthand
+    _write(files.parking, _parking_xml(lot, cfg.vehicle.length_m, frames[0], lefthand=lefthand))
     for site, (prefix, frame, parking) in zip(sites[1:], files.more):
-        _write(parking, _parking_xml(site.lot, site.cfg.vehicle.length_m, frame, prefix))
+        _write(parking, _parking_xml(site.lot, site.cfg.vehicle.length_m, frame, prefix, lefthand))
     _write(files.fleet, "".join([fleet_types_xml(cfg).rsplit("</additional>", 1)[0],
                                  *(fleet_types_xml(s.cfg, s.prefix, sc.street_max_speed_mps).split("\n", 1)[1]
                                    .rsplit("</additional>", 1)[0] for s in sites[1:]), "</additional>\n"]))
+    adapted_signal_files(user, user_net, d, {s.junction for s in sites}, merged_net, write=True)
     _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
+    check_loads(files.sumocfg, user, cfg.timing.dt_s)
     _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
 
 
-def lot_junctions(lot: Lot) -> set[str]:
-    """The lot's junctions between its own edges (gate, aisle ends, outlet): where vehicles are placed."""
-    return set(node_positions(lot)) - {"approach_start", "exit_end"}
-
-
-def strip_internal_links(net_path: Path, junctions: set[str]) -> None:
-    """The lot's junctions without internal lanes, as in the lot's own network (network.py: there,
-    netconvert's --no-internal-links; here that option would change every junction of the user's
-    network). netconvert's internal lanes at the lot's straight custom junction shapes are 0.1 m
-    stubs; SUMO 1.28 crashed on them with vehicles placed across such a junction."""
-    tree = ET.parse(net_path)
-    root = tree.getroot()
-    prefixes = tuple(f":{j}_" for j in junctions)
-    for el in list(root):
-        if el.tag == "edge" and el.attrib.get("function") == "internal" and el.attrib["id"].startswith(prefixes):
-            root.remove(el)
-        elif el.tag == "connection" and el.attrib["from"].startswith(prefixes):
-            root.remove(el)
-        elif el.tag == "connection" and el.attrib.get("via", "").startswith(prefixes):
-            del el.attrib["via"]
-        elif el.tag == "junction" and el.attrib["id"] in junctions:
-            el.attrib["intLanes"] = ""
-            for req in el.iter("request"):
-                req.attrib.pop("cont", None)
-    tree.write(net_path, encoding="UTF-8", xml_declaration=True)
+def street_permissions_xml(net: NetInfo, vclass: str) -> str:
+    """An edge patch that lets the fleet's class onto every street lane a passenger car may use
+    (the user's network keeps every other permission as it is)."""
+    lines = ["<edges>"]
+    for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
+        patch = []
+        for i, ln in enumerate(e.lanes):
+            if not ln.allows(STREET_VCLASS) or ln.allows(vclass):
+                continue
+            if ln.allow is not None:
+                patch.append(f'<lane index="{i}" allow="{" ".join(sorted(ln.allow | {vclass}))}"/>')
+            else:
+                rest = " ".join(sorted(ln.disallow - {vclass}))
+                patch.append(f'<lane index="{i}" disallow="{rest}"/>' if rest else
+                             f'<lane index="{i}" allow="all"/>')
+        if patch:
+            lines.append(f'    <edge id={quoteattr(e.edge_id)}>{"".join(patch)}</edge>')
+    lines.append("</edges>")
+    return "\n".join(lines) + "\n"
 
 
 def _shape(frame: LotFrame, points) -> str:
     return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in (frame.point_to_net(px, py) for px, py in points))
 
 
-def _nodes_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, prefix: str = "") -> str:
+def _nodes_xml(lot: Lot, frame: LotFrame, prefix: str, driveway: list[str]) -> str:
     half = lot.config.lane_width_m
     lines = ["<nodes>"]
     for node, (x, y) in node_positions(lot).items():
@@ -193,12 +261,12 @@ def _nodes_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, prefix: str = "")
         # a straight line across the road: netconvert keeps the lot's lanes as drawn (network.py)
         lines.append(f'    <node id="{prefix}{node}" x="{_fmt(nx)}" y="{_fmt(ny)}" type="priority" radius="0" '
                      f'shape="{_shape(frame, [(x, y + half), (x, y - half)])}"/>')
-    lines.append("</nodes>")
+    lines += [*driveway, "</nodes>"]
     return "\n".join(lines) + "\n"
 
 
-def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, junction: str, prefix: str,
-               access_speed_mps: float) -> str:
+def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, prefix: str, vclass: str, driveway: list[str]) -> str:
+    """The lot's edges and its driveway's, each allowing the fleet's class alone."""
     p = prefix
     width = _fmt(lot.config.lane_width_m)
     lines = ["<edges>"]
@@ -206,36 +274,27 @@ def _edges_xml(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, junction: str, pr
         # the approach's limit is the queue's speed: fleet vehicles slow down to it before they enter
         speed = cfg.timing.v_ref_mps if e.edge_id == APPROACH_EDGE else EDGE_SPEED_MPS
         lines.append(f'    <edge id="{p}{e.edge_id}" from="{p}{e.from_node}" to="{p}{e.to_node}" numLanes="2" '
-                     f'width="{width}" speed="{_fmt(speed)}" spreadType="center" shape="{_shape(frame, e.shape)}"/>')
-    for edge_id, a, b in ((p + ACCESS_EDGE, junction, p + "approach_start"), (p + EGRESS_EDGE, p + "exit_end", junction)):
-        lines.append(f'    <edge id="{edge_id}" from="{a}" to="{b}" numLanes="2" width="{width}" '
-                     f'speed="{_fmt(access_speed_mps)}" spreadType="center"/>')
-    lines.append("</edges>")
+                     f'width="{width}" speed="{_fmt(speed)}" spreadType="center" allow="{vclass}" '
+                     f'shape="{_shape(frame, e.shape)}"/>')
+    lines += [*driveway, "</edges>"]
     return "\n".join(lines) + "\n"
 
 
-def _connections_xml(lot: Lot, net: NetInfo, junction: str, prefix: str = "") -> str:
-    """The lot's own connections, and the junction's: every street into it leads to both lanes of the
-    access road (from its rightmost and its leftmost lane), the egress road's right lane to every
-    street out of it. netconvert adds these links to the junction's signal plan."""
+def _connections_xml(lot: Lot, net: NetInfo, junction: str, prefix: str, roads, driveway: list[str]) -> str:
+    """The lot's own connections, its driveway's and the junction's (junction.py)."""
     p = prefix
     inner = [line.replace('from="', f'from="{p}').replace('to="', f'to="{p}')
              for line in connections_xml(lot).splitlines()[1:-1]]
-    pairs = [(p + ACCESS_EDGE, p + APPROACH_EDGE, i, i) for i in (0, 1)] + \
-        [(p + EXIT_EDGE, p + EGRESS_EDGE, i, i) for i in (0, 1)]
-    for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
-        n = len(e.lane_shapes)
-        if e.to_node == junction and n:
-            pairs += [(e.edge_id, p + ACCESS_EDGE, 0, 0), (e.edge_id, p + ACCESS_EDGE, n - 1, 1)]
-        if e.from_node == junction and n:
-            pairs.append((p + EGRESS_EDGE, e.edge_id, 0, 0))
-    extra = [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>' for a, b, i, j in pairs]
-    return "\n".join(["<connections>", *inner, *extra, "</connections>"]) + "\n"
+    extra = [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>'
+             for a, b, i, j in street_links(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE)]
+    crossings = crossings_xml(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE, roads.access, roads.egress)
+    return "\n".join(["<connections>", *inner, *driveway, *extra, *crossings, "</connections>"]) + "\n"
 
 
-def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame, prefix: str = "") -> str:
+def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame, prefix: str = "",
+                 lefthand: bool = False) -> str:
     """The lot's parkingAreas (network.py) with every space moved into the network's coordinates."""
-    root = ET.fromstring(parking_xml(lot, vehicle_length_m))
+    root = ET.fromstring(parking_xml(lot, vehicle_length_m, lefthand=lefthand))
     for area in root.iter("parkingArea"):
         area.attrib.update(id=prefix + area.attrib["id"], lane=prefix + area.attrib["lane"])
     for space in root.iter("space"):
@@ -247,21 +306,23 @@ def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame, prefix: str
 
 
 def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps: float | None = None) -> str:
-    """The fleet's vehicle types: in the streets, on the approach (the lot's), and placed. None of
-    them ever teleports (a per-type setting: the scenario's --time-to-teleport stays the background's).
-    A further lot's types carry its prefix and take the street speed of the config's [scenario]."""
-    veh, sumo = cfg.vehicle, cfg.sumo
-    street = street_max_speed_mps if street_max_speed_mps is not None else cfg.scenario.street_max_speed_mps
+    """The fleet's vehicle types: in the streets, on the approach (the lot's), and placed, all of the
+    fleet's class. None of them ever teleports (a per-type setting: the scenario's --time-to-teleport
+    stays the background's). A further lot's types carry its prefix and take the street speed of the
+    config's [scenario]."""
+    veh, sumo, sc = cfg.vehicle, cfg.sumo, cfg.scenario
+    street = street_max_speed_mps if street_max_speed_mps is not None else sc.street_max_speed_mps
+    vclass = sc.fleet_vclass
     body = f'length="{_fmt(veh.length_m)}" width="{_fmt(veh.width_m)}" minGap="{_fmt(sumo.min_gap_m)}"'
     driver = (f'accel="{_fmt(sumo.accel_mps2)}" decel="{_fmt(sumo.decel_mps2)}" sigma="{_fmt(sumo.sigma)}" '
               f'speedFactor="1" speedDev="0"')
     never = 'timeToTeleport="-1"'  # the vType attribute (SUMO reads no generic param of that name)
     types = [
-        f'    <vType id="{prefix}{STREET_TYPE}" vClass="passenger" {body} maxSpeed="{_fmt(street)}" '
+        f'    <vType id="{prefix}{STREET_TYPE}" vClass="{vclass}" {body} maxSpeed="{_fmt(street)}" '
         f'{driver} color="0.2,0.5,1" {never}/>',
-        f'    <vType id="{prefix}{VehicleTypeId.DRIVEN.value}" vClass="passenger" {body} '
+        f'    <vType id="{prefix}{VehicleTypeId.DRIVEN.value}" vClass="{vclass}" {body} '
         f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1" {never}/>',
-        f'    <vType id="{prefix}{VehicleTypeId.PLACED.value}" vClass="passenger" {body} '
+        f'    <vType id="{prefix}{VehicleTypeId.PLACED.value}" vClass="{vclass}" {body} '
         f'maxSpeed="{_fmt(PLACED_MAX_SPEED_MPS)}" accel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'decel="{_fmt(PLACED_DECEL_MPS2)}" emergencyDecel="{_fmt(PLACED_DECEL_MPS2)}" '
         f'apparentDecel="{_fmt(PLACED_DECEL_MPS2)}" sigma="0" speedFactor="1" speedDev="0" '
@@ -272,40 +333,41 @@ def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps:
 
 
 def _sumocfg_xml(cfg: ScenarioConfig, user: UserScenario, files: MergedFiles) -> str:
-    """The merged scenario for sumo-gui: the user's demand and additionals, the lot's files, the lot's step."""
-    additional = ",".join([*(str(p) for p in user.additional), files.parking.name,
+    """The merged scenario for sumo-gui: the user's demand and additionals, the lot's files, the
+    lot's step, the scenario's begin and end."""
+    additional = ",".join([*(str(p) for p in files.additional), files.parking.name,
                            *(parking.name for _, _, parking in files.more), files.fleet.name])
     routes = ",".join(str(p) for p in user.routes)
     lines = ["<configuration>", "    <input>", f"        <net-file value={quoteattr(files.net.name)}/>"]
     if routes:
         lines.append(f"        <route-files value={quoteattr(routes)}/>")
     lines += [f"        <additional-files value={quoteattr(additional)}/>", "    </input>", "    <time>",
-              f'        <step-length value="{_fmt(cfg.timing.dt_s)}"/>', "    </time>", "</configuration>"]
+              f'        <step-length value="{_fmt(cfg.timing.dt_s)}"/>']
+    lines += [f"        <{k} value={quoteattr(user.options[k])}/>" for k in ("begin", "end") if k in user.options]
+    lines += ["    </time>", "</configuration>"]
     return "\n".join(lines) + "\n"
-
-
-def lot_route(lot: Lot, prefix: str = "") -> list[str]:
-    """The lot's edges a fleet vehicle's route ends with: the access road, the approach, the lot, the exit."""
-    return [prefix + ACCESS_EDGE, *(prefix + e.edge_id for e in lot_edges(lot))]
 
 
 def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
                   prefix: str = "") -> list[tuple[str, float]]:
-    """(origin edge, weight) of the fleet, each with a route to the lot (of `prefix`); else a
-    ScenarioError naming it."""
+    """(origin edge, weight) of the fleet, each with a route for the fleet's class to the lot (of
+    `prefix`); else a ScenarioError naming it."""
     sc = cfg.scenario
     assert sc is not None
+    vclass = sc.fleet_vclass
     access = prefix + ACCESS_EDGE
-    if access not in merged.edges or not any(access in s for s in merged.successors.values()):
+    if access not in merged.edges or not any(access in s for s in merged._successors_of(vclass).values()):
         raise ScenarioError(f"scenario.junction: no street into junction {sc.junction!r} connects to the lot")
-    origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges()]
+    origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges(STREET_VCLASS)]
     if not origins:
-        raise ScenarioError("scenario.origins: the network has no fringe edge; list the origins")
+        raise ScenarioError("scenario.origins: the network has no fringe edge a car may use; list the origins")
     for i, (edge, _) in enumerate(origins):
         key = f"scenario.origins[{i}].edge" if sc.origins else "scenario.origins (fringe)"
         if edge not in user_net.edges:
             raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
-        if not merged.reaches(edge, access):
+        if not merged.edges[edge].lanes_allowing(vclass):
+            raise ScenarioError(f"{key}: no lane of {edge!r} lets a car on")
+        if not merged.reaches(edge, access, vclass):
             raise ScenarioError(f"{key}: no route from {edge!r} to the lot at junction {sc.junction!r}")
     return origins
 
@@ -330,12 +392,12 @@ def run_street_lanes(cfg: ScenarioConfig, lot: Lot, settings: dict) -> list:
     name = info.get("lot", "lot")
     prefix = "" if name == "lot" else f"{name}_"
     x, y, rot = info["placement"]
-    return street_lanes(read_net(net_path), LotFrame(x, y, rot), set(lot_route(lot, prefix)) - {prefix + ACCESS_EDGE})
+    return street_lanes(read_net(net_path), LotFrame(x, y, rot), {prefix + e.edge_id for e in lot_edges(lot)})
 
 
 def read_merged(files: MergedFiles) -> NetInfo:
     return read_net(files.net, "scenario (merged network)")
 
 
-__all__ = ["ACCESS_EDGE", "EGRESS_EDGE", "STREET_TYPE", "MergedFiles", "approach_start", "check_origins",
-           "ensure_merged", "exit_end", "fleet_types_xml", "lot_route", "read_merged", "EXIT_EDGE"]
+__all__ = ["ACCESS_EDGE", "EGRESS_EDGE", "STREET_TYPE", "MergedFiles", "check_origins", "ensure_merged",
+           "fleet_types_xml", "lot_route", "placement_problem", "read_merged", "EXIT_EDGE"]

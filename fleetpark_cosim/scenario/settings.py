@@ -37,7 +37,7 @@ class MoreLotConfig:
     config: str = ""                     # a config file whose [lot], [vehicle], [grid], [maneuvers],
                                          # [policy], [rules], [deadlock] and [sumo] describe it
     junction: str = ""
-    placement: tuple[float, ...] = ()    # as scenario.placement
+    placement: tuple[float, ...] | str = "auto"  # as scenario.placement
     share: float = 1.0                   # its share of the fleet (against scenario.share)
 
 
@@ -51,11 +51,18 @@ class StreetScenarioConfig:
     additional: tuple[str, ...] = ()     # and additional files
     junction: str = ""                   # the network junction where the lot's access road begins and
                                          # its egress road ends
-    placement: tuple[float, ...] = ()    # (x, y, rotation_deg): the lot's origin in the network's
-                                         # coordinates and the turn of its x axis (CCW); empty: the lot
-                                         # in the block up and right of the junction (placement.py)
-    clearance_m: float = 15.0            # default placement: the lot's corner this far from the junction
-                                         # on both axes; and no street lane closer than half of it to the lot
+    placement: tuple[float, ...] | str = "auto"  # (x, y, rotation_deg): the lot's origin in the network's
+                                         # coordinates and the turn of its x axis (CCW); "auto": the nearest
+                                         # free place around the junction (placement_search.py)
+    clearance_m: float = 15.0            # no street lane closer than half of this to the lot
+    placement_search_m: float = 300.0    # "auto": how far from the junction the search looks (m)
+    placement_rotation_step_deg: float = 15.0  # "auto": the turns of the lot it tries
+    road_lead_m: float = 10.0            # the access road's straight piece into the approach, and the egress
+                                         # road's out of the exit road (m)
+    road_turn_radius_m: float = 10.0     # the access and egress roads' bends: centre-line radius (m; less
+                                         # where a road is shorter)
+    fleet_vclass: str = "custom1"        # the fleet's SUMO vehicle class: the lot's roads allow it alone, and
+                                         # it may use every lane a passenger car may (docs/scenarios.md)
     origins: tuple[OriginConfig, ...] = ()  # where fleet vehicles enter; empty: every fringe edge of the
                                          # network (an edge with no incoming edge), equal weights
     destinations: tuple[DestinationConfig, ...] = ()  # where vehicles that leave the lot drive to (with
@@ -77,6 +84,19 @@ class StreetScenarioConfig:
                                          # shares, or to the lot nearest its origin (shortest route)
 
 
+# SUMO's classes that neither its default vehicle types nor netconvert's road types use: a fleet of
+# one of them is told apart from every background vehicle by its class alone
+FLEET_VCLASSES = ("custom1", "custom2")
+
+
+def _placement_problem(placement: tuple[float, ...] | str, key: str) -> str | None:
+    if isinstance(placement, str):
+        return None if placement == "auto" else f"{key}: expected \"auto\" or [x, y, rotation_deg], got {placement!r}"
+    if len(placement) != 3:
+        return f"{key}: expected [x, y, rotation_deg], got {list(placement)}"
+    return None
+
+
 def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | None:
     """The first bad value as a message naming its key, or None."""
     if policy == "sumo":
@@ -87,8 +107,18 @@ def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | N
         return "scenario.routes: with scenario.sumocfg the route and additional files come from it"
     if not sc.junction:
         return "scenario.junction: name the network junction where the lot joins"
-    if sc.placement and len(sc.placement) != 3:
-        return f"scenario.placement: expected [x, y, rotation_deg], got {list(sc.placement)}"
+    problem = _placement_problem(sc.placement, "scenario.placement")
+    if problem:
+        return problem
+    for name in ("placement_search_m", "placement_rotation_step_deg", "road_lead_m", "road_turn_radius_m"):
+        value = getattr(sc, name)
+        if not (value > 0 and math.isfinite(value)):
+            return f"scenario.{name}: must be positive, got {value}"
+    if sc.placement_rotation_step_deg > 360:
+        return f"scenario.placement_rotation_step_deg: at most 360, got {sc.placement_rotation_step_deg}"
+    if sc.fleet_vclass not in FLEET_VCLASSES:
+        return (f"scenario.fleet_vclass: {sc.fleet_vclass!r} is not one of {', '.join(FLEET_VCLASSES)} "
+                f"(SUMO's classes no road or vehicle uses by default)")
     if not (sc.clearance_m > 0 and math.isfinite(sc.clearance_m)):
         return f"scenario.clearance_m: must be positive, got {sc.clearance_m}"
     for i, o in enumerate(sc.origins):
@@ -109,8 +139,9 @@ def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | N
         names.add(more.name)
         if not more.config or not more.junction:
             return f"{key}: name its config and its junction"
-        if more.placement and len(more.placement) != 3:
-            return f"{key}.placement: expected [x, y, rotation_deg], got {list(more.placement)}"
+        problem = _placement_problem(more.placement, f"{key}.placement")
+        if problem:
+            return problem
         if not more.share > 0:
             return f"{key}.share: must be positive, got {more.share}"
     for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps", "share"):

@@ -70,23 +70,25 @@ def straight_stretches(cfg: ScenarioConfig, lot: Lot) -> list[StraightStretch]:
     return out
 
 
-def build_lot_mapping(cfg: ScenarioConfig, lot: Lot) -> LotMapping:
-    """The mapping of a lot onto its network (network.py)."""
+def build_lot_mapping(cfg: ScenarioConfig, lot: Lot, lefthand: bool = False) -> LotMapping:
+    """The mapping of a lot onto its network (network.py); lefthand: inside a left-hand network,
+    where SUMO numbers the lanes from the left."""
     pieces: list[StraightPiece] = []
     for st in straight_stretches(cfg, lot):
         aisle = lot.aisle(st.section)
         heading = 0.0 if aisle.direction > 0 else math.pi
         for lane in LaneId:
             y = float(aisle.to_world(0.0, aisle.lane_offset(lane), 0.0)[1])
-            pieces.append(StraightPiece(f"{st.edge}_{sumo_lane_index(lane)}", st.ref_x_m, y, heading,
+            pieces.append(StraightPiece(f"{st.edge}_{sumo_lane_index(lane, lefthand)}", st.ref_x_m, y, heading,
                                         st.ref_pos_m, st.start_m, st.end_m))
     entrances = {}
     entry_pos = cfg.lot.approach_length_m - cfg.lot.takeover_before_gate_m   # the takeover line
     for lane in LaneId:
         gx, gy, gh = (float(v[0]) for v in lot.lane(lane).pose_at(0.0))
-        entrances[lane] = Entrance(f"{APPROACH_EDGE}_{sumo_lane_index(lane)}", sumo_lane_index(lane),
+        index = sumo_lane_index(lane, lefthand)
+        entrances[lane] = Entrance(f"{APPROACH_EDGE}_{index}", index,
                                    entry_pos, gx, gy, gh, cfg.lot.approach_length_m)
-    aisle_lanes = {f"{aisle_edge(a.section)}_{sumo_lane_index(lane)}": (a.section, lane)
+    aisle_lanes = {f"{aisle_edge(a.section)}_{sumo_lane_index(lane, lefthand)}": (a.section, lane)
                    for a in lot.aisles for lane in LaneId}
     # the gate: where the first aisle's edge begins
     return LotMapping(entrances, Gate(aisle_edge(lot.aisles[0].section), 0.0), tuple(pieces), aisle_lanes)

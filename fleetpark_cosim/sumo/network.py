@@ -84,19 +84,20 @@ class VehicleTypeId(str, Enum):
     PLACED = "fleet_placed"   # placed by the controller with moveToXY (see adapter.py)
 
 
-_LANE_INDEX = {LaneId.RIGHT: 0, LaneId.LEFT: 1}  # SUMO counts lanes from the right
+_LANE_INDEX = {LaneId.RIGHT: 0, LaneId.LEFT: 1}  # SUMO counts lanes from the outer side: the right
 
 
-def sumo_lane_index(lane: LaneId) -> int:
-    """SUMO's lane index of one of our lanes on a lot or approach edge."""
-    return _LANE_INDEX[lane]
+def sumo_lane_index(lane: LaneId, lefthand: bool = False) -> int:
+    """SUMO's lane index of one of our lanes on a lot or approach edge (in a left-hand network SUMO
+    counts from the left)."""
+    return 1 - _LANE_INDEX[lane] if lefthand else _LANE_INDEX[lane]
 
 
-def lane_from_sumo_index(index: int) -> LaneId:
-    for lane, i in _LANE_INDEX.items():
-        if i == index:
+def lane_from_sumo_index(index: int, lefthand: bool = False) -> LaneId:
+    for lane in _LANE_INDEX:
+        if sumo_lane_index(lane, lefthand) == index:
             return lane
-    raise ValueError(f"SUMO lane index {index} is not a lot lane (0 = outer, 1 = inner)")
+    raise ValueError(f"SUMO lane index {index} is not a lot lane (0 or 1)")
 
 
 ROUTE_ID = "fleet_through"
@@ -369,10 +370,11 @@ def space_xml(spot: Spot, lot: Lot, vehicle_length_m: float, angle_offset_deg: f
             f'length="{_fmt(spot.depth)}" angle="{_fmt(angle)}"/>')
 
 
-def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = None) -> str:
+def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = None, lefthand: bool = False) -> str:
     """One parkingArea per row of a section on the lane next to the row; a space per spot.
 
     spot_ids: only these spots get a space (the baseline leaves out occupied ones); None: all.
+    lefthand: the lot inside a left-hand network (its lanes numbered from the left).
     """
     lines = ['<additional>']
     for aisle in lot.aisles:
@@ -383,7 +385,7 @@ def parking_xml(lot: Lot, vehicle_length_m: float, spot_ids: set[int] | None = N
                      and (spot_ids is None or s.spot_id in spot_ids)]
             if not spots:
                 continue
-            lane = f"{row_edge(spots[0])}_{sumo_lane_index(row_lane(spots[0]))}"
+            lane = f"{row_edge(spots[0])}_{sumo_lane_index(row_lane(spots[0]), lefthand)}"
             lines.append(f'    <parkingArea id="{parking_area_id(section, Y)}" lane="{lane}" startPos="0" '
                          f'endPos="{_fmt(aisle_len)}" roadsideCapacity="0" friendlyPos="true">')
             lines += [space_xml(s, lot, vehicle_length_m, SPACE_ANGLE_OFFSET_DEG) for s in spots]

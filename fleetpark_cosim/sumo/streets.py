@@ -1,15 +1,12 @@
 """What a run in a wider network asks SUMO besides the adapter's verbs: routes between edges, who
-is on an edge, a vehicle's speed, road and lane, and the command given to a fleet vehicle when it
-reaches the lot's approach (the lane it heads for)."""
+is on an edge, a vehicle's speed, road and lane, and the lane-change modes of fleet vehicles on the
+lot's roads (they keep the lane their route's branch took) and after them."""
 
 from __future__ import annotations
 
 from types import ModuleType
 
-LANE_REQUEST_S = 1.0e6   # a lane request that holds until the vehicle is taken over
-# SUMO's default lane-change mode (1621) but for the TraCI request: change only into gaps the new
-# follower can keep (bits 8-9 = 11), instead of squeezing in and adapting speed (10).
-LANE_CHANGE_MODE_POLITE = 1621 + 256
+LANE_CHANGE_MODE_KEEP = 0     # never change lanes on SUMO's own initiative
 LANE_CHANGE_MODE_SUMO = 1621  # SUMO's default: a vehicle changes lanes as any of SUMO's own
 
 
@@ -20,9 +17,9 @@ class Streets:
         self._speed = api.vehicle.getSpeed
         self._road = api.vehicle.getRoadID
 
-    def route_edges(self, from_edge: str, to_edge: str) -> list[str]:
-        """SUMO's fastest route (edge ids, both ends included); empty if there is none."""
-        return list(self._api.simulation.findRoute(from_edge, to_edge).edges)
+    def route_edges(self, from_edge: str, to_edge: str, vtype: str) -> list[str]:
+        """SUMO's fastest route for a vehicle of type `vtype` (edge ids, both ends included); empty if there is none."""
+        return list(self._api.simulation.findRoute(from_edge, to_edge, vType=vtype).edges)
 
     def add_route(self, route_id: str, edges: list[str]) -> None:
         self._api.route.add(route_id, edges)
@@ -64,26 +61,25 @@ class Streets:
             veh.replaceStop(vehicle_id, i, "")
         veh.setRoute(vehicle_id, edges)
 
-    def enter_approach(self, vehicle_id: str, lane_index: int) -> None:
-        """On the lot's approach: heading for its lane (the approach's speed limit is the queue's speed)."""
-        veh = self._api.vehicle
-        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_POLITE)
-        veh.changeLane(vehicle_id, lane_index, LANE_REQUEST_S)
-
-    def drop_lane_request(self, vehicle_id: str) -> None:
-        """End the approach's lane request (before a takeover: SUMO would still carry it out, moving a
-        vehicle the controller places to the other lane)."""
-        veh = self._api.vehicle
-        veh.changeLane(vehicle_id, veh.getLaneIndex(vehicle_id), 0.0)
+    def keep_lane(self, vehicle_id: str) -> None:
+        """SUMO changes none of this vehicle's lanes on its own from now on (on the lot's roads)."""
+        self._api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
 
     def positions(self, skip: set[str]) -> list[tuple[float, float]]:
         """Positions (front bumper, the network's coordinates) of every vehicle on the road but `skip`."""
         pos = self._api.vehicle.getPosition
         return [pos(v) for v in self._api.vehicle.getIDList() if v not in skip]
 
-    def close_lane(self, lane_id: str, vehicle_class: str = "passenger") -> None:
-        """A lane the fleet's vehicle class may not use from now on (SUMO's lane permissions)."""
-        self._api.lane.setDisallowed(lane_id, [vehicle_class])
+    def join_class(self, vehicle_id: str, vehicle_class: str) -> None:
+        """A vehicle of the user's that joins the fleet takes the fleet's class (its own type's copy)."""
+        self._api.vehicle.setVehicleClass(vehicle_id, vehicle_class)
+
+    def loaded(self) -> tuple[str, ...]:
+        """Vehicles SUMO loaded in the last step (from route files, flows as their vehicles are made)."""
+        return self._api.simulation.getLoadedIDList()
+
+    def vehicle_class(self, vehicle_id: str) -> str:
+        return self._api.vehicle.getVehicleClass(vehicle_id)
 
     def expected(self) -> int:
         return self._api.simulation.getMinExpectedNumber()
