@@ -33,6 +33,15 @@ class ConfigError(ValueError):
 # keeps seeds in int64 columns. SUMO takes fewer (a signed 32-bit int): sumo/seed.py maps them.
 MAX_SEED = 2**63 - 1
 
+# Bounds that keep a config from hanging a run or filling the memory (docs/layouts.md, "Limits"):
+MAX_ROAD_M = 10_000.0     # lot.approach_length_m, lot.exit_length_m: SUMO's straight roads before and after the lot
+MAX_COLUMNS = 1_000       # spot columns per aisle (a 3 km aisle of 3 m spots)
+MAX_VEHICLES = 10_000     # arrivals per run: arrivals.vehicles, or the expected arrivals of a rate profile
+MAX_STEPS = 1_000_000     # steps per run: timing.max_sim_time_s / timing.dt_s (27.8 h at the paper's 0.1 s)
+# SUMO's default driver reaction time tau (s): its car following needs steps no longer than tau (SUMO
+# warns that a longer step may cause collisions); no vehicle type of the lot's network sets another.
+SUMO_DEFAULT_TAU_S = 1.0
+
 
 @dataclass(frozen=True)
 class SpotRef:
@@ -320,11 +329,12 @@ class ScenarioConfig:
 
 def load_config(path: str | Path) -> ScenarioConfig:
     """Read and validate a scenario TOML file."""
+    from .input_files import read_text  # it raises ConfigErrors: imported here, after this module
+
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"config file not found: {path}")
+    text = read_text(path, noun="config file")
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     return from_dict(data, base_dir=str(path.resolve().parent))
@@ -436,6 +446,9 @@ def validate_aisles(lot: LotConfig, veh: VehicleConfig) -> None:
             raise ConfigError(f"{key}.name: {a.name!r} must be a unique, non-empty name")
         if a.columns < 1:
             raise ConfigError(f"{key}.columns: must be at least 1, got {a.columns}")
+        if a.columns > MAX_COLUMNS:
+            raise ConfigError(f"{key}.columns: {a.columns} is more than the {MAX_COLUMNS} columns an aisle "
+                              f"may have")
         if len(set(a.rows)) != len(a.rows) or not set(a.rows) <= set(ROW_SIDES):
             raise ConfigError(f"{key}.rows: {list(a.rows)} must list 'left' and/or 'right' at most once each")
     for i, (a, b, turn) in enumerate(zip(lot.aisles, lot.aisles[1:], lot.turns)):
@@ -485,6 +498,11 @@ def validate_demand(cfg: ScenarioConfig) -> None:
                               f"({dem.times_s[-1]:g} s)")
         if not any(r > 0 for r in dem.rates_per_h):
             raise ConfigError("demand.rates_per_h: every rate is 0: no vehicle would arrive")
+        ends = (*dem.times_s[1:], dem.end_s)
+        expected = sum(r * (b - a) for r, a, b in zip(dem.rates_per_h, dem.times_s, ends)) / 3600.0
+        if expected > MAX_VEHICLES:
+            raise ConfigError(f"demand.rates_per_h: {expected:.3g} arrivals expected up to demand.end_s "
+                              f"({dem.end_s:g} s), more than the {MAX_VEHICLES} a run may have")
     elif dem.times_s or dem.rates_per_h:
         raise ConfigError("demand.times_s: a rate profile needs demand.profile = \"piecewise\"")
     if dem.stay in ("fixed", "exponential", "lognormal") or dem.initial_departures == "stay":
@@ -509,11 +527,82 @@ def validate_demand(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"departures.requests_until_s: must be >= 0, got {cfg.departures.requests_until_s:g}")
 
 
+def validate_timing(timing: TimingConfig) -> None:
+    """A step SUMO's car following can take, and a run of at most MAX_STEPS steps."""
+    _positive("timing.dt_s", timing.dt_s)
+    if timing.dt_s > SUMO_DEFAULT_TAU_S:
+        raise ConfigError(f"timing.dt_s: {timing.dt_s:g} s is longer than SUMO's driver reaction time tau "
+                          f"({SUMO_DEFAULT_TAU_S:g} s), the longest step its car following takes without "
+                          f"collisions (the paper's step: 0.1 s)")
+    _positive("timing.v_ref_mps", timing.v_ref_mps)
+    _positive("timing.max_sim_time_s", timing.max_sim_time_s)
+    if timing.max_sim_time_s / timing.dt_s > MAX_STEPS:
+        raise ConfigError(f"timing.max_sim_time_s: {timing.max_sim_time_s:g} s is more than {MAX_STEPS:,} "
+                          f"steps of timing.dt_s = {timing.dt_s:g} s (at most "
+                          f"{MAX_STEPS * timing.dt_s:g} s)")
+
+
+def validate_maneuvers(cfg: ScenarioConfig) -> None:
+    """The [maneuvers] values themselves, before any library is compared with them."""
+    man = cfg.maneuvers
+    _positive("maneuvers.start_offset_m", man.start_offset_m)
+    if not 0 <= man.forward_inset_m <= cfg.lot.spot_depth_m:
+        raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
+    if man.safety_distance_m < 0:
+        raise ConfigError(f"maneuvers.safety_distance_m: must be >= 0, got {man.safety_distance_m:g}")
+    _positive("maneuvers.corridor_half_length_m", man.corridor_half_length_m)
+    if man.min_samples < 2:
+        raise ConfigError(f"maneuvers.min_samples: must be at least 2, got {man.min_samples}")
+    if man.max_samples < man.min_samples:
+        raise ConfigError(f"maneuvers.min_samples: {man.min_samples} is more than maneuvers.max_samples "
+                          f"({man.max_samples})")
+    _positive("maneuvers.warm_start_sample_s", man.warm_start_sample_s)
+    for name in ("time_weight", "effort_weight"):
+        if getattr(man, name) < 0:
+            raise ConfigError(f"maneuvers.{name}: must be >= 0, got {getattr(man, name):g}")
+    if man.build_processes < 1:
+        raise ConfigError(f"maneuvers.build_processes: must be at least 1, got {man.build_processes}")
+    if man.replan_max_iter < 1:
+        raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
+    _positive("maneuvers.replan_max_hessian_perturbation", man.replan_max_hessian_perturbation)
+    _positive("maneuvers.replan_max_multiplier", man.replan_max_multiplier)
+    if man.replan_max_resto_iter < 1:
+        raise ConfigError(f"maneuvers.replan_max_resto_iter: must be at least 1, got {man.replan_max_resto_iter}")
+
+
+def validate_sumo(cfg: ScenarioConfig) -> None:
+    """The [sumo] values: those SUMO would refuse later with a less clear message, or not at all."""
+    sumo = cfg.sumo
+    _positive("sumo.accel_mps2", sumo.accel_mps2)
+    _positive("sumo.decel_mps2", sumo.decel_mps2)
+    if sumo.min_gap_m < 0:
+        raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {sumo.min_gap_m}")
+    if not 0.0 <= sumo.sigma <= 1.0:
+        raise ConfigError(f"sumo.sigma: must be in [0, 1], got {sumo.sigma}")
+    if not 0.0 <= sumo.depart_speed_mps <= cfg.timing.v_ref_mps:
+        raise ConfigError(f"sumo.depart_speed_mps: must be in [0, timing.v_ref_mps], got {sumo.depart_speed_mps}")
+
+
+def check_output_folder(path: Path, key: str) -> None:
+    """A folder the config names for files it writes (networks, merged scenarios): neither a file nor
+    below one, so that it can be made when it is needed."""
+    for p in (path, *path.parents):
+        if p.exists():
+            if not p.is_dir():
+                where = "is a file" if p == path else f"is below the file {p}"
+                raise ConfigError(f"{key}: {path} {where}, not a folder")
+            return
+
+
 def validate(cfg: ScenarioConfig) -> None:
     """Reject impossible settings with a message naming the key."""
     lot, veh = cfg.lot, cfg.vehicle
     for name in ("spot_width_m", "spot_depth_m", "lane_width_m", "approach_length_m", "exit_length_m"):
         _positive(f"lot.{name}", getattr(lot, name))
+    for name in ("approach_length_m", "exit_length_m"):
+        if getattr(lot, name) > MAX_ROAD_M:
+            raise ConfigError(f"lot.{name}: {getattr(lot, name):g} m is longer than the {MAX_ROAD_M:g} m a "
+                              f"straight road of the lot's network may have")
     for name in ("length_m", "width_m", "wheelbase_m", "max_steer_rad", "max_accel_mps2",
                  "max_speed_mps", "max_steer_rate_radps"):
         _positive(f"vehicle.{name}", getattr(veh, name))
@@ -535,8 +624,11 @@ def validate(cfg: ScenarioConfig) -> None:
     if n_spots == 0:
         raise ConfigError("lot.aisles: no aisle has a row of spots (rows = []): the entrance leads to no spot")
     if not 0 < lot.initially_free <= n_spots - len(lot.always_occupied):
+        spots = " + ".join(f"{a.columns * len(a.rows)} ({a.name!r}{', rows = []' if not a.rows else ''})"
+                           for a in lot.aisles)
         raise ConfigError(f"lot.initially_free: {lot.initially_free} is not in "
-                          f"[1, {n_spots - len(lot.always_occupied)}]")
+                          f"[1, {n_spots - len(lot.always_occupied)}]: the aisles have {spots} spots, "
+                          f"{len(lot.always_occupied)} of them always occupied")
     names = [a.name for a in lot.aisles]
     for i, ref in enumerate(lot.always_occupied):
         aisle = next((a for a in lot.aisles if a.name == ref.section), None)
@@ -556,12 +648,13 @@ def validate(cfg: ScenarioConfig) -> None:
     if cfg.grid.preview_steps < 0:
         raise ConfigError(f"grid.preview_steps: must be >= 0, got {cfg.grid.preview_steps}")
     _positive("grid.footprint_ds_m", cfg.grid.footprint_ds_m)
-    _positive("timing.dt_s", cfg.timing.dt_s)
-    _positive("timing.v_ref_mps", cfg.timing.v_ref_mps)
-    _positive("timing.max_sim_time_s", cfg.timing.max_sim_time_s)
+    validate_timing(cfg.timing)
     arr = cfg.arrivals
     if arr.vehicles < 1:
         raise ConfigError(f"arrivals.vehicles: must be at least 1, got {arr.vehicles}")
+    if arr.vehicles > MAX_VEHICLES:
+        raise ConfigError(f"arrivals.vehicles: {arr.vehicles} is more than the {MAX_VEHICLES} arrivals a run "
+                          f"may have")
     validate_demand(cfg)
     if arr.vehicles > lot.initially_free and cfg.demand.profile == "constant" and not cfg.has_departures:
         raise ConfigError(f"arrivals.vehicles: {arr.vehicles} vehicles but only "
@@ -589,16 +682,7 @@ def validate(cfg: ScenarioConfig) -> None:
     if pol.name == "sumo" and (cfg.has_departures or cfg.demand.profile != "constant"):
         raise ConfigError("policy.name: 'sumo' (SUMO's own parking, the baseline) models arrivals at a constant "
                           "rate only: no [demand] profile, stays or departures")
-    man = cfg.maneuvers
-    _positive("maneuvers.start_offset_m", man.start_offset_m)
-    if man.replan_max_iter < 1:
-        raise ConfigError(f"maneuvers.replan_max_iter: must be at least 1, got {man.replan_max_iter}")
-    _positive("maneuvers.replan_max_hessian_perturbation", man.replan_max_hessian_perturbation)
-    _positive("maneuvers.replan_max_multiplier", man.replan_max_multiplier)
-    if man.replan_max_resto_iter < 1:
-        raise ConfigError(f"maneuvers.replan_max_resto_iter: must be at least 1, got {man.replan_max_resto_iter}")
-    if not 0 <= man.forward_inset_m <= lot.spot_depth_m:
-        raise ConfigError(f"maneuvers.forward_inset_m: {man.forward_inset_m} is not in [0, lot.spot_depth_m]")
+    validate_maneuvers(cfg)
     for i, step in enumerate(cfg.deadlock.resolve):
         if step not in ("alternative", "replan", "proceed", "central"):
             raise ConfigError(f"deadlock.resolve[{i}]: {step!r} is not 'alternative', 'replan', 'proceed' "
@@ -607,12 +691,12 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"deadlock.stall_steps: must be at least 1, got {cfg.deadlock.stall_steps}")
     if not 0 <= cfg.run.seed <= MAX_SEED:
         raise ConfigError(f"run.seed: {cfg.run.seed} is not in [0, 2**63 - 1]")
-    _positive("sumo.accel_mps2", cfg.sumo.accel_mps2)
-    _positive("sumo.decel_mps2", cfg.sumo.decel_mps2)
-    if cfg.sumo.min_gap_m < 0:
-        raise ConfigError(f"sumo.min_gap_m: must be >= 0, got {cfg.sumo.min_gap_m}")
+    validate_sumo(cfg)
+    check_output_folder(cfg.resolve_path(cfg.sumo.net_dir), "sumo.net_dir")
     if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
         raise ConfigError(problem)
+    if cfg.scenario is not None:
+        check_output_folder(cfg.resolve_path(cfg.scenario.build_dir), "scenario.build_dir")
     if cfg.scenario is not None and cfg.has_departures and cfg.scenario.more_lots:
         key, value = (("demand.stay", cfg.demand.stay) if cfg.demand.stay != "none"
                       else ("demand.initial_departures", cfg.demand.initial_departures))

@@ -94,18 +94,51 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
                           f"pose (rear axle at s = {takeover_s:.2f} m)")
     # leaving vehicles drive on past the outlet until their rear has left the lot
     tail = leaving_tail_m(cfg) if cfg.has_departures else 0.0
+    check_table_size(cfg, lot, grid, tail)
     paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m,
                                   lot.lane(lane).length + tail, cfg.grid.footprint_ds_m)
              for lane in LaneId}
     check_reachable_spots(cfg, lot)
     library = ManeuverLibrary.load(cfg)
+    check_step_against_samples(cfg, library, "maneuver library")
     maneuvers = LibraryManeuvers(cfg, lot, grid, library)
     check_takeover_line(cfg, lot, grid, maneuvers)
     exits = None
     if cfg.has_departures:
         check_exitable_spots(cfg, lot)
-        exits = ExitManeuvers(cfg, lot, grid, load_exits(cfg))
+        exit_library = load_exits(cfg)
+        check_step_against_samples(cfg, exit_library, "exit library")
+        exits = ExitManeuvers(cfg, lot, grid, exit_library)
     return LotContext(lot, grid, paths, maneuvers, exits)
+
+
+# The lane footprint tables hold one bitset over the grid's cells per entry (both lanes) and level of
+# their sparse table: their size grows with cells x entries. The paper's lot: 2,784 cells x 3,388
+# entries = 9.4e6; at grid.cell_m = 0.1 m 9.4e8, and its context takes 1.5 GB and 4 s (measured).
+MAX_TABLE_CELLS = 1_000_000_000
+
+
+def check_table_size(cfg: ScenarioConfig, lot: Lot, grid: Grid, tail_m: float) -> None:
+    """Refuse a lot and grid whose lane footprint tables would not fit in memory, before building them."""
+    ds = cfg.grid.footprint_ds_m
+    entries = sum(math.ceil((lot.lane(lane).length + tail_m - cfg.grid.footprint_s_min_m) / ds) + 1
+                  for lane in LaneId)
+    size = entries * grid.n_cells
+    if size > MAX_TABLE_CELLS:
+        raise ConfigError(f"grid.cell_m: a {grid.nx} x {grid.ny} grid of {grid.cell_m:g} m cells and "
+                          f"{entries:,} lane footprints at grid.footprint_ds_m = {ds:g} m make tables of "
+                          f"{size:.3g} cells, more than the {MAX_TABLE_CELLS:.0e} (about 1.5 GB) a run may hold: "
+                          f"a coarser grid.cell_m, a longer grid.footprint_ds_m or a smaller lot")
+
+
+def check_step_against_samples(cfg: ScenarioConfig, library: ManeuverLibrary, what: str) -> None:
+    """A step no longer than the library's sample time: per-step playback plays one stored sample per
+    step (the paper: 0.1 s steps, samples of about 0.3 s), and physical playback would skip samples,
+    between which the grid would not see the body."""
+    sample_s = min(float(np.diff(m.t_s).min()) for m in library)
+    if cfg.timing.dt_s > sample_s + 1e-9:
+        raise ConfigError(f"timing.dt_s: {cfg.timing.dt_s:g} s is longer than the {what}'s shortest sample "
+                          f"time ({sample_s:.3f} s): a step may not pass over a maneuver's samples")
 
 
 def check_reachable_spots(cfg: ScenarioConfig, lot: Lot) -> None:

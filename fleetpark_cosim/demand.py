@@ -17,6 +17,7 @@ changing a stay setting never moves an arrival.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ import numpy as np
 
 from .arrivals import STREAMS, Arrival, arrivals_at, make_arrivals
 from .config import ConfigError, ScenarioConfig
+from .input_files import read_text
 from .layout import Lot, ParkPose
 
 DEMAND_STREAMS = ("piecewise_arrivals", "stays", "initial_stays", "initial_poses")
@@ -78,24 +80,23 @@ def draw_stays(cfg: ScenarioConfig, kind: str, n: int, rng: np.random.Generator)
 
 def read_stays_csv(path: Path, vehicle_ids: list[str]) -> dict[str, float]:
     """Stays (s) by vehicle from a CSV with columns vehicle_id, stay_s; every vehicle must be there."""
-    if not path.is_file():
-        raise ConfigError(f"demand.stay_csv: file not found: {path}")
     stays: dict[str, float] = {}
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        if reader.fieldnames is None or not {"vehicle_id", "stay_s"} <= set(reader.fieldnames):
-            raise ConfigError(f"demand.stay_csv: {path} needs the columns vehicle_id and stay_s, "
-                              f"has {reader.fieldnames}")
-        for line, row in enumerate(reader, start=2):
-            text = (row["stay_s"] or "").strip()
-            try:
-                value = float(text)
-            except ValueError:
-                raise ConfigError(f"demand.stay_csv: {path} line {line}: stay_s {text!r} is not a number") from None
-            if not math.isfinite(value) or value < 0:
-                raise ConfigError(f"demand.stay_csv: {path} line {line}: stay_s {text!r} must be a finite "
-                                  f"number >= 0")
-            stays[row["vehicle_id"].strip()] = value
+    reader = csv.DictReader(io.StringIO(read_text(path, "demand.stay_csv", "CSV file"), newline=""))
+    if reader.fieldnames is None or not {"vehicle_id", "stay_s"} <= set(reader.fieldnames):
+        raise ConfigError(f"demand.stay_csv: {path} needs the columns vehicle_id and stay_s, "
+                          f"has {reader.fieldnames}")
+    for line, row in enumerate(reader, start=2):
+        text = (row["stay_s"] or "").strip()
+        try:
+            value = float(text)
+        except ValueError:
+            raise ConfigError(f"demand.stay_csv: {path} line {line}: stay_s {text!r} is not a number") from None
+        if not math.isfinite(value) or value < 0:
+            raise ConfigError(f"demand.stay_csv: {path} line {line}: stay_s {text!r} must be a finite "
+                              f"number >= 0")
+        stays[row["vehicle_id"].strip()] = value
+    if not stays:  # a rate profile's vehicles are known only when drawn: say it here, not in the run
+        raise ConfigError(f"demand.stay_csv: {path} has no stays (its header alone)")
     missing = [v for v in vehicle_ids if v not in stays]
     if missing:
         more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""

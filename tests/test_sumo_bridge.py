@@ -13,7 +13,7 @@ from fleetpark_cosim.geometry import Pose2D
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.adapter import SumoAdapter
-from fleetpark_cosim.sumo.bridge import Arrival, check_sumo_settings, open_lot_sumo
+from fleetpark_cosim.sumo.bridge import Arrival, open_lot_sumo
 from fleetpark_cosim.sumo.network import ensure_network
 
 POS_TOL_M = 1e-3
@@ -236,6 +236,6 @@ def test_overlapping_placed_bodies_are_counted_as_a_collision(setup) -> None:
 def test_bad_sumo_settings_are_named() -> None:
     cfg = load_config(DEFAULT_CONFIG)
     with pytest.raises(ConfigError, match="sumo.sigma: must be in \\[0, 1\\], got 1.5"):
-        check_sumo_settings(cfg.with_overrides(sumo={"sigma": 1.5}))
+        cfg.with_overrides(sumo={"sigma": 1.5})
     with pytest.raises(ConfigError, match="sumo.depart_speed_mps"):
-        check_sumo_settings(cfg.with_overrides(sumo={"depart_speed_mps": -1.0}))
+        cfg.with_overrides(sumo={"depart_speed_mps": -1.0})

@@ -61,7 +61,7 @@ def build_handler(args: argparse.Namespace) -> int:
 def check_handler(args: argparse.Namespace) -> int:
     """Re-run every check on the stored library; exit 1 if any fails."""
     cfg = load_config(args.config)
-    return _recheck(ManeuverLibrary.load(cfg), lambda m: check_maneuver(cfg, m), "library")
+    return _recheck(ManeuverLibrary.load(cfg, build=False), lambda m: check_maneuver(cfg, m), "library")
 
 
 def build_exits_handler(args: argparse.Namespace) -> int:
@@ -78,7 +78,7 @@ def check_exits_handler(args: argparse.Namespace) -> int:
     from .exits import check_exit, load_exits
 
     cfg = load_config(args.config)
-    return _recheck(load_exits(cfg), lambda m: check_exit(cfg, m), "exit library")
+    return _recheck(load_exits(cfg, build=False), lambda m: check_exit(cfg, m), "exit library")
 
 
 def export_handler(args: argparse.Namespace) -> int:

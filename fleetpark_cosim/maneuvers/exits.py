@@ -83,13 +83,14 @@ def exit_library_path(cfg: ScenarioConfig) -> Path:
     return cfg.resolve_path(cfg.departures.exit_library)
 
 
-def load_exits(cfg: ScenarioConfig) -> ManeuverLibrary:
-    """The exit library of cfg, refused unless built for its geometry ("auto": built on first use)."""
+def load_exits(cfg: ScenarioConfig, build: bool = True) -> ManeuverLibrary:
+    """The exit library of cfg, refused unless built for its geometry ("auto": built on first use,
+    unless build=False: a check, which writes nothing, refuses a missing one)."""
     path = exit_library_path(cfg)
-    if cfg.departures.exit_library == AUTO:
+    if cfg.departures.exit_library == AUTO and build:
         build_if_missing(path, lambda: build_exits(cfg), "the exit maneuvers", exit_geometry_hash(cfg),
                          "exit maneuver")
-    lib = ManeuverLibrary.read(path)
+    lib = ManeuverLibrary.read(path, "build-exits", "exit maneuver library")
     if lib.metadata.get("kind") != EXIT_KIND:
         raise LibraryError(f"{path}: not an exit maneuver library; run `fleetpark maneuvers build-exits`")
     check_built(lib, path, exit_geometry_hash(cfg), "build-exits", "exit cases")

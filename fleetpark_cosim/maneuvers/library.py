@@ -27,6 +27,7 @@ import numpy as np
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D
+from ..input_files import read_text
 from ..layout import LaneId, ParkPose, RowSide, geometry_hash
 from .cases import ALL_CASES, FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
@@ -242,13 +243,15 @@ class ManeuverLibrary:
         os.replace(tmp, path)
 
     @classmethod
-    def read(cls, path: Path) -> "ManeuverLibrary":
-        """Read a library file without comparing it to a config."""
-        rebuild = "run `fleetpark maneuvers build` to create it"
-        if not path.is_file():
-            raise LibraryError(f"maneuver library not found: {path}; {rebuild}")
+    def read(cls, path: Path, command: str = "build", noun: str = "maneuver library") -> "ManeuverLibrary":
+        """Read a library file without comparing it to a config; the errors name it as `noun` and the
+        `fleetpark maneuvers` command that builds it."""
+        rebuild = f"run `fleetpark maneuvers {command}` to create it"
+        if not os.path.lexists(path):
+            raise LibraryError(f"{noun} not found: {path}; {rebuild}")
+        text = read_text(path, noun=noun)
         try:
-            data = json.loads(path.read_text())
+            data = json.loads(text)
             if not isinstance(data, dict):
                 raise LibraryError(f"{path}: holds {_excerpt(data)}, not a maneuver library; {rebuild}")
             if data.get("format") != FORMAT or data.get("format_version") != FORMAT_VERSION:
@@ -266,14 +269,15 @@ class ManeuverLibrary:
         return lib
 
     @classmethod
-    def load(cls, cfg: ScenarioConfig) -> "ManeuverLibrary":
+    def load(cls, cfg: ScenarioConfig, build: bool = True) -> "ManeuverLibrary":
         """The library named by cfg.maneuvers.library, refused unless it was built for cfg's geometry.
 
         With library = "auto" it is the cache's library of this geometry, built and stored first if
-        there is none yet (under a lock, so that concurrent runs build it once).
+        there is none yet (under a lock, so that concurrent runs build it once); build=False (a check,
+        which writes nothing) refuses a missing one instead.
         """
         path = library_path(cfg)
-        if cfg.maneuvers.library == AUTO:
+        if cfg.maneuvers.library == AUTO and build:
             build_if_missing(path, lambda: cls.build(cfg), "the maneuver library", library_geometry_hash(cfg),
                              "maneuver")
         lib = cls.read(path)

@@ -36,7 +36,6 @@ from ..layout import LaneId, ParkPose
 from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
                        write_run_folder)
 from ..sumo.adapter import SumoAdapter
-from ..sumo.bridge import check_sumo_settings
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
 from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, sumo_lane_index
 from ..sumo.seed import sumo_seed
@@ -164,7 +163,6 @@ class StreetCoSimulation(CoSimulation):
     def open(self, shares: SumoAdapter | None = None) -> SumoAdapter:
         """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
         cfg, p = self.cfg, self.prefix
-        check_sumo_settings(cfg)
         mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot), p)
         road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
                        placed_type=p + VehicleTypeId.PLACED.value, frame=self.frame)

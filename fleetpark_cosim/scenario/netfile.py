@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ScenarioConfig
+from ..input_files import existing_file
 from .errors import ScenarioError
 
 # sumocfg options that change how SUMO drives, read so that the lot's run keeps or checks them
@@ -38,9 +39,7 @@ class UserScenario:
 
 
 def _existing(path: Path, key: str) -> Path:
-    if not path.is_file():
-        raise ScenarioError(f"{key}: file not found: {path}")
-    return path
+    return existing_file(path, key)
 
 
 def read_user_scenario(cfg: ScenarioConfig) -> UserScenario:

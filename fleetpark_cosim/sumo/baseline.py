@@ -43,7 +43,7 @@ from ..frames import Event, EventKind, Mode
 from ..geometry import VehicleShape, wrap_angle
 from ..layout import LaneId, Lot
 from .adapter import open_sumo
-from .bridge import ArrivalLike, check_sumo_settings, sumo_command
+from .bridge import ArrivalLike, sumo_command
 from .convert import sumo_to_center
 from .messages import SumoWarnings
 from .network import (APPROACH_EDGE, ROUTE_ID, NetworkFiles, route_edges, VehicleTypeId, parking_area_id,
@@ -117,7 +117,6 @@ def run_sumo_parking(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals:
     co-simulated run of that seed draws them. trace: also return the run's trajectories and
     events (keys "trajectories", "events") and the initially occupied spots ("occupied").
     """
-    check_sumo_settings(cfg)
     t_wall = time.perf_counter()
     if occupied is None:
         occupied = initial_occupancy(lot, cfg.lot.initially_free, run_streams(seed)["occupancy"])

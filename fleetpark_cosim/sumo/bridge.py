@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol, Sequence
 
-from ..config import ConfigError, ScenarioConfig
+from ..config import ScenarioConfig
 from ..layout import LaneId, Lot
 from .adapter import SumoAdapter
 from .binaries import sumo_binary
@@ -36,15 +36,6 @@ class Arrival:
     lane: LaneId
 
 
-def check_sumo_settings(cfg: ScenarioConfig) -> None:
-    """Reject SUMO settings that SUMO would reject later with a less clear message."""
-    if not 0.0 <= cfg.sumo.sigma <= 1.0:
-        raise ConfigError(f"sumo.sigma: must be in [0, 1], got {cfg.sumo.sigma}")
-    if not 0.0 <= cfg.sumo.depart_speed_mps <= cfg.timing.v_ref_mps:
-        raise ConfigError(f"sumo.depart_speed_mps: must be in [0, timing.v_ref_mps], got "
-                          f"{cfg.sumo.depart_speed_mps}")
-
-
 def sumo_command(cfg: ScenarioConfig, net: NetworkFiles, seed: int, gui: bool = False,
                  additional: Sequence[str] = (), extra: Sequence[str] = ()) -> list[str]:
     """The SUMO command line of one run, from explicit fields (binary first).
@@ -71,7 +62,6 @@ def open_lot_sumo(cfg: ScenarioConfig, lot: Lot, net: NetworkFiles, arrivals: Se
                   seed: int, gui: bool = False) -> SumoAdapter:
     """Start SUMO for a run on the lot's network with every arrival scheduled for insertion
     (in order of arrival time: ties at the gate go in that order)."""
-    check_sumo_settings(cfg)
     mapping = build_lot_mapping(cfg, lot)
     adapter = SumoAdapter(sumo_command(cfg, net, seed, gui), road_settings(cfg, mapping), gui)
     for a in sorted(arrivals, key=lambda a: a.t_s):
