@@ -7,7 +7,8 @@
     fleetpark replay PATH / fleetpark record RUN_DIR
 
 A user mistake (a bad flag value, a bad config, a missing library) prints one line on stderr
-and exits with code 2; nothing else is caught.
+and exits with code 2; nothing else is caught. A run that did not complete exits with its own
+code (RUN_EXIT_CODES), its run folder written.
 """
 
 from __future__ import annotations
@@ -19,10 +20,13 @@ from pathlib import Path
 from typing import Sequence
 
 from .config import ConfigError, ScenarioConfig, load_config
-from .outdir import ensure_writable_dir
+from .outdir import RunFolder, output_path
 from .paths import DEFAULT_CONFIG
 
 EXIT_USAGE = 2
+EXIT_TIMEOUT = 4   # `fleetpark run`: timing.max_sim_time_s came with vehicles still to park (status timeout)
+EXIT_STALLED = 5   # `fleetpark run`: the run could not go on (status stalled: an unresolved deadlock)
+RUN_EXIT_CODES = {"completed": 0, "timeout": EXIT_TIMEOUT, "stalled": EXIT_STALLED}
 
 # Subcommands that live with their subsystem: module path -> register(subparsers).
 SUBSYSTEM_COMMANDS = (
@@ -92,7 +96,7 @@ def default_run_dir(cfg: ScenarioConfig) -> Path:
 def _add_run(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="co-simulate one run of a scenario (headless) and write its run folder")
     add_scenario_flags(p)
-    p.add_argument("--out", type=Path, help="run folder (default: below run.out_dir of the config)")
+    p.add_argument("--out", help="run folder (default: below run.out_dir of the config)")
     p.add_argument("--record", action="store_true", help="also write recording.rrd (Rerun) into the run folder")
     p.add_argument("--spawn", action="store_true", help="stream to a new Rerun viewer while running")
     p.add_argument("--connect", metavar="ADDRESS", help="stream to a running Rerun viewer (e.g. rerun+http://...)")
@@ -104,31 +108,54 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .cosim import run_scenario
+    """One run into its run folder: every input checked first (nothing written before), the folder
+    written whole under its lock (outdir.RunFolder), the exit code saying how the run ended."""
+    from . import cosim
 
     cfg = scenario_from_args(args)
     if cfg.policy.name == "sumo" and (args.record or args.spawn or args.connect):
         raise UsageError("--record / --spawn / --connect: policy sumo (SUMO's own parking) has no recording; "
                          "its run folder holds SUMO's trajectories")
-    if cfg.scenario is not None:
-        from .scenario.commands import run_scenario_command
-
-        return run_scenario_command(cfg, args, args.out if args.out is not None else default_run_dir(cfg))
-    if args.no_fleet:
+    if cfg.scenario is None and args.no_fleet:
         raise UsageError("--no-fleet: the config has no [scenario] (a lot alone has no other traffic)")
-    if args.gui:
+    if cfg.scenario is None and args.gui:
         raise UsageError("--gui: the config has no [scenario]; a lot alone opens in sumo-gui with "
                          "sumo_net/lot.sumocfg, and a run is watched in Rerun (--spawn)")
-    out = ensure_writable_dir(args.out if args.out is not None else default_run_dir(cfg))
+    out = output_path(args.out) if args.out is not None else default_run_dir(cfg)
+    folder = RunFolder(out)
+    folder.check()
     target = None
     if args.record or args.spawn or args.connect:
-        from .recording import RecordingTarget
+        from .recording.target import RecordingTarget, check_target
 
-        target = RecordingTarget(path=(out / "recording.rrd") if args.record else None, spawn=args.spawn,
-                                 connect=args.connect)
-    summary = run_scenario(cfg, out, record=target)
-    print(summary_line(summary, out))
-    return 0
+        target = RecordingTarget(path=(folder.partial / "recording.rrd") if args.record else None,
+                                 spawn=args.spawn, connect=args.connect, name=folder.path.name)
+        check_target(target)
+    cosim.check_run(cfg)
+    with folder as run_dir:
+        if cfg.scenario is not None:
+            from .scenario import cosim as street_cosim
+
+            summary = street_cosim.run_street_scenario(cfg, run_dir, record=target, no_fleet=args.no_fleet,
+                                                       gui=args.gui)
+        else:
+            summary = cosim.run_scenario(cfg, run_dir, record=target)
+        replaced = folder.commit()
+    if cfg.scenario is not None:
+        from .scenario.commands import run_line
+
+        print(run_line(summary, out, args.no_fleet))
+    else:
+        print(summary_line(summary, out))
+    if replaced:
+        print(f"fleetpark: replaced the earlier run in {out}", file=sys.stderr)
+    return run_exit_code(summary["results"])
+
+
+def run_exit_code(results: dict) -> int:
+    """0 for a completed run; else the code of its status, the worst of every lot's (scenario.more_lots)."""
+    lots = results.get("scenario", {}).get("lots", {})
+    return max(RUN_EXIT_CODES[s] for s in (results["status"], *(r["status"] for r in lots.values())))
 
 
 def summary_line(summary: dict, out: Path | None) -> str:

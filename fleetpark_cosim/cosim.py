@@ -34,7 +34,7 @@ from .commands import CommandKind, VehicleCommand
 from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
 from .geometry import Pose2D, rear_axle_to_center
-from .layout import LaneId
+from .layout import LaneId, build_lot
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.adapter import SumoAdapter
@@ -501,6 +501,26 @@ def _centres(poses: np.ndarray, shape) -> np.ndarray:
     return np.column_stack([cx, cy])
 
 
+def check_run(cfg: ScenarioConfig) -> None:
+    """Build (or find) and check everything a run of cfg reads before its first step, without running
+    it: the lot's context with its maneuver libraries, the SUMO network or the merged scenario, the
+    policy, the arrivals and their stays. The CLI calls it before it makes the run folder, so that
+    a bad input is refused with nothing written; run_scenario then finds it all built (cached)."""
+    if cfg.policy.name == "sumo":
+        ensure_network(cfg, build_lot(cfg.lot))
+        return
+    ctx = context_for(cfg)
+    configs: list[ScenarioConfig] = [cfg]
+    if cfg.scenario is None:
+        ensure_network(cfg, ctx.lot)
+    else:
+        from .scenario.prepare import prepare_scenario
+
+        configs = list(prepare_scenario(cfg, ctx.lot).configs)
+    for c in configs:  # a further lot's config (scenario.more_lots) has its own policy and arrivals
+        CoSimulation(c, context_for(c), detailed=False)
+
+
 def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:
     """Co-simulate one run; write its folder to out_dir if given; return the summary.json dict.
 
@@ -524,7 +544,7 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) 
         if record.path is not None:
             Path(record.path).parent.mkdir(parents=True, exist_ok=True)
         g = ctx.grid
-        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
         recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
     sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorder)
     try:

@@ -221,3 +221,227 @@ def test_the_sumo_baseline_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> 
 def test_bench_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> None:
     line = _error_line(["bench", "--config", str(CONFIG_DIR / "day.toml")], capsys)
     assert "is a day (a rate profile or vehicles that leave)" in line and "benchmarks/bench_day.py" in line
+
+
+# --------------------------------------------------------------------------- caught before anything is written
+
+def _paper_config(tmp_path: Path, *changes: tuple[str, str]) -> Path:
+    """configs/paper.toml with settings replaced (paths made absolute), in tmp_path."""
+    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    for old, new in changes:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    path = tmp_path / "paper.toml"
+    path.write_text(text)
+    return path
+
+
+def _refused(argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> str:
+    """The one line of a run refused with code 2 that left nothing in its --out folder's place."""
+    out = tmp_path / "out"
+    line = _error_line([*argv, "--out", str(out)], capsys)
+    assert not out.exists() and not list(tmp_path.glob(".out*")), sorted(p.name for p in tmp_path.iterdir())
+    return line
+
+
+LIBRARY = f'library = "{PROJECT_ROOT}/maneuver_library/paper.json"'
+
+
+@pytest.mark.parametrize("old, new, message", [
+    # a lot, a grid, a demand or a run length that cannot be simulated in reasonable memory and time
+    ("columns = 22", "columns = 10000000", "lot.aisles[0].columns: 10000000 is more than the 1000 columns"),
+    ("cell_m = 1.0", "cell_m = 1e-6", "grid.cell_m: a 87000000 x 32000000 grid of 1e-06 m cells"),
+    ("footprint_ds_m = 0.1", "footprint_ds_m = 1e-7", "more than the 1e+09 (about 1.5 GB) a run may hold"),
+    ("max_sim_time_s = 3600.0", "max_sim_time_s = 1e9",
+     "timing.max_sim_time_s: 1e+09 s is more than 1,000,000 steps of timing.dt_s = 0.1 s"),
+    # values that cannot make sense
+    ("approach_length_m = 400.0", "approach_length_m = 1e30",
+     "lot.approach_length_m: 1e+30 m is longer than the 10000 m a straight road"),
+    ("exit_length_m = 60.0", "exit_length_m = 20000.0", "lot.exit_length_m: 20000 m is longer than the 10000 m"),
+    ("dt_s = 0.1", "dt_s = 1e6", "timing.dt_s: 1e+06 s is longer than SUMO's driver reaction time tau (1 s)"),
+    ("dt_s = 0.1", "dt_s = 0.5",
+     "timing.dt_s: 0.5 s is longer than the maneuver library's shortest sample time (0.292 s)"),
+    ("build_processes = 2", "build_processes = 0", "maneuvers.build_processes: must be at least 1, got 0"),
+    # the values themselves, not a library that does not match them
+    ("safety_distance_m = 0.05", "safety_distance_m = -1", "maneuvers.safety_distance_m: must be >= 0, got -1"),
+    ("min_samples = 50", "min_samples = 100", "maneuvers.min_samples: 100 is more than maneuvers.max_samples (66)"),
+    ("sigma = 0.0", "sigma = 2", "sumo.sigma: must be in [0, 1], got 2.0"),
+    ('name = "is"', 'name = "no_such_module:factory"', "policy.name: cannot import 'no_such_module'"),
+    ('rows = ["left", "right"]', "rows = []",
+     "lot.initially_free: 48 is not in [1, 40]: the aisles have 0 ('near', rows = []) + 44 ('far') spots"),
+])
+def test_a_bad_setting_is_refused_before_the_run_folder(tmp_path: Path, old: str, new: str, message: str,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    line = _refused(["run", "--config", str(_paper_config(tmp_path, (old, new)))], tmp_path, capsys)
+    assert message in line
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "maneuver library not found: {lib}; run `fleetpark maneuvers build`"),
+    ("folder", "{lib} is a folder, not a maneuver library"),
+    ("[]", "{lib}: holds [], not a maneuver library"),
+    (b"\xff\xfe{}", "{lib} is not UTF-8 text (byte 0xff at offset 0)"),
+    ("exits", "{lib}: built for geometry"),
+])
+def test_every_library_problem_is_refused_before_the_run_folder(tmp_path: Path, content, message: str,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    lib = tmp_path / "lib.json"
+    if content == "folder":
+        lib.mkdir()
+    elif content == "exits":  # a library of other maneuvers
+        lib.write_bytes((PROJECT_ROOT / "maneuver_library" / "paper_exits.json").read_bytes())
+    elif isinstance(content, bytes):
+        lib.write_bytes(content)
+    elif content is not None:
+        lib.write_text(content)
+    config = _paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
+    assert message.format(lib=lib) in _refused(["run", "--config", str(config)], tmp_path, capsys)
+
+
+def test_a_net_dir_that_is_a_file(tmp_path: Path, a_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    config = _paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}"'))
+    line = _refused(["run", "--config", str(config)], tmp_path, capsys)
+    assert f"sumo.net_dir: {a_file} is a file, not a folder" in line
+    config = _paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}/net"'))
+    line = _refused(["run", "--config", str(config)], tmp_path, capsys)
+    assert f"sumo.net_dir: {a_file}/net is below the file {a_file}, not a folder" in line
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: p.mkdir(), "{p} is a folder, not a config file"),
+    (lambda p: p.write_bytes(b'[run]\nseed = 1 # \xe9t\xe9\n'), "{p} is not UTF-8 text (byte 0xe9 at offset 17)"),
+    (lambda p: None, "config file not found: {p}"),
+])
+def test_a_config_that_cannot_be_read(tmp_path: Path, make, message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "c.toml"
+    make(path)
+    assert message.format(p=path) in _refused(["run", "--config", str(path)], tmp_path, capsys)
+
+
+def test_a_base_config_that_is_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "base.toml").mkdir()
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text('[sweep]\nbase_config = "base.toml"\n')
+    out = tmp_path / "s"
+    line = _error_line(["sweep", "--config", str(sweep), "--out", str(out)], capsys)
+    assert f"base_config: {tmp_path / 'base.toml'} is a folder, not a config file" in line and not out.exists()
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads a file whatever its permission bits (chmod 000): "
+                                              "the folder and UTF-8 cases above stand for it")
+def test_unreadable_config_stays_and_library(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    lib = tmp_path / "lib.json"
+    lib.write_bytes((PROJECT_ROOT / "maneuver_library" / "paper.json").read_bytes())
+    config = _paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
+    for path, needle in ((lib, f"cannot read {lib} (Permission denied)"),
+                         (config, f"cannot read {config} (Permission denied)")):
+        path.chmod(0)
+        try:
+            assert needle in _refused(["run", "--config", str(config)], tmp_path, capsys)
+        finally:
+            path.chmod(0o644)
+    stays = tmp_path / "stays.csv"
+    stays.write_text("vehicle_id,stay_s\nv000,60\n")
+    stays.chmod(0)
+    day = _day_config(tmp_path, 'stay = "lognormal"', f'stay = "csv"\nstay_csv = "{stays}"')
+    assert f"demand.stay_csv: cannot read {stays} (Permission denied)" in _refused(["run", "--config", str(day)],
+                                                                                   tmp_path, capsys)
+
+
+@pytest.mark.parametrize("stays, message", [
+    (None, "demand.stay_csv: {p} is a folder, not a CSV file"),
+    ("vehicle_id,stay_s\n", "demand.stay_csv: {p} has no stays (its header alone)"),
+    (b"vehicle_id,stay_s\nv000,6\xb00\n", "demand.stay_csv: {p} is not UTF-8 text (byte 0xb0 at offset 24)"),
+])
+def test_a_stays_csv_of_a_day_is_refused_before_the_run_folder(tmp_path: Path, stays, message: str,
+                                                               capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "stays.csv"
+    if stays is None:
+        path.mkdir()
+    elif isinstance(stays, bytes):
+        path.write_bytes(stays)
+    else:
+        path.write_text(stays)
+    # the day's rate profile: how many vehicles arrive is known only when they are drawn
+    config = _day_config(tmp_path, 'stay = "lognormal"', f'stay = "csv"\nstay_csv = "{path}"')
+    assert message.format(p=path) in _refused(["run", "--config", str(config)], tmp_path, capsys)
+
+
+def test_a_day_with_demand_beyond_any_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    config = _day_config(tmp_path, "rates_per_h = [40.0, 70.0", "rates_per_h = [1e12, 70.0")
+    line = _refused(["run", "--config", str(config)], tmp_path, capsys)
+    assert "demand.rates_per_h: 1e+12 arrivals expected up to demand.end_s (14400 s), more than the 10000" in line
+
+
+@pytest.mark.parametrize("exits, message", [
+    ("none.json", "exit maneuver library not found: {p}; run `fleetpark maneuvers build-exits`"),
+    ("folder", "{p} is a folder, not an exit maneuver library"),
+    ("paper.json", "{p}: not an exit maneuver library; run `fleetpark maneuvers build-exits`"),
+])
+def test_a_bad_exit_library_is_refused_before_the_run_folder(tmp_path: Path, exits: str, message: str,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "exits.json"
+    if exits == "folder":
+        path.mkdir()
+    elif exits == "paper.json":
+        path.write_bytes((PROJECT_ROOT / "maneuver_library" / "paper.json").read_bytes())
+    config = _day_config(tmp_path, f'exit_library = "{PROJECT_ROOT}/maneuver_library/paper_exits.json"',
+                         f'exit_library = "{path}"')
+    assert message.format(p=path) in _refused(["run", "--config", str(config)], tmp_path, capsys)
+
+
+def _closed_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_connect_to_no_viewer_or_to_no_address(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    port = _closed_port()
+    url = f"rerun+http://127.0.0.1:{port}/proxy"
+    line = _refused(["run", "--connect", url], tmp_path, capsys)
+    assert f"--connect: no Rerun viewer at {url} (127.0.0.1:{port}: Connection refused)" in line
+    line = _refused(["run", "--connect", "http://127.0.0.1:9876"], tmp_path, capsys)
+    assert "--connect: 'http://127.0.0.1:9876' is not a Rerun address" in line
+
+
+def test_spawn_without_a_display_or_a_viewer(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    from fleetpark_cosim.recording import target
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(target.sys, "platform", "linux")
+    assert "--spawn: no display to open the Rerun viewer on" in _refused(["run", "--spawn"], tmp_path, capsys)
+    monkeypatch.setattr(target, "rerun_executable", lambda: None)
+    assert "--spawn: no Rerun viewer installed" in _refused(["run", "--spawn"], tmp_path, capsys)
+
+
+def test_run_out_empty(capsys: pytest.CaptureFixture[str]) -> None:
+    assert "--out: '' names no folder" in _error_line(["run", "--out", ""], capsys)
+
+
+def test_run_out_holding_other_files_is_not_replaced(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me\n")
+    line = _error_line(["run", "--out", str(mine)], capsys)
+    assert f"--out: {mine} holds files but no run (summary.json)" in line
+    assert [p.name for p in mine.iterdir()] == ["notes.txt"] and len(list(tmp_path.iterdir())) == 1
+
+
+@pytest.mark.parametrize("command, kind", [("check", "maneuver library"), ("check-exits", "exit maneuver library")])
+def test_a_check_of_a_missing_auto_library_builds_nothing(tmp_path: Path, command: str, kind: str,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:
+    cache = tmp_path / "cache"
+    library = 'library = "auto"' if command == "check" else LIBRARY
+    config = _day_config(tmp_path, LIBRARY, f'{library}\ncache_dir = "{cache}"')
+    if command == "check-exits":
+        exits = f'exit_library = "{PROJECT_ROOT}/maneuver_library/paper_exits.json"'
+        config.write_text(config.read_text().replace(exits, 'exit_library = "auto"'))
+    line = _error_line(["maneuvers", command, "--config", str(config)], capsys)
+    build = command.replace("check", "build")
+    assert f"{kind} not found: {cache}/" in line and f"`fleetpark maneuvers {build}`" in line
+    assert not cache.exists()

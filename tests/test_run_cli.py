@@ -1,4 +1,5 @@
-"""`fleetpark run` end to end on runs whose last capture batch is empty: exit code 0 and a whole run folder."""
+"""`fleetpark run` end to end: runs whose last capture batch is empty (exit code 0 and a whole run folder),
+and a run that times out (its own exit code, its folder written)."""
 
 from __future__ import annotations
 
@@ -9,15 +10,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fleetpark_cosim.cli import main as cli_main
+from fleetpark_cosim.cli import EXIT_TIMEOUT, main as cli_main
 
 pytestmark = pytest.mark.sumo
 
 RUN_FILES = {"summary.json", "vehicles.csv", "spots.csv", "trajectories.parquet", "events.csv", "occupancy.npz"}
 
 
-def _run(out: Path, *flags: str) -> dict:
-    assert cli_main(["run", "--out", str(out), *flags]) == 0
+def _run(out: Path, *flags: str, code: int = 0) -> dict:
+    assert cli_main(["run", "--out", str(out), *flags]) == code
     assert {p.name for p in out.iterdir()} >= RUN_FILES
     return json.loads((out / "summary.json").read_text())["results"]
 
@@ -38,7 +39,7 @@ def test_a_run_that_ends_on_a_capture_batch_boundary_writes_its_folder(tmp_path:
 
 def test_a_run_in_which_no_vehicle_arrives_before_the_time_limit_ends_as_timeout(tmp_path: Path) -> None:
     out = tmp_path / "late"
-    r = _run(out, "--vehicles", "3", "--headway", "3000", "--seed", "1")
+    r = _run(out, "--vehicles", "3", "--headway", "3000", "--seed", "1", code=EXIT_TIMEOUT)
     assert r["status"] == "timeout" and r["n_parked"] == 0 and r["mtt_s"] is None and r["mql"] == 0
     assert r["sim_time_s"] == pytest.approx(3600.0)
     assert len(np.load(out / "occupancy.npz")["t_s"]) == 36000

@@ -182,3 +182,33 @@ def test_vehicles_that_leave_with_several_lots(tmp_path, capsys) -> None:
     more = f'more_lots = [{{ name = "east", config = "{CONFIG_DIR / "town.toml"}", junction = "C2" }}]'
     err = _refused_path(_leaving_config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}'), capsys, tmp_path)
     assert "demand.stay" in err and "more_lots" in err
+
+
+def test_a_build_dir_that_is_a_file(tmp_path, capsys) -> None:
+    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
+    notes = tmp_path / "notes.txt"
+    notes.write_text("not a folder\n")
+    path.write_text(path.read_text().replace(f'build_dir = "{tmp_path / "build"}"', f'build_dir = "{notes}"'))
+    err = _refused_path(path, capsys, tmp_path)
+    assert f"scenario.build_dir: {notes} is a file, not a folder" in err
+
+
+def test_a_sumocfg_that_is_a_folder(tmp_path, capsys) -> None:
+    folder = tmp_path / "town.sumocfg"
+    folder.mkdir()
+    line = _refused(tmp_path, f'sumocfg = "{folder}"\njunction = "B1"', capsys)
+    assert f"scenario.sumocfg: {folder} is a folder, not a file" in line
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--out", "{tmp}"], "--out: {tmp} is a folder; give the PNG file to write"),
+    (["--out", "{tmp}/town.txt"], "--out: {tmp}/town.txt is not a .png file; give the PNG file to write"),
+    (["--out", "{tmp}/town.png", "--run", "{tmp}/no_run"], "--run: {tmp}/no_run is not a run folder (no summary.json)"),
+])
+def test_scenario_picture_with_a_bad_out_or_run(tmp_path, capsys, flags, message) -> None:
+    build = tmp_path / "build"
+    path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
+    code = main(["scenario", "picture", "--config", str(path), *(f.format(tmp=tmp_path) for f in flags)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.strip() == "fleetpark: error: " + message.format(tmp=tmp_path), err
+    assert not build.exists() and not (tmp_path / "town.png").exists()  # checked before the network is built

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
-# Rerun is imported by the handlers only, so that the CLI starts without it.
+from .target import has_display, rerun_executable
+
+# Rerun is imported by the handlers only, so that the CLI starts without it (target.py imports none).
 
 
 def register(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
@@ -25,16 +24,6 @@ def register(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]") 
     r.add_argument("run_dir", type=Path, metavar="RUN_DIR")
     r.add_argument("--out", type=Path, default=None, metavar="FILE", help="default: RUN_DIR/recording.rrd")
     r.set_defaults(func=_record)
-
-
-def rerun_executable() -> str | None:
-    """The viewer shipped with rerun-sdk (next to the interpreter), else one on PATH."""
-    here = Path(sys.executable).parent / "rerun"
-    return str(here) if here.is_file() else shutil.which("rerun")
-
-
-def has_display() -> bool:
-    return sys.platform in ("darwin", "win32") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 # Every .rrd file starts with these bytes ("RRF2" since Rerun 0.21, earlier "RRF0" / "RRF1").

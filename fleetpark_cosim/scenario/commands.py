@@ -1,39 +1,22 @@
-"""`fleetpark run` of a config with a [scenario]: checked and built before the run folder exists."""
+"""`fleetpark run` of a config with a [scenario]: its line (the CLI's run command checks, builds and
+writes it); `fleetpark scenario build | picture`."""
 
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 from ..config import ScenarioConfig
 from ..context import context_for
 from ..outdir import ensure_writable_dir
-from .errors import ScenarioError
 from .prepare import prepare_scenario
 
 
-def run_scenario_command(cfg: ScenarioConfig, args: argparse.Namespace, out: Path) -> int:
+def run_line(summary: dict, out: Path, no_fleet: bool) -> str:
+    """What `fleetpark run` prints for a run of a config with a [scenario] (or its traffic alone)."""
     from ..cli import summary_line
-    from .cosim import run_street_scenario
 
-    prepare_scenario(cfg, context_for(cfg).lot)  # bad input fails here, before anything is written
-    existed = Path(out).exists()
-    out = ensure_writable_dir(out)
-    target = None
-    if args.record or args.spawn or args.connect:
-        from ..recording import RecordingTarget
-
-        target = RecordingTarget(path=(out / "recording.rrd") if args.record else None, spawn=args.spawn,
-                                 connect=args.connect)
-    try:
-        summary = run_street_scenario(cfg, out, record=target, no_fleet=args.no_fleet, gui=args.gui)
-    except ScenarioError:
-        if not existed:
-            shutil.rmtree(out, ignore_errors=True)
-        raise
-    print(scenario_line(summary, out) if args.no_fleet else summary_line(summary, out) + " | " + street_line(summary))
-    return 0
+    return scenario_line(summary, out) if no_fleet else summary_line(summary, out) + " | " + street_line(summary)
 
 
 def street_line(summary: dict) -> str:
@@ -93,18 +76,37 @@ def _cmd_build(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_picture(args: argparse.Namespace) -> int:
+def _run_summary(run: Path) -> dict:
+    """summary.json of a run folder of a [scenario] config (`scenario picture --run`)."""
     import json
 
+    from ..cli import UsageError
+
+    path = run / "summary.json"
+    if not path.is_file():
+        raise UsageError(f"--run: {run} is not a run folder (no summary.json)")
+    try:
+        summary = json.loads(path.read_bytes())
+        summary["results"]["scenario"]["queue_edges"]
+    except (OSError, ValueError, KeyError, TypeError):
+        raise UsageError(f"--run: {run} is not the run folder of a [scenario] config") from None
+    return summary
+
+
+def _cmd_picture(args: argparse.Namespace) -> int:
+    from ..cli import UsageError
     from .picture import draw_scenario
 
+    if args.out.is_dir() or args.out.suffix.lower() != ".png":
+        raise UsageError(f"--out: {args.out} is {'a folder' if args.out.is_dir() else 'not a .png file'}; "
+                         f"give the PNG file to write")
     cfg = _scenario_config(args.config)
+    summary = _run_summary(args.run) if args.run is not None else None
     ctx = context_for(cfg)
     prepared = prepare_scenario(cfg, ctx.lot)
     queue: set[str] = set()
     title = ""
-    if args.run is not None:
-        summary = json.loads((args.run / "summary.json").read_text())
+    if summary is not None:
         sc = summary["results"]["scenario"]
         queue = set(sc["queue_edges"])
         junctions = ", ".join([cfg.scenario.junction, *(m.junction for m in cfg.scenario.more_lots)])
@@ -113,7 +115,7 @@ def _cmd_picture(args: argparse.Namespace) -> int:
                  f"longest queue {longest:.0f} m (red: streets it reached)")
     from ..layout import build_lot
 
-    if args.run is not None and "lots" in sc:  # every lot's queue
+    if summary is not None and "lots" in sc:  # every lot's queue
         queue = {e for r in sc["lots"].values() for e in r["queue_edges"]}
     more = [build_lot(c.lot) for c in prepared.configs[1:]]
     out = draw_scenario(cfg, ctx.lot, prepared.merged, ensure_writable_dir(args.out.parent, "--out") / args.out.name,

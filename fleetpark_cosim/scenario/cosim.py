@@ -502,7 +502,7 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
         if record.path is not None:
             Path(record.path).parent.mkdir(parents=True, exist_ok=True)
         g = ctx.grid
-        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
         recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
     if len(prepared.configs) > 1:
         return _run_lots(cfg, prepared, out_dir, recorder, gui, start)

@@ -16,7 +16,6 @@ Written by one process (the sweep's main process), crash-safe without a database
 
 from __future__ import annotations
 
-import fcntl
 import json
 import os
 import uuid
@@ -27,6 +26,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from ..outdir import try_lock
 from .errors import SweepError
 from .rows import SCHEMA
 
@@ -62,12 +62,9 @@ class ResultsStore:
         """Take the folder's lock and finish any merge a killed process left half done."""
         self.results_dir.mkdir(parents=True, exist_ok=True)
         self.staging_dir.mkdir(exist_ok=True)
-        lock = open(self.out_dir / LOCK, "a+")
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            lock.close()
-            raise SweepError(f"{self.out_dir}: another sweep is writing to this folder") from None
+        lock = try_lock(self.out_dir / LOCK)
+        if lock is None:
+            raise SweepError(f"{self.out_dir}: another sweep is writing to this folder")
         self._lock_file = lock
         recover(self.out_dir)
         self._parts = len(self._files(_PART))
