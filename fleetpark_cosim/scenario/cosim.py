@@ -36,7 +36,6 @@ from ..layout import LaneId, ParkPose
 from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
                        write_run_folder)
 from ..sumo.adapter import SumoAdapter
-from ..sumo.bridge import check_sumo_settings
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
 from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, lot_edges, sumo_lane_index
 from ..sumo.seed import sumo_seed
@@ -161,7 +160,6 @@ class StreetCoSimulation(CoSimulation):
     def open(self, shares: SumoAdapter | None = None) -> SumoAdapter:
         """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
         cfg, p = self.cfg, self.prefix
-        check_sumo_settings(cfg)
         lefthand = self.prepared.lefthand
         mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot, lefthand), p)
         road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
@@ -514,7 +512,7 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
         if record.path is not None:
             Path(record.path).parent.mkdir(parents=True, exist_ok=True)
         g = ctx.grid
-        name = Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}"
+        name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
         recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
     if len(prepared.configs) > 1:
         return _run_lots(cfg, prepared, out_dir, recorder, gui, start)

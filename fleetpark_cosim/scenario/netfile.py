@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ScenarioConfig
+from ..input_files import existing_file
 from .errors import ScenarioError
 
 # sumocfg options that change how SUMO drives, read so that the lot's run keeps or checks them
@@ -92,11 +93,7 @@ class UserScenario:
 
 
 def _existing(path: Path, key: str) -> Path:
-    if path.is_dir():
-        raise ScenarioError(f"{key}: {path} is a folder, not a file")
-    if not path.is_file():
-        raise ScenarioError(f"{key}: file not found: {path}")
-    return path
+    return existing_file(path, key)
 
 
 def read_user_scenario(cfg: ScenarioConfig) -> UserScenario:
