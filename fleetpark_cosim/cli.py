@@ -8,7 +8,8 @@
 
 A user mistake (a bad flag value, a bad config, a missing library) prints one line on stderr
 and exits with code 2; nothing else is caught. A run that did not complete exits with its own
-code (RUN_EXIT_CODES), its run folder written.
+code (RUN_EXIT_CODES), its run folder written; a run whose simulation crashed (guard.py) exits
+with EXIT_CRASHED and one line naming it.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .config import ConfigError, ScenarioConfig, load_config
+from .guard import EXIT_CRASHED, run_guarded  # noqa: F401  (EXIT_CRASHED: the documented code)
 from .outdir import RunFolder, output_path
 from .paths import DEFAULT_CONFIG
 
@@ -132,6 +134,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
                                  spawn=args.spawn, connect=args.connect, name=folder.path.name)
         check_target(target)
     cosim.check_run(cfg)
+    return run_guarded(lambda: _with_user_errors(lambda: _run_into(folder, cfg, args, target, out)),
+                       f"the run of {args.config} (seed {cfg.run.seed})", on_crash=folder.clear)
+
+
+def _run_into(folder: RunFolder, cfg: ScenarioConfig, args: argparse.Namespace, target, out: Path) -> int:
+    """The run itself (in the guarded child process): its folder written whole, its line printed."""
+    from . import cosim
+
     with folder as run_dir:
         if cfg.scenario is not None:
             from .scenario import cosim as street_cosim
@@ -203,11 +213,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+def _with_user_errors(work) -> int:
+    """work()'s exit code; a user mistake (ConfigError, UsageError, a subsystem's ValueError subclass)
+    printed as one line, exit code 2."""
     try:
-        return int(args.func(args) or 0)
+        return int(work() or 0)
     except (ConfigError, UsageError) as exc:
         print(f"fleetpark: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -217,6 +227,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"fleetpark: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    return _with_user_errors(lambda: args.func(args))
 
 
 if __name__ == "__main__":

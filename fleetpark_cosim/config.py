@@ -6,7 +6,9 @@ impossible values with a `ConfigError` that names the key; the CLI turns it into
 on stderr and exit code 2.
 
 Relative paths in a config are relative to the config file's folder, never to the working
-directory.
+directory; a path starting with "@project/" is relative to the project's own folder, where its
+committed files are (the defaults name the paper's maneuver library, the lot's network and the
+project's logs/ and build/ that way, so a config works from any folder).
 """
 
 from __future__ import annotations
@@ -22,7 +24,11 @@ from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
 from .geometry import VehicleShape
+from .paths import PROJECT_ROOT
 from .scenario.settings import DestinationConfig, OriginConfig, StreetScenarioConfig, check_scenario_values
+
+
+PROJECT_PREFIX = "@project/"   # a config path relative to the project's own folder (ScenarioConfig.resolve_path)
 
 
 class ConfigError(ValueError):
@@ -168,10 +174,10 @@ class PolicyConfig:
 
 @dataclass(frozen=True)
 class ManeuverConfig:
-    library: str = "../maneuver_library/paper.json"  # the offline library (relative to the config file),
+    library: str = "@project/maneuver_library/paper.json"  # the offline library (a config path, below),
                                          # or "auto": the one of cache_dir built for this geometry, built
                                          # on first use
-    cache_dir: str = "../maneuver_library/cache"  # libraries of library = "auto", one per geometry hash
+    cache_dir: str = "@project/maneuver_library/cache"  # libraries of library = "auto", one per geometry hash
     start_offset_m: float = 6.0          # maneuver start: rear axle this far before the spot centre
     forward_inset_m: float = 1.0         # forward parking: rear axle this far inside the spot opening
     safety_distance_m: float = 0.05      # d_min of the optimization
@@ -226,7 +232,9 @@ class RulesConfig:
 
 @dataclass(frozen=True)
 class SumoConfig:
-    net_dir: str = "../sumo_net"         # network files built from the lot (relative to the config file)
+    net_dir: str = "@project/sumo_net"   # the lot's network files, used where their stamp matches the lot
+    net_cache_dir: str = "@project/build/sumo_net"  # else the lot's network is built here, one folder per
+                                         # hash of its inputs (a folder made for other inputs is never rewritten)
     min_gap_m: float = 2.5               # SUMO car-following gap on the approach (SUMO's default)
     accel_mps2: float = 2.6              # approach car-following (SUMO's passenger defaults)
     decel_mps2: float = 4.5
@@ -242,7 +250,7 @@ class SumoConfig:
 @dataclass(frozen=True)
 class RunConfig:
     seed: int = 0                        # root of every random choice in the run, in [0, MAX_SEED]
-    out_dir: str = "../logs"             # run folders go below this (relative to the config file)
+    out_dir: str = "@project/logs"       # run folders go below this
 
 
 @dataclass(frozen=True)
@@ -312,7 +320,10 @@ class ScenarioConfig:
         return self.demand.stay != "none" or self.demand.initial_departures != "none"
 
     def resolve_path(self, value: str) -> Path:
-        """A config path made absolute against the config file's folder."""
+        """A config path made absolute: relative to the config file's folder, or, starting with
+        "@project/", to the project's own folder (where its committed files are: the defaults)."""
+        if value.startswith(PROJECT_PREFIX):
+            return (PROJECT_ROOT / value[len(PROJECT_PREFIX):]).resolve()
         p = Path(value).expanduser()
         return p if p.is_absolute() else (Path(self.base_dir) / p).resolve()
 
@@ -699,6 +710,7 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(f"run.seed: {cfg.run.seed} is not in [0, 2**63 - 1]")
     validate_sumo(cfg)
     check_output_folder(cfg.resolve_path(cfg.sumo.net_dir), "sumo.net_dir")
+    check_output_folder(cfg.resolve_path(cfg.sumo.net_cache_dir), "sumo.net_cache_dir")
     if cfg.scenario is not None and (problem := check_scenario_values(cfg.scenario, cfg.policy.name)):
         raise ConfigError(problem)
     if cfg.scenario is not None:

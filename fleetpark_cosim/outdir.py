@@ -166,6 +166,14 @@ class RunFolder:
         shutil.rmtree(old, ignore_errors=True)
         return replaced
 
+    def clear(self) -> None:
+        """Clear what a run that ended on the way (its process killed) left: its partial folder and
+        lock, unless another run holds the lock now."""
+        lock = try_lock(self.lock_path)
+        if lock is not None:
+            shutil.rmtree(self.partial, ignore_errors=True)
+            release_lock(lock, self.lock_path)
+
     def close(self) -> None:
         """Drop an uncommitted folder and release the lock."""
         if self._lock is None:

@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from fleetpark_cosim.cli import EXIT_STALLED, EXIT_TIMEOUT, main, run_exit_code
+from fleetpark_cosim.guard import EXIT_CRASHED
 from fleetpark_cosim.paths import DEFAULT_CONFIG, PROJECT_ROOT
 
 pytestmark = pytest.mark.sumo
@@ -118,3 +119,16 @@ def test_the_exit_code_of_a_run_is_its_worst_lot_status() -> None:
     assert run_exit_code({"status": "completed", "scenario": {"lots": lots}}) == EXIT_TIMEOUT
     lots["a"]["status"] = "stalled"
     assert run_exit_code({"status": "timeout", "scenario": {"lots": lots}}) == EXIT_STALLED
+
+
+def test_a_run_whose_simulation_crashes_says_so_and_leaves_no_folder(tmp_path: Path, monkeypatch,
+                                                                        capsys) -> None:
+    # the crash is planted in the run's own process (a policy that raises SIGSEGV when it is first
+    # asked, as SUMO does when a network crashes it): the run says which run crashed, with what
+    monkeypatch.syspath_prepend(str(TESTS))
+    config = _config(tmp_path, ('name = "is"', 'name = "crashing_policy:factory"'))
+    out = tmp_path / "run"
+    assert main(["run", "--config", str(config), "--out", str(out), "--seed", "7"]) == EXIT_CRASHED
+    line = _one_error_line(capsys)
+    assert "crashed (SIGSEGV" in line and str(config) in line and "seed 7" in line
+    assert not out.exists() and not list(tmp_path.glob(".run*"))

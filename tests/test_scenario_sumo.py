@@ -120,7 +120,7 @@ def test_heavy_demand_spills_the_queue_into_the_town_and_slows_its_traffic(heavy
 def test_a_turned_and_shifted_lot_is_where_the_controller_has_it(tmp_path) -> None:
     """SUMO's pose of every controlled vehicle, in the network's coordinates, is the controller's
     pose of the step before (applied by SUMO's next step) moved by the lot's frame."""
-    cfg = load_config(TOWN).with_overrides(scenario={"placement": [300.0, 280.0, 30.0]},
+    cfg = load_config(TOWN).with_overrides(scenario={"placement": [310.0, 285.0, 30.0]},
                                            arrivals={"vehicles": 12}, timing={"max_sim_time_s": 600.0})
     ctx = context_for(cfg)
     prepared = prepare_scenario(cfg, ctx.lot)

@@ -42,6 +42,7 @@ from ..sumo.seed import sumo_seed
 from ..sumo.streets import Streets
 from .errors import ScenarioError
 from .leaving import ORIGINS_WITH_PIECEWISE_CHILD, TripsOut, assign_destinations, child_stream, draw_edges, exit_route_id
+from .joiners import twin_type
 from .measures import (LoadedVehicles, SpillbackLog, background_summary, lot_cost, read_exit_trips, read_statistics,
                        read_tripinfo)
 from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_edges, exit_route_head, lot_route
@@ -125,8 +126,9 @@ class StreetCoSimulation(CoSimulation):
         self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
         self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
         # vehicles of scenario.fleet_vtypes join the config's own lot, whatever their stops
-        self._lot_vtypes = set(sc.fleet_vtypes) if site == 0 else set()
-        self._vtypes_elsewhere = set() if site == 0 else set(sc.fleet_vtypes)
+        # (SUMO loads them as their fleet-class twins, joiners.py)
+        self._lot_vtypes = {twin_type(t) for t in sc.fleet_vtypes} if site == 0 else set()
+        self._vtypes_elsewhere = set() if site == 0 else {twin_type(t) for t in sc.fleet_vtypes}
         self._lot_areas: set[str] = set()
         self._lot_edges = {self.prefix + e.edge_id for e in lot_edges(ctx.lot)}
         self._driveway = driveway_edges(ctx.lot, self.prefix)
@@ -171,6 +173,7 @@ class StreetCoSimulation(CoSimulation):
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
         self.streets = streets = Streets(adapter.api)
+        self.loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
         # a vehicle's lane is its route's branch of the driveway (driveway.py); under 1L every
         # arrival's lane is the open one
         lot = self.ctx.lot
@@ -463,6 +466,7 @@ def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
             raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
                 from None
         streets = Streets(adapter.api)
+        loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
         try:
             while adapter.expected_vehicles() > 0 and adapter.time_s < until - 1e-9:
                 adapter.step()

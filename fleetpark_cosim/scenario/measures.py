@@ -84,7 +84,9 @@ class LoadedVehicles:
 
     def note(self, loaded: tuple[str, ...], class_of) -> None:
         for vid in loaded:
-            self.classes[vid] = class_of(vid)
+            cls = class_of(vid)
+            if cls is not None:
+                self.classes[vid] = cls
 
     def background(self, fleet: set[str]) -> dict[str, str]:
         return {vid: cls for vid, cls in self.classes.items() if vid not in fleet}

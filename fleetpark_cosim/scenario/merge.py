@@ -34,7 +34,8 @@ from ..layout import Lot, geometry_hash
 from ..sumo.binaries import sumo_binary
 from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DECEL_MPS2, PLACED_MAX_SPEED_MPS,
                             PRECISION, VehicleTypeId, _fmt, _locked, _lock_path, _stamp_hash, _write, connections_xml,
-                            input_hash, lot_edges, node_positions, parking_xml, placed_action_step_s)
+                            input_hash, lot_edges, node_positions, parking_area_id, parking_xml,
+                            placed_action_step_s)
 from .errors import ScenarioError
 from .frame import LotFrame
 from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_xml, lot_route
@@ -43,6 +44,7 @@ from .loadcheck import check_loads
 from .netfile import NetInfo, UserScenario, read_net
 from .placement import JunctionSite, check_apart, check_placement, lot_roads, placement_problem
 from .placement_search import search_placement
+from .joiners import adapted_demand
 from .signals import adapted_signal_files
 
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
@@ -73,7 +75,8 @@ class MergedFiles:
     frame: LotFrame
     input_hash: str
     more: tuple[tuple[str, LotFrame, Path], ...] = ()   # every further lot: (prefix, frame, parkingAreas)
-    additional: tuple[Path, ...] = ()   # the user's additional files as the run loads them (signals.py)
+    additional: tuple[Path, ...] = ()   # the user's additional files as the run loads them (signals.py) ...
+    routes: tuple[Path, ...] = ()       # ... and route files (joiners.py), then the fleet's own files
     auto_placed: bool = False           # the config's own lot was placed by the search
 
     def site(self, index: int) -> tuple[str, LotFrame, Path]:
@@ -82,11 +85,12 @@ class MergedFiles:
 
 
 def merged_files(directory: Path, frame: LotFrame, key: str, more: tuple[tuple[str, LotFrame], ...] = (),
-                 additional: tuple[Path, ...] = (), auto_placed: bool = False) -> MergedFiles:
+                 additional: tuple[Path, ...] = (), routes: tuple[Path, ...] = (),
+                 auto_placed: bool = False) -> MergedFiles:
     return MergedFiles(directory, directory / "merged.net.xml", directory / "lot.parking.add.xml",
                        directory / "fleet.add.xml", directory / "merged.sumocfg", directory / "merged.stamp.json",
                        frame, key, tuple((p, f, directory / f"{p}lot.parking.add.xml") for p, f in more),
-                       additional, auto_placed)
+                       additional, routes, auto_placed)
 
 
 def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame,
@@ -95,7 +99,8 @@ def merge_hash(cfg: ScenarioConfig, user: UserScenario, frame: LotFrame,
     payload = {"merge": MERGE_VERSION, "lot": input_hash(cfg), "user": user.content_hash(),
                "frame": [frame.x_m, frame.y_m, frame.rotation_deg], "junction": sc["junction"],
                "access_speed": sc["access_speed_mps"], "street_speed": sc["street_max_speed_mps"],
-               "roads": [sc["road_lead_m"], sc["road_turn_radius_m"]], "vclass": sc["fleet_vclass"]}
+               "roads": [sc["road_lead_m"], sc["road_turn_radius_m"]], "vclass": sc["fleet_vclass"],
+               "fleet_vtypes": sc["fleet_vtypes"]}
     if more:  # absent for one lot: its folder stays where it was
         payload["more"] = [[site.prefix, input_hash(site.cfg), site.junction,
                             [f.x_m, f.y_m, f.rotation_deg]] for site, f in more]
@@ -172,8 +177,10 @@ def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInf
     key = merge_hash(cfg, user, frames[0], placed[1:])
     directory = build_dir / key
     signals = adapted_signal_files(user, net, directory, {s.junction for s in sites})
+    demand, twins = adapted_demand(user, directory, lot_areas(sites), set(sc.fleet_vtypes), sc.fleet_vclass)
     files = merged_files(directory, frames[0], key, tuple((s.prefix, f) for s, f in placed[1:]),
-                         tuple(signals.get(p, p) for p in user.additional), sc.placement == "auto")
+                         (*(signals.get(p, p) for p in user.additional), *((twins,) if twins else ())),
+                         tuple(demand.get(p, p) for p in user.routes), sc.placement == "auto")
     if _stamp_hash(files.stamp) == key:
         return files
     directory.mkdir(parents=True, exist_ok=True)
@@ -223,9 +230,15 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
                                  *(fleet_types_xml(s.cfg, s.prefix, sc.street_max_speed_mps).split("\n", 1)[1]
                                    .rsplit("</additional>", 1)[0] for s in sites[1:]), "</additional>\n"]))
     adapted_signal_files(user, user_net, d, {s.junction for s in sites}, merged_net, write=True)
+    adapted_demand(user, d, lot_areas(sites), set(sc.fleet_vtypes), sc.fleet_vclass, write=True)
     _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
     check_loads(files.sumocfg, user, cfg.timing.dt_s)
     _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
+
+
+def lot_areas(sites: list[Site]) -> set[str]:
+    """The parkingArea ids of every lot."""
+    return {s.prefix + parking_area_id(a.section, row) for s in sites for a in s.lot.aisles for row in a.rows}
 
 
 def street_permissions_xml(net: NetInfo, vclass: str) -> str:
@@ -337,7 +350,7 @@ def _sumocfg_xml(cfg: ScenarioConfig, user: UserScenario, files: MergedFiles) ->
     lot's step, the scenario's begin and end."""
     additional = ",".join([*(str(p) for p in files.additional), files.parking.name,
                            *(parking.name for _, _, parking in files.more), files.fleet.name])
-    routes = ",".join(str(p) for p in user.routes)
+    routes = ",".join(str(p) for p in files.routes)
     lines = ["<configuration>", "    <input>", f"        <net-file value={quoteattr(files.net.name)}/>"]
     if routes:
         lines.append(f"        <route-files value={quoteattr(routes)}/>")

@@ -107,8 +107,8 @@ def scenario_command(cfg: ScenarioConfig, prepared: PreparedScenario, seed: int,
             "--step-length", repr(cfg.timing.dt_s), "--seed", str(sumo_seed(seed)),
             "--tripinfo-output", str(tripinfo), "--statistic-output", str(statistics_path(tripinfo)),
             "--no-step-log", "true", "--duration-log.disable", "true"]
-    if user.routes:
-        cmd += ["--route-files", ",".join(str(p) for p in user.routes)]
+    if merged.routes:
+        cmd += ["--route-files", ",".join(str(p) for p in merged.routes)]
     if "step-method.ballistic" not in user.options:
         cmd += ["--step-method.ballistic", "false"]
     if gui:  # start at once and close at the end: the run drives the steps

@@ -77,7 +77,7 @@ class StreetScenarioConfig:
     compare_no_fleet: bool = True        # also run the background alone and report the lot's cost
     access_speed_mps: float = 8.33       # speed limit of the roads between the junction and the lot's
                                          # approach and exit (a driveway's 30 km/h)
-    build_dir: str = "../build/scenarios"  # merged networks, one folder per hash of their inputs
+    build_dir: str = "@project/build/scenarios"  # merged networks, one folder per hash of their inputs
     more_lots: tuple[MoreLotConfig, ...] = ()  # further lots in the network (docs/scenarios.md)
     share: float = 1.0                   # with more_lots: this config's lot's share of the fleet
     assign: Literal["share", "nearest"] = "share"  # with more_lots: a fleet vehicle goes to a lot by the

@@ -18,7 +18,7 @@ from one edge's lane to the next directly).
 
 Further files: the spots as parkingArea spaces (one parkingArea per row of a section), the
 vehicle types and the route (see `VehicleTypeId`), and a .sumocfg that opens in sumo-gui.
-`ensure_network` rebuilds only when the stamp file's hash of the inputs differs.
+`ensure_network` uses a folder whose stamp file has the hash of the inputs, and builds one where none has.
 """
 
 from __future__ import annotations
@@ -179,16 +179,24 @@ def _plain(value: object) -> object:
 
 
 def ensure_network(cfg: ScenarioConfig, lot: Lot) -> NetworkFiles:
-    """The network files in cfg.sumo.net_dir, rebuilt if their stamp's hash differs from the inputs'.
+    """The lot's network files: those of cfg.sumo.net_dir if their stamp's hash is the inputs', else
+    those of cfg.sumo.net_cache_dir/<hash>, built there on first use. A folder with files made for
+    other inputs (the committed networks among them) is never rewritten; an empty or new
+    net_dir is built in place.
 
     Safe for concurrent callers (sweep workers): the check and build hold a lock file, and the
     stamp is written last, so a half-written folder is never taken as current.
     """
-    directory = cfg.resolve_path(cfg.sumo.net_dir)
     wanted = input_hash(cfg)
+    directory = cfg.resolve_path(cfg.sumo.net_dir)
     files = network_files(directory, wanted)
     if _stamp_hash(files.stamp) == wanted:
         return files
+    if directory.exists() and any(directory.iterdir()):
+        directory = cfg.resolve_path(cfg.sumo.net_cache_dir) / wanted
+        files = network_files(directory, wanted)
+        if _stamp_hash(files.stamp) == wanted:
+            return files
     directory.mkdir(parents=True, exist_ok=True)
     with _locked(_lock_path(directory)):
         if _stamp_hash(files.stamp) != wanted:

@@ -78,8 +78,13 @@ class Streets:
         """Vehicles SUMO loaded in the last step (from route files, flows as their vehicles are made)."""
         return self._api.simulation.getLoadedIDList()
 
-    def vehicle_class(self, vehicle_id: str) -> str:
-        return self._api.vehicle.getVehicleClass(vehicle_id)
+    def vehicle_class(self, vehicle_id: str) -> str | None:
+        """A vehicle's class; None for one SUMO does not know (findRoute's own probe vehicle is
+        among the loaded ones of its step)."""
+        try:
+            return self._api.vehicle.getVehicleClass(vehicle_id)
+        except self._api.TraCIException:
+            return None
 
     def expected(self) -> int:
         return self._api.simulation.getMinExpectedNumber()
