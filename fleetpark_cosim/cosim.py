@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 
@@ -169,7 +169,9 @@ class CoSimulation:
         """Steps while the run is busy, until it times out or stalls (its status says which)."""
         while self._busy():
             if self.bridge.time_s >= self.until_s - 1e-9:
-                self.status = RunStatus.TIMEOUT
+                # out of time with the lot's own work left (a wider scenario's traffic may go on past its end)
+                if CoSimulation._busy(self):
+                    self.status = RunStatus.TIMEOUT
                 break
             if self.step():
                 self.status = RunStatus.STALLED

@@ -30,6 +30,9 @@ def street_line(summary: dict) -> str:
     line = (f"trip {trip} | queue {sc['max_queue_m']:.0f} m ({' '.join(sc['queue_edges']) or '-'}) | "
             f"background {bg['arrived']}/{bg['loaded']} arrived, time loss {bg['mean_time_loss_s']} s"
             + ("" if cost is None else f" ({cost:+.2f} s with the fleet)"))
+    where = summary["settings"].get("scenario", {})
+    if where.get("placement_auto"):  # scenario.placement = "auto": where the search put the lot
+        line += f" | lot at [{', '.join(f'{v:g}' for v in where['placement'])}] (auto)"
     if "lots" in sc:  # several lots: the line above is the config's own lot's; each lot in brief
         line += " | lots: " + ", ".join(
             f"{name} at {r['junction']} {r['n_parked']}/{r['n_vehicles']} parked, MTT "
@@ -71,8 +74,9 @@ def _cmd_build(args: argparse.Namespace) -> int:
     cfg = _scenario_config(args.config)
     prepared = prepare_scenario(cfg, context_for(cfg).lot)
     m = prepared.merged
-    print(f"merged network {m.input_hash} (lot at [{m.frame.x_m:g}, {m.frame.y_m:g}, {m.frame.rotation_deg:g}]); "
-          f"sumo-gui -c {m.sumocfg}")
+    how = ", found by scenario.placement = \"auto\"" if m.auto_placed else ""
+    print(f"merged network {m.input_hash} (lot at [{m.frame.x_m:g}, {m.frame.y_m:g}, {m.frame.rotation_deg:g}]"
+          f"{how}); sumo-gui -c {m.sumocfg}")
     return 0
 
 

@@ -580,7 +580,8 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
         while any(s._busy() for s in sims):
             if lead.bridge.time_s >= lead.until_s - 1e-9:
                 for s in sims:
-                    s.status = RunStatus.TIMEOUT
+                    if CoSimulation._busy(s):
+                        s.status = RunStatus.TIMEOUT
                 break
             stalled = [s for s in sims if s.step()]
             if stalled:

@@ -3,11 +3,12 @@
 - Every street into the junction leads to the access road (driveway.py: one lane), from the
   outermost and the innermost of its lanes that a passenger car may use (never from a sidewalk, a
   bicycle or a bus lane); the egress road leads to the outermost such lane of every street out.
-- At a signalised junction the user's crossings are declared again without their link indices,
-  so that netconvert numbers them afresh in the junction's new signal program (loaded crossings
-  keep their old indices otherwise, past the end of the new program, and SUMO refuses the network).
-- Where the junction has crossings, pedestrians cross the lot's two roads on one more crossing
-  (two where a street lies between them), so the junction's walking areas stay connected.
+- At a signalised junction these links are uncontrolled: the driveway has no signal of its own and
+  yields by the junction's right of way, and the traffic light keeps its links and programs
+  (signals.py).
+- Where a junction without signals has crossings, pedestrians cross the lot's two roads on one more
+  crossing (two where a street lies between them), so the junction's walking areas stay connected.
+  (At a signalised junction a crossing would need a signal the junction's programs do not have.)
 """
 
 from __future__ import annotations
@@ -25,8 +26,12 @@ def leg_angle(points: list[tuple[float, float]], leaving: bool) -> float:
     return math.atan2(y1 - y0, x1 - x0)
 
 
-def street_links(net: NetInfo, junction: str, access: str, egress: str) -> list[tuple[str, str, int, int]]:
-    """(from edge, to edge, from lane, to lane) of every link between the streets and the lot's roads."""
+def signalised(net: NetInfo, junction: str) -> bool:
+    return net.junction_types.get(junction, "").startswith("traffic_light")
+
+
+def street_links_xml(net: NetInfo, junction: str, access: str, egress: str) -> list[str]:
+    """Connection-file lines of every link between the streets and the lot's roads."""
     pairs = []
     for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
         lanes = e.lanes_allowing(STREET_VCLASS)
@@ -36,19 +41,16 @@ def street_links(net: NetInfo, junction: str, access: str, egress: str) -> list[
             pairs += [(e.edge_id, access, lanes[0], 0), (e.edge_id, access, lanes[-1], 0)]
         if e.from_node == junction:
             pairs.append((egress, e.edge_id, 0, lanes[0]))
-    return list(dict.fromkeys(pairs))
+    extra = ' uncontrolled="true"' if signalised(net, junction) else ""
+    return [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"{extra}/>'
+            for a, b, i, j in dict.fromkeys(pairs)]
 
 
 def crossings_xml(net: NetInfo, junction: str, access: str, egress: str, access_road: list[tuple[float, float]],
                   egress_road: list[tuple[float, float]]) -> list[str]:
-    """The junction's crossings as connection-file lines (module docstring)."""
-    crossings = net.crossings.get(junction, {}).values()
-    if not crossings:
+    """The crossing over the lot's roads at a junction without signals that has crossings (module docstring)."""
+    if not net.crossings.get(junction) or signalised(net, junction):
         return []
-    lines = []
-    if net.junction_types.get(junction, "").startswith("traffic_light"):
-        lines += [f'    <crossing node="{junction}" edges="{" ".join(edges)}" linkIndex="-1" linkIndex2="-1"/>'
-                  for edges in crossings]
     legs = []
     for e in net.edges.values():
         shape = e.lane_shapes[len(e.lanes) // 2] if e.lanes else ()
@@ -60,7 +62,5 @@ def crossings_xml(net: NetInfo, junction: str, access: str, egress: str, access_
     order = [edge for _, edge in sorted(legs)]
     i, j = order.index(access), order.index(egress)
     if abs(i - j) in (1, len(order) - 1):   # side by side around the junction: one crossing over both
-        lines.append(f'    <crossing node="{junction}" edges="{access} {egress}"/>')
-    else:
-        lines += [f'    <crossing node="{junction}" edges="{edge}"/>' for edge in (access, egress)]
-    return lines
+        return [f'    <crossing node="{junction}" edges="{access} {egress}"/>']
+    return [f'    <crossing node="{junction}" edges="{edge}"/>' for edge in (access, egress)]

@@ -4,6 +4,7 @@ SUMO's own message at build time, not a crash of a run."""
 
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 from pathlib import Path
@@ -13,6 +14,7 @@ from .errors import ScenarioError
 from .netfile import UserScenario
 
 CHECK_STEPS = 10
+INCOMPATIBLE = re.compile(r"Program '[^']*' at tlLogic '[^']*' is incompatible")
 CHECK_TIMEOUT_S = 600.0
 
 
@@ -21,13 +23,17 @@ def check_loads(sumocfg: Path, user: UserScenario, dt_s: float) -> None:
     begin = user.begin_s
     cmd = [str(sumo_binary("sumo")), "-c", str(sumocfg), "--begin", repr(begin),
            "--end", repr(begin + CHECK_STEPS * dt_s), "--no-step-log", "true", "--duration-log.disable", "true",
-           "--no-warnings", "true", "--step-method.ballistic", user.options.get("step-method.ballistic", "false")]
+           "--step-method.ballistic", user.options.get("step-method.ballistic", "false")]
     try:
         result = subprocess.run(cmd, capture_output=True, text=True, cwd=sumocfg.parent, timeout=CHECK_TIMEOUT_S)
     except subprocess.TimeoutExpired:
         raise ScenarioError(f"scenario: SUMO did not finish loading the merged scenario {sumocfg} in "
                             f"{CHECK_TIMEOUT_S:g} s") from None
     if result.returncode == 0:
+        incompatible = [line for line in result.stderr.splitlines() if INCOMPATIBLE.search(line)]
+        if incompatible:
+            raise ScenarioError(f"scenario: SUMO finds a signal program unsafe on the merged network "
+                                f"{sumocfg.parent / 'merged.net.xml'}: {incompatible[0].removeprefix('Warning: ')[:300]}")
         return
     if result.returncode < 0:
         name = signal.Signals(-result.returncode).name

@@ -11,8 +11,7 @@ netconvert reads the user's .net.xml and these plain files and writes merged.net
 builds it (nothing is edited afterwards); the user's files are never written. The lot's roads allow
 the fleet's vehicle class alone (`scenario.fleet_vclass`), so no background vehicle can route
 through the lot, and every street lane a passenger car may use admits that class too. How the
-roads meet the junction is junction.py; a signal program of the user's for that junction is
-adapted to its new links (signals.py). Beside the network: the lot's parkingAreas and the fleet's
+roads meet the junction is junction.py; its signal programs stay the user's (signals.py). Beside the network: the lot's parkingAreas and the fleet's
 vehicle types in the network's coordinates, a .sumocfg of the merged scenario that opens in
 sumo-gui, and a stamp with the hash of every input (the lot, the placement, the user's files'
 bytes): a folder whose stamp matches is used as it is. A new build is loaded in SUMO for a few
@@ -39,13 +38,13 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
 from .errors import ScenarioError
 from .frame import LotFrame
 from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_xml, lot_route
-from .junction import STREET_VCLASS, crossings_xml, street_links
+from .junction import STREET_VCLASS, crossings_xml, street_links_xml
 from .loadcheck import check_loads
 from .netfile import NetInfo, UserScenario, read_net
 from .placement import JunctionSite, check_apart, check_placement, lot_roads, placement_problem
 from .placement_search import search_placement
 from .joiners import adapted_demand
-from .signals import adapted_signal_files
+from .signals import programs_xml
 
 STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
 MERGE_VERSION = 5              # bump when the files written here change for the same inputs
@@ -176,10 +175,9 @@ def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInf
     frames = [f for _, f in placed]
     key = merge_hash(cfg, user, frames[0], placed[1:])
     directory = build_dir / key
-    signals = adapted_signal_files(user, net, directory, {s.junction for s in sites})
     demand, twins = adapted_demand(user, directory, lot_areas(sites), set(sc.fleet_vtypes), sc.fleet_vclass)
     files = merged_files(directory, frames[0], key, tuple((s.prefix, f) for s, f in placed[1:]),
-                         (*(signals.get(p, p) for p in user.additional), *((twins,) if twins else ())),
+                         (*user.additional, *((twins,) if twins else ())),
                          tuple(demand.get(p, p) for p in user.routes), sc.placement == "auto")
     if _stamp_hash(files.stamp) == key:
         return files
@@ -209,10 +207,14 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
         _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p, roads, driveway[2]))
         for kind in plain:
             plain[kind].append(f"{p}lot.{kind}.xml")
+    programs = programs_xml(user.net, user_net, {s.junction for s in sites})
+    if programs is not None:  # the junctions' signal programs as they were (signals.py)
+        _write(d / "signals.tll.xml", programs)
     out = d / "merged.net.xml.new"
     cmd = [str(sumo_binary("netconvert")), "--sumo-net-file", str(user.net),
            "--node-files", ",".join(plain["nod"]), "--edge-files", ",".join(plain["edg"]),
            "--connection-files", ",".join(plain["con"]),
+           *(["--tllogic-files", "signals.tll.xml"] if programs is not None else []),
            "--output-file", out.name, "--offset.disable-normalization", "true",
            "--geometry.remove", "false", "--output.street-names", "false", "--no-warnings", "true",
            "--precision", str(PRECISION)]  # 0.1 mm, as the lot alone: its lanes where the controller has them
@@ -229,7 +231,6 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
     _write(files.fleet, "".join([fleet_types_xml(cfg).rsplit("</additional>", 1)[0],
                                  *(fleet_types_xml(s.cfg, s.prefix, sc.street_max_speed_mps).split("\n", 1)[1]
                                    .rsplit("</additional>", 1)[0] for s in sites[1:]), "</additional>\n"]))
-    adapted_signal_files(user, user_net, d, {s.junction for s in sites}, merged_net, write=True)
     adapted_demand(user, d, lot_areas(sites), set(sc.fleet_vtypes), sc.fleet_vclass, write=True)
     _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
     check_loads(files.sumocfg, user, cfg.timing.dt_s)
@@ -298,8 +299,7 @@ def _connections_xml(lot: Lot, net: NetInfo, junction: str, prefix: str, roads, 
     p = prefix
     inner = [line.replace('from="', f'from="{p}').replace('to="', f'to="{p}')
              for line in connections_xml(lot).splitlines()[1:-1]]
-    extra = [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>'
-             for a, b, i, j in street_links(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE)]
+    extra = street_links_xml(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE)
     crossings = crossings_xml(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE, roads.access, roads.egress)
     return "\n".join(["<connections>", *inner, *driveway, *extra, *crossings, "</connections>"]) + "\n"
 

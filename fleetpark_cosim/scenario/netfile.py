@@ -186,7 +186,6 @@ class NetInfo:
     junction_shapes: dict[str, tuple[Point, ...]] = field(default_factory=dict)
     crossings: dict[str, dict[str, tuple[str, ...]]] = field(default_factory=dict)  # junction -> crossing -> crossed edges
     connections: tuple[Connection, ...] = ()
-    tls_states: dict[str, int] = field(default_factory=dict)   # traffic light -> its number of links
     junction_types: dict[str, str] = field(default_factory=dict)
     lefthand: bool = False
     _by_class: dict[str, dict[str, set[str]]] = field(default_factory=dict, compare=False, repr=False)
@@ -309,10 +308,8 @@ def read_net(path: Path, key: str = "scenario.net") -> NetInfo:
                                       c.attrib.get("tl", ""), int(c.attrib.get("linkIndex", -1))))
         if a in edges and b in edges:
             successors.setdefault(a, set()).add(b)
-    tls = {t.attrib["id"]: len(t.find("phase").attrib["state"]) for t in root.iter("tlLogic")
-           if t.find("phase") is not None}
     return NetInfo(junctions, edges, successors, shapes, crossings,
-                   tuple(connections), tls, types, root.attrib.get("lefthand", "false").lower() in ("true", "1"))
+                   tuple(connections), types, root.attrib.get("lefthand", "false").lower() in ("true", "1"))
 
 
 def vehicle_classes(paths: tuple[Path, ...], key: str) -> dict[str, str]:
