@@ -18,6 +18,7 @@ from .controller import RESOLUTIONS
 from .layout import Lot, ParkPose, build_lot
 from .outputs import VEHICLE_COLUMNS, events_frame, spots_frame, write_run_folder
 from .sumo.baseline import run_sumo_parking
+from .sumo.bridge import check_sumo_settings
 from .sumo.network import ensure_network
 
 BASELINE_VEHICLE_COLUMNS = [*VEHICLE_COLUMNS, "depart_s", "parking_area"]
@@ -25,9 +26,8 @@ BASELINE_VEHICLE_COLUMNS = [*VEHICLE_COLUMNS, "depart_s", "parking_area"]
 
 def run_baseline(cfg: ScenarioConfig, out_dir: Path | None = None) -> dict:
     """The baseline's summary.json dict (same keys as a co-simulated run's); its run folder if out_dir."""
-    if cfg.has_departures or cfg.demand.profile != "constant":
-        raise ConfigError("policy sumo (SUMO's own parking, the baseline) models arrivals at a constant rate only: "
-                          "no [demand] profile, stays or departures")
+    check_baseline_config(cfg)
+    check_sumo_settings(cfg)  # before the network is built for settings SUMO would refuse
     lot = build_lot(cfg.lot)
     net = ensure_network(cfg, lot)
     arrivals = make_arrivals(cfg, run_streams(cfg.run.seed))
@@ -52,6 +52,13 @@ def run_baseline(cfg: ScenarioConfig, out_dir: Path | None = None) -> dict:
         write_run_folder(Path(out_dir), summary, vehicles, spots_frame(lot, result["occupied"], assigned),
                          result["trajectories"], events_frame(result["events"]), occupancy=None)
     return summary
+
+
+def check_baseline_config(cfg: ScenarioConfig) -> None:
+    """What the baseline cannot run: SUMO's own parking models arrivals at a constant rate only."""
+    if cfg.has_departures or cfg.demand.profile != "constant":
+        raise ConfigError("policy sumo (SUMO's own parking, the baseline) models arrivals at a constant rate only: "
+                          "no [demand] profile, stays or departures")
 
 
 def baseline_vehicles_frame(raw: pd.DataFrame, lot: Lot) -> pd.DataFrame:

@@ -105,11 +105,13 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from .cosim import run_scenario
+    from .preflight import check_runnable
 
     cfg = scenario_from_args(args)
     if cfg.policy.name == "sumo" and (args.record or args.spawn or args.connect):
         raise UsageError("--record / --spawn / --connect: policy sumo (SUMO's own parking) has no recording; "
                          "its run folder holds SUMO's trajectories")
+    check_runnable(cfg)  # a config the run would refuse is refused before its folder exists
     if cfg.scenario is not None:
         from .scenario.commands import run_scenario_command
 

@@ -38,7 +38,7 @@ from .layout import LaneId
 from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
                       vehicles_frame, write_run_folder)
 from .sumo.adapter import SumoAdapter
-from .sumo.bridge import open_lot_sumo
+from .sumo.bridge import check_sumo_settings, open_lot_sumo
 from .sumo.network import EXIT_EDGE, ensure_network, sumo_lane_index, unreachable_past_gate_m
 
 
@@ -516,6 +516,7 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) 
         return run_street_scenario(cfg, out_dir, record)
     start = time.perf_counter()
     ctx = context_for(cfg)
+    check_sumo_settings(cfg)  # before the network is built for settings SUMO would refuse
     net = ensure_network(cfg, ctx.lot)
     recorder = None
     if record is not None:

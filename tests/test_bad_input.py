@@ -115,6 +115,79 @@ def test_sweep_seed_and_headway_out_of_range(tmp_path: Path, capsys: pytest.Capt
     assert not out.exists()
 
 
+def test_sweep_out_empty_writes_nothing_into_the_current_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                               capsys: pytest.CaptureFixture[str]) -> None:
+    sweep = _sweep_file(tmp_path / "config", DEFAULT_CONFIG)
+    (tmp_path / "here").mkdir()
+    monkeypatch.chdir(tmp_path / "here")
+    line = _error_line(["sweep", "--config", str(sweep), "--out", ""], capsys)
+    assert "--out: an empty path names no folder" in line
+    assert list((tmp_path / "here").iterdir()) == []
+
+
+@pytest.fixture
+def closed_port() -> Iterator[int]:
+    """A local port bound by nobody's server: a connection to it is refused at once."""
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))  # bound, never listening: nothing else gets the port meanwhile
+        yield sock.getsockname()[1]
+
+
+@pytest.mark.parametrize("address, message", [
+    ("tcp://127.0.0.1:{port}", "cannot connect (Connection refused)"),
+    ("garbage", "not a scheduler address (missing port number in address 'garbage')"),
+    ("tcp://no-such-host.invalid:8786", "cannot connect ("),
+])
+def test_sweep_scheduler_with_no_scheduler_there_writes_nothing(address: str, message: str, closed_port: int,
+                                                                tmp_path: Path,
+                                                                capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("dask.distributed")
+    address = address.format(port=closed_port)
+    out = tmp_path / "s"
+    line = _error_line(["sweep", "--config", SWEEP, "--out", str(out), "--scheduler", address], capsys)
+    assert f"--scheduler {address}: {message}" in line
+    assert not out.exists()
+
+
+def _paper_config(tmp_path: Path, old: str, new: str) -> Path:
+    """configs/paper.toml with one setting replaced (paths made absolute), in tmp_path."""
+    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    assert old in text
+    path = tmp_path / "paper.toml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+def _sweep_file(folder: Path, base: Path, axes: str = "") -> Path:
+    """A sweep of four short runs (IS and SUMO's parking) of `base`, in folder."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "sweep.toml"
+    path.write_text(f'[sweep]\nbase_config = "{base}"\n\n[grid]\npolicies = ["is", "sumo"]\nheadways_s = [2.0]\n'
+                    f'lanes = [1]\ndp = [4]\nruns = 2\n{axes}')
+    return path
+
+
+def test_a_sweep_refuses_the_base_scenario_a_run_refuses_with_the_same_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    base = _paper_config(tmp_path, "sigma = 0.0", "sigma = 5")
+    run_line = _error_line(["run", "--config", str(base), "--out", str(tmp_path / "run")], capsys)
+    assert run_line == "fleetpark: error: sumo.sigma: must be in [0, 1], got 5.0"
+    line = _error_line(["sweep", "--config", str(_sweep_file(tmp_path, base)), "--out", str(tmp_path / "s")],
+                       capsys)
+    assert line == "fleetpark: error: base scenario: sumo.sigma: must be in [0, 1], got 5.0"
+    assert not (tmp_path / "run").exists() and not (tmp_path / "s").exists()
+
+
+def test_a_sweep_refuses_a_setting_a_run_refuses(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sweep = _sweep_file(tmp_path, DEFAULT_CONFIG, '\n[grid.axes]\n"sumo.sigma" = [0.5, 5.0]\n')
+    line = _error_line(["sweep", "--config", str(sweep), "--out", str(tmp_path / "s")], capsys)
+    assert line.endswith("-sigma5: sumo.sigma: must be in [0, 1], got 5.0")
+    assert line.startswith("fleetpark: error: setting ")
+    assert not (tmp_path / "s").exists()
+
+
 @pytest.mark.parametrize("content", ["[]", "null", "3", '"paper"'])
 def test_a_library_file_that_holds_no_library(content: str, tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:

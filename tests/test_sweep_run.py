@@ -71,6 +71,29 @@ def fake_execute(spec: RunSpec) -> dict:
     }
 
 
+def slow_execute(spec: RunSpec) -> dict:
+    """fake_execute after FLEETPARK_TEST_RUN_S seconds, so that a sweep can be broken mid-way. With
+    FLEETPARK_TEST_HOLD_DIR, every try leaves a file `try-KEY-PID-N` there, and the first try of the
+    run FLEETPARK_TEST_HOLD_KEY writes its process id to HOLD_DIR/held and waits to be killed (at
+    most a minute)."""
+    hold_dir = os.environ.get("FLEETPARK_TEST_HOLD_DIR")
+    if hold_dir:
+        tries = Path(hold_dir)
+        (tries / f"try-{spec.key}-{os.getpid()}-{time.monotonic_ns()}").touch()
+        if spec.key == os.environ["FLEETPARK_TEST_HOLD_KEY"]:
+            try:
+                os.close(os.open(tries / "first-try", os.O_CREAT | os.O_EXCL))
+            except FileExistsError:
+                pass  # a later try runs as every other run does
+            else:
+                time.sleep(0.2)  # the try's start has reached the scheduler long before the kill
+                (tries / "held.tmp").write_text(str(os.getpid()))
+                os.replace(tries / "held.tmp", tries / "held")
+                time.sleep(60)
+    time.sleep(float(os.environ.get("FLEETPARK_TEST_RUN_S", "0")))
+    return fake_execute(spec)
+
+
 def tiny_config(runs: int = 2, dp: tuple[int, ...] = (0, 1)) -> SweepConfig:
     grid = SweepGrid(policies=(Policy.IS,), headways_s=(2.0,), lanes=(1,), dp=dp, runs=runs, seed=7)
     return SweepConfig(CONFIG_DIR / "paper.toml", grid, SweepOptions(run_timeout_s=0, compact_every=3))

@@ -493,6 +493,7 @@ def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record
                         no_fleet: bool = False, gui: bool = False) -> dict:
     """One run of the lot in the user's scenario (or of the scenario alone, no_fleet); writes its folder."""
     start = time.perf_counter()
+    check_sumo_settings(cfg)  # before the merged network is built for settings SUMO would refuse
     ctx = context_for(cfg)
     prepared = prepare_scenario(cfg, ctx.lot)
     if no_fleet:

@@ -9,7 +9,7 @@ from typing import Any
 
 from ..paths import CONFIG_DIR
 from .driver import run_sweep
-from .errors import SweepError
+from .errors import EXIT_CLUSTER, ClusterError, SweepError
 from .grid import parse_float_list, parse_int_list, parse_playbacks, parse_policies
 from .sweepfile import load_sweep_config
 
@@ -24,7 +24,7 @@ def register(subparsers: Any) -> None:
                     "Rerun the same command to resume an interrupted sweep.")
     p.add_argument("--config", type=Path, default=PAPER_SWEEP,
                    help="sweep TOML (default: the paper's, configs/paper_sweep.toml)")
-    p.add_argument("--out", required=True, type=Path, help="sweep folder; results go to OUT/results")
+    p.add_argument("--out", required=True, help="sweep folder; results go to OUT/results")
     p.add_argument("--headways", help="mean inter-arrival times 1/lambda in s, e.g. 1,2,4,7")
     p.add_argument("--lanes", help="lane openings, e.g. 1,2")
     p.add_argument("--policies", help="e.g. rs,is,fs,sumo")
@@ -60,15 +60,19 @@ def grid_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 def main(args: argparse.Namespace) -> int:
     config = load_sweep_config(args.config).with_grid(**grid_overrides(args))
+    results = Path(args.out) / "results"
     try:
         outcome = run_sweep(config, args.out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.no_progress, command=sys.argv)
     except KeyboardInterrupt:
-        print(f"sweep interrupted; finished runs are in {args.out / 'results'}; "
+        print(f"sweep interrupted; finished runs are in {results}; "
               f"run the same command again to resume", file=sys.stderr)
         return 130
+    except ClusterError as exc:  # not the user's mistake: the cluster failed; resumable
+        print(f"fleetpark: error: {exc}", file=sys.stderr)
+        return EXIT_CLUSTER
     print(f"{outcome.ran} runs done ({outcome.failed} failed, {outcome.stalled} stalled), "
-          f"{outcome.skipped} already done, {outcome.total} in the sweep; results in {args.out / 'results'}")
+          f"{outcome.skipped} already done, {outcome.total} in the sweep; results in {results}")
     return 0
 
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from tqdm import tqdm
 
-from ..config import ConfigError
+from ..config import ScenarioConfig
 from ..outdir import ensure_writable_dir
 from .dask_backend import DaskPool
-from .errors import SweepError
+from .errors import ClusterError, SweepError
 from .manifest import check_or_save
 from .pool import LocalPool
 from .runner import ExecuteFn, execute
@@ -58,21 +58,35 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
 
     `execute_fn` must be picklable (a module-level function); the real one runs the
     co-simulation. Runs are recorded as they finish, so an interrupted sweep resumes where
-    it stopped when called again with the same config and folder.
+    it stopped when called again with the same config and folder. Every input (the folder, the
+    scenario of every setting, the scheduler) is checked before anything is written: a bad one
+    is a SweepError. A ClusterError means the cluster lost runs: the finished ones are stored and
+    the same call runs the others.
     """
+    if isinstance(out_dir, str) and not out_dir.strip():
+        raise SweepError("--out: an empty path names no folder (the sweep would write into the current one)")
     out_dir = Path(out_dir)
     if workers is not None and workers < 1:
         raise SweepError(f"--workers: must be at least 1, got {workers}")
     base = config.load_base()
     specs = config.grid.run_specs(base)
-    check_settings(specs)
-    ensure_writable_dir(out_dir)
+    check_runs(base, specs)
     backend: LocalPool | DaskPool
     if scheduler is not None:
-        backend = DaskPool(scheduler, execute_fn)
+        backend = DaskPool(scheduler, execute_fn)  # connects: no scheduler there is an error now
     else:
         backend = LocalPool(workers or default_workers(), execute_fn, config.options.run_timeout_s)
-    check_or_save(out_dir, config, base, _name(execute_fn), command)
+    try:
+        ensure_writable_dir(out_dir)
+        check_or_save(out_dir, config, base, _name(execute_fn), command)
+        return _run_pending(config, out_dir, specs, backend, progress)
+    finally:
+        backend.close()
+
+
+def _run_pending(config: SweepConfig, out_dir: Path, specs: list[RunSpec], backend: LocalPool | DaskPool,
+                 progress: bool) -> SweepOutcome:
+    """Run the specs not in the folder's results yet, storing each row as it arrives."""
     counts = {"ran": 0, "failed": 0, "stalled": 0}
     with ResultsStore(out_dir, config.options.compact_every) as store:
         done = store.finished_keys()
@@ -96,6 +110,10 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
 
         try:
             backend.run(pending, on_row)
+        except ClusterError as exc:
+            raise ClusterError(f"{exc}; {len(done)} of {len(specs)} runs are stored in {store.results_dir} "
+                               f"({counts['ran']} by this call); run the same command again to run the "
+                               f"other {len(specs) - len(done)}") from None
         finally:
             bar.close()
             store.compact()
@@ -103,18 +121,28 @@ def run_sweep(config: SweepConfig, out_dir: str | Path, *, workers: int | None =
     return SweepOutcome(len(specs), skipped, counts["ran"], counts["failed"], counts["stalled"])
 
 
-def check_settings(specs: list[RunSpec]) -> None:
-    """Validate the first run of every setting: a setting the scenario refuses (a headway past
-    timing.max_sim_time_s, say) is one error now, not a failed row for each of its runs."""
-    seen: set[str] = set()
+def check_runs(base: ScenarioConfig, specs: list[RunSpec]) -> None:
+    """Check the base scenario and the first run of every setting as `fleetpark run` checks a
+    config before it simulates (preflight.check_runnable): a setting the scenario refuses (a
+    headway past timing.max_sim_time_s, SUMO settings out of range, ...) is one error now, not a
+    failed row for each of its runs."""
+    _check_runnable("base scenario", lambda: base)
+    first_runs: dict[str, RunSpec] = {}
     for spec in specs:
-        if spec.setting.key in seen:
-            continue
-        seen.add(spec.setting.key)
-        try:
-            spec.config()
-        except ConfigError as exc:
-            raise SweepError(f"setting {spec.setting.key}: {exc}") from None
+        first_runs.setdefault(spec.setting.key, spec)
+    for key, spec in first_runs.items():
+        _check_runnable(f"setting {key}", spec.config)
+
+
+def _check_runnable(what: str, config: Callable[[], ScenarioConfig]) -> None:
+    from ..preflight import check_runnable  # the run's own modules: loaded only when a sweep starts
+
+    try:
+        check_runnable(config())
+    except ValueError as exc:
+        if type(exc) is ValueError:  # a plain ValueError names no setting: a bug, shown as one
+            raise
+        raise SweepError(f"{what}: {exc}") from None
 
 
 def _name(fn: ExecuteFn) -> str:

@@ -74,6 +74,9 @@ class LocalPool:
         self.run_timeout_s = run_timeout_s
         self._ctx = mp.get_context(start_method)
 
+    def close(self) -> None:
+        """Nothing to release: the workers live only while `run` runs."""
+
     def run(self, specs: Iterable[RunSpec], on_row: RowSink) -> None:
         queue: deque[tuple[RunSpec, int]] = deque((s, 1) for s in specs)
         pool: list[_Worker] = []

@@ -60,7 +60,7 @@ SCHEMA = pa.schema(
         ("layout_id", pa.string()),
         ("maneuver_library_id", pa.string()),
         ("worker_wall_s", pa.float64()),   # wall time of the run in its worker, setup included
-        ("attempts", pa.int64()),          # 2 when the first worker died under the run
+        ("attempts", pa.int64()),          # tries the run took: more than 1 where a worker died under one
         ("worker", pa.string()),           # host:pid that ran it
         ("axes", pa.string()),             # the further grid axes' values (JSON), null without axes
         *DEPARTURE_FIELDS,                 # null where vehicles do not leave
