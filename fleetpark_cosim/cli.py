@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .config import ConfigError, ScenarioConfig, load_config
-from .guard import EXIT_CRASHED, run_guarded  # noqa: F401  (EXIT_CRASHED: the documented code)
+from .guard import run_guarded
 from .outdir import RunFolder, output_path
 from .paths import DEFAULT_CONFIG
 
@@ -112,7 +112,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
 def _cmd_run(args: argparse.Namespace) -> int:
     """One run into its run folder: every input checked first (nothing written before), the folder
     written whole under its lock (outdir.RunFolder), the exit code saying how the run ended."""
-    from . import cosim
+    from .preflight import check_runnable
 
     cfg = scenario_from_args(args)
     if cfg.policy.name == "sumo" and (args.record or args.spawn or args.connect):
@@ -133,7 +133,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         target = RecordingTarget(path=(folder.partial / "recording.rrd") if args.record else None,
                                  spawn=args.spawn, connect=args.connect, name=folder.path.name)
         check_target(target)
-    cosim.check_run(cfg)
+    check_runnable(cfg)  # a config the run would refuse is refused before its folder exists
     return run_guarded(lambda: _with_user_errors(lambda: _run_into(folder, cfg, args, target, out)),
                        f"the run of {args.config} (seed {cfg.run.seed})", on_crash=folder.clear)
 
