@@ -171,20 +171,19 @@ def _sweep_file(folder: Path, base: Path, axes: str = "") -> Path:
 
 def test_a_sweep_refuses_the_base_scenario_a_run_refuses_with_the_same_line(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    base = _paper_config(tmp_path, "sigma = 0.0", "sigma = 5")
+    base = _paper_config(tmp_path, ("sigma = 0.0", "sigma = 5"))
     run_line = _error_line(["run", "--config", str(base), "--out", str(tmp_path / "run")], capsys)
     assert run_line == "fleetpark: error: sumo.sigma: must be in [0, 1], got 5.0"
     line = _error_line(["sweep", "--config", str(_sweep_file(tmp_path, base)), "--out", str(tmp_path / "s")],
                        capsys)
-    assert line == "fleetpark: error: base scenario: sumo.sigma: must be in [0, 1], got 5.0"
+    assert line == "fleetpark: error: base_config: sumo.sigma: must be in [0, 1], got 5.0"
     assert not (tmp_path / "run").exists() and not (tmp_path / "s").exists()
 
 
 def test_a_sweep_refuses_a_setting_a_run_refuses(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sweep = _sweep_file(tmp_path, DEFAULT_CONFIG, '\n[grid.axes]\n"sumo.sigma" = [0.5, 5.0]\n')
     line = _error_line(["sweep", "--config", str(sweep), "--out", str(tmp_path / "s")], capsys)
-    assert line.endswith("-sigma5: sumo.sigma: must be in [0, 1], got 5.0")
-    assert line.startswith("fleetpark: error: setting ")
+    assert line == "fleetpark: error: axes: sumo.sigma: must be in [0, 1], got 5.0"
     assert not (tmp_path / "s").exists()
 
 
