@@ -45,7 +45,7 @@ from .leaving import ORIGINS_WITH_PIECEWISE_CHILD, TripsOut, assign_destinations
 from .joiners import twin_type
 from .measures import (LoadedVehicles, SpillbackLog, background_summary, lot_cost, read_exit_trips, read_statistics,
                        read_tripinfo)
-from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_edges, exit_route_head, lot_route
+from .driveway import access_edge, access_edges, driveway_edges, egress_edge, exit_route_head, lot_route
 from .merge import STREET_TYPE
 from .prepare import PreparedScenario, prepare_scenario, scenario_command, statistics_path
 
@@ -134,7 +134,7 @@ class StreetCoSimulation(CoSimulation):
         self._driveway = driveway_edges(ctx.lot, self.prefix)
         self._on_driveway: set[str] = set()    # fleet vehicles seen on the access road (they keep their lanes)
         self._approach = self.prefix + APPROACH_EDGE
-        self._access = self.prefix + ACCESS_EDGE
+        self._accesses = access_edges(self.prefix)
         self._first_aisle = self.prefix + aisle_edge(self.entrance_aisle.section)
         self._tmp = tempfile.TemporaryDirectory(prefix="fleetpark-scenario-")
         self.tripinfo = Path(self._tmp.name) / "tripinfo.xml"
@@ -178,7 +178,7 @@ class StreetCoSimulation(CoSimulation):
         # arrival's lane is the open one
         lot = self.ctx.lot
         for origin, lane in sorted({(self.origin_of[a.vehicle_id], a.lane) for a in self.arrivals}):
-            edges = streets.route_edges(origin, self._access, p + STREET_TYPE)
+            edges = streets.route_edges(origin, p + access_edge(lane), p + STREET_TYPE)
             if not edges:
                 adapter.close()
                 raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
@@ -186,11 +186,11 @@ class StreetCoSimulation(CoSimulation):
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
             adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id], a.lane), a.t_s)
         for dest in sorted(set(self.destination_of.values())):
-            edges = streets.route_edges(p + EGRESS_EDGE, dest, p + STREET_TYPE)
-            if not edges:
-                adapter.close()
-                raise ScenarioError(f"scenario.destinations: no route from the lot to {dest!r}")
             for lane in LaneId:
+                edges = streets.route_edges(p + egress_edge(lane), dest, p + STREET_TYPE)
+                if not edges:
+                    adapter.close()
+                    raise ScenarioError(f"scenario.destinations: no route from the lot to {dest!r}")
                 self._exit_routes[(dest, lane)] = exit_route_head(p, lane) + edges[1:]
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         return adapter
@@ -252,10 +252,11 @@ class StreetCoSimulation(CoSimulation):
                 if vtype in self._lot_vtypes or (vtype not in self._vtypes_elsewhere
                                                  and any(s in self._lot_areas for s in streets.stops_at(vid))):
                     self._join_fleet(vid, t)
-        for vid in streets.on_edge(self._access):
-            if vid in self.fleet and vid not in self._on_driveway:
-                self._on_driveway.add(vid)
-                streets.keep_lane(vid)   # no lane changes on the lot's roads (driveway.py)
+        for access in self._accesses:
+            for vid in streets.on_edge(access):
+                if vid in self.fleet and vid not in self._on_driveway:
+                    self._on_driveway.add(vid)
+                    streets.keep_lane(vid)   # no lane changes on the lot's roads (driveway.py)
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
@@ -289,14 +290,14 @@ class StreetCoSimulation(CoSimulation):
             return  # no free spot left for it: it stays background
         here = streets.road(vid)
         streets.join_class(vid, self.cfg.scenario.fleet_vclass)   # the lot's roads allow the fleet's class alone
-        edges = streets.route_edges(here, self._access, self.prefix + STREET_TYPE)
-        if not edges:
-            return  # no way to the lot from where it starts: it stays background
         i = len(self.arrivals)
         draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
         arr = self.cfg.arrivals
         lane = LaneId.LEFT if (self.cfg.policy.lanes == 2 and draw[0] < arr.left_lane_probability) or \
             (self.cfg.policy.lanes == 1 and self.cfg.policy.one_lane == self.cfg.lot.lane_names[0]) else LaneId.RIGHT
+        edges = streets.route_edges(here, self.prefix + access_edge(lane), self.prefix + STREET_TYPE)
+        if not edges:
+            return  # no way to the lot from where it starts: it stays background
         streets.reroute_to(vid, edges + lot_route(self.ctx.lot, self.prefix, lane)[1:])
         self.bridge.adopt(vid)
         pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE

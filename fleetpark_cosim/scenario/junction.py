@@ -6,7 +6,7 @@
 - At a signalised junction these links are uncontrolled: the driveway has no signal of its own and
   yields by the junction's right of way, and the traffic light keeps its links and programs
   (signals.py).
-- Where a junction without signals has crossings, pedestrians cross the lot's two roads on one more
+- Where a junction without signals has crossings, pedestrians cross the lot's roads on one more
   crossing (two where a street lies between them), so the junction's walking areas stay connected.
   (At a signalised junction a crossing would need a signal the junction's programs do not have.)
 """
@@ -30,25 +30,26 @@ def signalised(net: NetInfo, junction: str) -> bool:
     return net.junction_types.get(junction, "").startswith("traffic_light")
 
 
-def street_links_xml(net: NetInfo, junction: str, access: str, egress: str) -> list[str]:
-    """Connection-file lines of every link between the streets and the lot's roads."""
+def street_links_xml(net: NetInfo, junction: str, accesses: list[str], egresses: list[str]) -> list[str]:
+    """Connection-file lines of every link between the streets and the lot's roads (driveway.py:
+    each road is two one-lane edges)."""
     pairs = []
     for e in sorted(net.edges.values(), key=lambda e: e.edge_id):
         lanes = e.lanes_allowing(STREET_VCLASS)
         if not lanes:
             continue
         if e.to_node == junction:
-            pairs += [(e.edge_id, access, lanes[0], 0), (e.edge_id, access, lanes[-1], 0)]
+            pairs += [(e.edge_id, access, lane, 0) for access in accesses for lane in (lanes[0], lanes[-1])]
         if e.from_node == junction:
-            pairs.append((egress, e.edge_id, 0, lanes[0]))
+            pairs += [(egress, e.edge_id, 0, lanes[0]) for egress in egresses]
     extra = ' uncontrolled="true"' if signalised(net, junction) else ""
     return [f'    <connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"{extra}/>'
             for a, b, i, j in dict.fromkeys(pairs)]
 
 
-def crossings_xml(net: NetInfo, junction: str, access: str, egress: str, access_road: list[tuple[float, float]],
-                  egress_road: list[tuple[float, float]]) -> list[str]:
-    """The crossing over the lot's roads at a junction without signals that has crossings (module docstring)."""
+def crossings_xml(net: NetInfo, junction: str, lot_legs: list[tuple[str, float]]) -> list[str]:
+    """The crossings over the lot's roads at a junction without signals that has crossings (module
+    docstring). lot_legs: (edge, direction in which it leaves the junction) of the lot's roads."""
     if not net.crossings.get(junction) or signalised(net, junction):
         return []
     legs = []
@@ -58,9 +59,19 @@ def crossings_xml(net: NetInfo, junction: str, access: str, egress: str, access_
             legs.append((leg_angle(list(shape), True), e.edge_id))
         if len(shape) >= 2 and e.to_node == junction:
             legs.append((leg_angle(list(shape), False), e.edge_id))
-    legs += [(leg_angle(access_road, True), access), (leg_angle(egress_road, False), egress)]
+    ours = {edge for edge, _ in lot_legs}
+    legs += [(angle, edge) for edge, angle in lot_legs]
     order = [edge for _, edge in sorted(legs)]
-    i, j = order.index(access), order.index(egress)
-    if abs(i - j) in (1, len(order) - 1):   # side by side around the junction: one crossing over both
-        return [f'    <crossing node="{junction}" edges="{access} {egress}"/>']
-    return [f'    <crossing node="{junction}" edges="{edge}"/>' for edge in (access, egress)]
+    # the lot's legs lie side by side around the junction: one crossing over each run of them
+    start = next((i for i, edge in enumerate(order) if edge not in ours), 0)
+    order = order[start:] + order[:start]
+    runs, run = [], []
+    for edge in order:
+        if edge in ours:
+            run.append(edge)
+        elif run:
+            runs.append(run)
+            run = []
+    if run:
+        runs.append(run)
+    return [f'    <crossing node="{junction}" edges="{" ".join(r)}"/>' for r in runs]

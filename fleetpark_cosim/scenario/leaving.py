@@ -20,7 +20,7 @@ from ..config import ScenarioConfig
 from ..demand import DEMAND_STREAMS
 from ..layout import LaneId
 from .errors import ScenarioError
-from .driveway import EGRESS_EDGE
+from .driveway import egress_edges
 from .netfile import NetInfo
 
 # children of the run seed's SeedSequence after the lot's (arrivals.STREAMS) and the demand's streams
@@ -53,11 +53,11 @@ def check_destinations(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
             key = f"scenario.destinations[{i}].edge"
             if edge not in user_net.edges:
                 raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
-            if not merged.reaches(EGRESS_EDGE, edge, sc.fleet_vclass):
+            if not all(merged.reaches(e, edge, sc.fleet_vclass) for e in egress_edges()):
                 raise ScenarioError(f"{key}: no route from the lot at junction {sc.junction!r} to {edge!r}")
         return out
     for edge, _ in origins:
-        if not merged.reaches(EGRESS_EDGE, edge, sc.fleet_vclass):
+        if not all(merged.reaches(e, edge, sc.fleet_vclass) for e in egress_edges()):
             raise ScenarioError(f"scenario.destinations: vehicles that leave drive back to their origin, but no "
                                 f"route leads from the lot to origin {edge!r}; list scenario.destinations")
     return []

@@ -37,8 +37,8 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
                             placed_action_step_s)
 from .errors import ScenarioError
 from .frame import LotFrame
-from .driveway import ACCESS_EDGE, EGRESS_EDGE, driveway_xml, lot_route
-from .junction import STREET_VCLASS, crossings_xml, street_links_xml
+from .driveway import access_edges, driveway_xml, egress_edges, lot_route
+from .junction import STREET_VCLASS, crossings_xml, leg_angle, street_links_xml
 from .loadcheck import check_loads
 from .netfile import NetInfo, UserScenario, read_net
 from .placement import JunctionSite, check_apart, check_placement, lot_roads, placement_problem
@@ -200,11 +200,11 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
         p = site.prefix
         roads = lot_roads(site.cfg, site.lot, frame, JunctionSite.of(user_net, site.junction,
                                                                      site.cfg.lot.lane_width_m))
-        driveway = driveway_xml(site.cfg, site.lot, frame, site.junction, p, sc.fleet_vclass, sc.access_speed_mps,
+        driveway = driveway_xml(site.cfg, site.lot, site.junction, p, sc.fleet_vclass, sc.access_speed_mps,
                                 roads.access, roads.egress, user_net.lefthand, _fmt)
-        _write(d / f"{p}lot.nod.xml", _nodes_xml(site.lot, frame, p, driveway[0]))
-        _write(d / f"{p}lot.edg.xml", _edges_xml(site.cfg, site.lot, frame, p, sc.fleet_vclass, driveway[1]))
-        _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p, roads, driveway[2]))
+        _write(d / f"{p}lot.nod.xml", _nodes_xml(site.lot, frame, p))
+        _write(d / f"{p}lot.edg.xml", _edges_xml(site.cfg, site.lot, frame, p, sc.fleet_vclass, driveway[0]))
+        _write(d / f"{p}lot.con.xml", _connections_xml(site.lot, user_net, site.junction, p, roads, driveway[1]))
         for kind in plain:
             plain[kind].append(f"{p}lot.{kind}.xml")
     programs = programs_xml(user.net, user_net, {s.junction for s in sites})
@@ -267,7 +267,7 @@ def _shape(frame: LotFrame, points) -> str:
     return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in (frame.point_to_net(px, py) for px, py in points))
 
 
-def _nodes_xml(lot: Lot, frame: LotFrame, prefix: str, driveway: list[str]) -> str:
+def _nodes_xml(lot: Lot, frame: LotFrame, prefix: str) -> str:
     half = lot.config.lane_width_m
     lines = ["<nodes>"]
     for node, (x, y) in node_positions(lot).items():
@@ -275,7 +275,7 @@ def _nodes_xml(lot: Lot, frame: LotFrame, prefix: str, driveway: list[str]) -> s
         # a straight line across the road: netconvert keeps the lot's lanes as drawn (network.py)
         lines.append(f'    <node id="{prefix}{node}" x="{_fmt(nx)}" y="{_fmt(ny)}" type="priority" radius="0" '
                      f'shape="{_shape(frame, [(x, y + half), (x, y - half)])}"/>')
-    lines += [*driveway, "</nodes>"]
+    lines.append("</nodes>")
     return "\n".join(lines) + "\n"
 
 
@@ -299,8 +299,10 @@ def _connections_xml(lot: Lot, net: NetInfo, junction: str, prefix: str, roads, 
     p = prefix
     inner = [line.replace('from="', f'from="{p}').replace('to="', f'to="{p}')
              for line in connections_xml(lot).splitlines()[1:-1]]
-    extra = street_links_xml(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE)
-    crossings = crossings_xml(net, junction, p + ACCESS_EDGE, p + EGRESS_EDGE, roads.access, roads.egress)
+    extra = street_links_xml(net, junction, access_edges(p), egress_edges(p))
+    legs = [(e, leg_angle(roads.access, True)) for e in access_edges(p)] + \
+        [(e, leg_angle(roads.egress, False)) for e in egress_edges(p)]
+    crossings = crossings_xml(net, junction, legs)
     return "\n".join(["<connections>", *inner, *driveway, *extra, *crossings, "</connections>"]) + "\n"
 
 
@@ -368,8 +370,9 @@ def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
     sc = cfg.scenario
     assert sc is not None
     vclass = sc.fleet_vclass
-    access = prefix + ACCESS_EDGE
-    if access not in merged.edges or not any(access in s for s in merged._successors_of(vclass).values()):
+    accesses = access_edges(prefix)
+    fed = set().union(*merged._successors_of(vclass).values()) if merged.connections else set()
+    if not all(a in merged.edges and a in fed for a in accesses):
         raise ScenarioError(f"scenario.junction: no street into junction {sc.junction!r} connects to the lot")
     origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges(STREET_VCLASS)]
     if not origins:
@@ -380,7 +383,7 @@ def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
             raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
         if not merged.edges[edge].lanes_allowing(vclass):
             raise ScenarioError(f"{key}: no lane of {edge!r} lets a car on")
-        if not merged.reaches(edge, access, vclass):
+        if not all(merged.reaches(edge, a, vclass) for a in accesses):
             raise ScenarioError(f"{key}: no route from {edge!r} to the lot at junction {sc.junction!r}")
     return origins
 
@@ -412,5 +415,5 @@ def read_merged(files: MergedFiles) -> NetInfo:
     return read_net(files.net, "scenario (merged network)")
 
 
-__all__ = ["ACCESS_EDGE", "EGRESS_EDGE", "STREET_TYPE", "MergedFiles", "check_origins", "ensure_merged",
+__all__ = ["STREET_TYPE", "MergedFiles", "check_origins", "ensure_merged",
            "fleet_types_xml", "lot_route", "placement_problem", "read_merged", "EXIT_EDGE"]

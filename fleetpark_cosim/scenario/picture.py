@@ -9,7 +9,8 @@ from pathlib import Path
 
 from ..config import ScenarioConfig
 from ..layout import Lot
-from .merge import EGRESS_EDGE, MergedFiles, lot_route
+from .driveway import driveway_edges
+from .merge import MergedFiles
 
 STREET, JUNCTION, LOT_ROAD, SPOT, QUEUE = "#9a9a9a", "#6f6f6f", "#3b78c4", "#f2a23a", "#d62728"
 
@@ -39,7 +40,7 @@ def draw_scenario(cfg: ScenarioConfig, lot: Lot, merged: MergedFiles, out: Path,
     root = ET.parse(merged.net).getroot()
     sites = [(lot, merged.frame, ""), *((other, frame, prefix) for other, (prefix, frame, _) in
                                        zip(more_lots, merged.more))]
-    ours = {e for one, _, prefix in sites for e in (*lot_route(one, prefix), prefix + EGRESS_EDGE)}
+    ours = {e for one, _, prefix in sites for e in driveway_edges(one, prefix)}
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     for j in root.iter("junction"):
         if j.attrib.get("type") != "internal" and j.attrib.get("shape"):

@@ -299,10 +299,10 @@ class JunctionSite:
 
 @dataclass(frozen=True)
 class LotRoads:
-    """The access road (junction -> the fork `road_lead_m` before the approach) and the egress road
-    (the merge `road_lead_m` after the exit road -> junction) as centre-line polylines in the
-    network's coordinates (None: it cannot be built; driveway.py has the branches between), and
-    the distance from the junction within which they lie in its area."""
+    """The access road (junction -> the approach's start) and the egress road (the exit road's end
+    -> junction) as centre-line polylines in the network's coordinates (None: it cannot be built;
+    driveway.py makes a road's two lanes of it), and the distance from the junction within which
+    they lie in its area."""
 
     access: list[Point] | None
     egress: list[Point] | None
@@ -317,20 +317,19 @@ def lot_roads(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, site: JunctionSite
     lead = sc.road_lead_m
     min_r = MIN_TURN_RADIUS_M
     s, e = approach_start(cfg, lot), exit_end(cfg, lot)
-    # the fork (merge) `lead` before the approach (after the exit road), reached straight for `lead`
-    fork = frame.point_to_net(s[0] - first.direction * lead, s[1])
-    merge = frame.point_to_net(e[0] + last.direction * lead, e[1])
-    before = frame.point_to_net(s[0] - first.direction * 2 * lead, s[1])
-    after = frame.point_to_net(e[0] + last.direction * 2 * lead, e[1])
+    s_net, e_net = frame.point_to_net(*s), frame.point_to_net(*e)
+    # straight for `lead` into the approach, and out of the exit road
+    before = frame.point_to_net(s[0] - first.direction * lead, s[1])
+    after = frame.point_to_net(e[0] + last.direction * lead, e[1])
     mid = ((before[0] + after[0]) / 2, (before[1] + after[1]) / 2)
     u = leaving_direction(list(site.legs), math.atan2(mid[1] - site.xy[1], mid[0] - site.xy[0]))
     clear = site.clear_radius(u, lead)
     if clear is None:
         return LotRoads(None, None, MAX_CLEAR_M)
     side = site.side_m()
-    access = rounded([site.xy, site.out(u, clear, side), site.out(u, clear + lead, side), before, fork],
+    access = rounded([site.xy, site.out(u, clear, side), site.out(u, clear + lead, side), before, s_net],
                      sc.road_turn_radius_m, min_r)
-    egress = rounded([merge, after, site.out(u, clear + lead, -side), site.out(u, clear, -side), site.xy],
+    egress = rounded([e_net, after, site.out(u, clear + lead, -side), site.out(u, clear, -side), site.xy],
                      sc.road_turn_radius_m, min_r)
     # within this distance of the junction a road bends into its parallel piece (at most lead / 2 long),
     # which clear_radius found clear of the streets
@@ -387,8 +386,8 @@ def placement_problem(cfg: ScenarioConfig, lot: Lot, net: NetInfo, frame: LotFra
                 k = int(np.argmin(room.min(axis=0)))
                 return (f"the lot's {name} road from junction {junction!r} to the lot at {_where(frame)} crosses "
                         f"or touches the street edge {near.edge_of[k]!r}")
-        # the road keeps out of the lot and of the other road's straight piece
-        body = pts
+        # the road keeps out of the lot and of the other road's straight piece, but for its own lead
+        body = pts[:-1] if name == "access" else pts[1:]
         others = [parts["lot"], parts["exit" if name == "access" else "approach"]]
         if not _clear_of_rects(np.array([frame.point_to_lot(x, y) for x, y in body]), others, half):
             return (f"the lot's {name} road from junction {junction!r} runs through the lot at {_where(frame)}; "

@@ -8,12 +8,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ScenarioConfig
-from ..layout import Lot
+from ..layout import LaneId, Lot
 from ..sumo.binaries import sumo_binary
 from ..sumo.seed import sumo_seed
 from .errors import ScenarioError
 from .leaving import check_destinations
-from .driveway import ACCESS_EDGE, driveway_edges
+from .driveway import access_edge, driveway_edges
 from .merge import MergedFiles, check_origins, ensure_merged, read_merged
 from .netfile import NetInfo, UserScenario, open_xml, read_net, read_user_scenario, vehicle_classes
 
@@ -55,7 +55,7 @@ def prepare_scenario(cfg: ScenarioConfig, lot: Lot) -> PreparedScenario:
         check_origins(cfg, merged_net, user_net, prefix)
     lot_origins = [origins] * len(configs)
     if len(configs) > 1 and cfg.scenario.assign == "nearest":  # each origin's fleet to its nearest lot
-        accesses = [prefix + ACCESS_EDGE for prefix in ("", *(p for p, _, _ in merged.more))]
+        accesses = [prefix + access_edge(LaneId.RIGHT) for prefix in ("", *(p for p, _, _ in merged.more))]
         lot_origins = nearest_lots(origins, accesses, merged_net, cfg.scenario.fleet_vclass)
         configs = lot_configs(cfg, [sum(w for _, w in per) for per in lot_origins])
     destinations = check_destinations(cfg, merged_net, user_net, origins) if cfg.has_departures else []
