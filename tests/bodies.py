@@ -78,6 +78,8 @@ def overlaps_in_run(out: Path) -> tuple[list[str], int]:
     t_rows, ids_all = t_rows[order], rows["vehicle_id"].to_numpy()[order]
     rects_all = rectangles(rows["x"].to_numpy(float)[order], rows["y"].to_numpy(float)[order],
                            rows["heading"].to_numpy(float)[order])
+    if len(t_rows) == 0:  # nothing moved (no vehicle reached the lot): no pair to check
+        return [], 0
     cuts = np.flatnonzero(np.diff(t_rows)) + 1
     # the close pairs of every step (centres within 5.2 m, the bodies' diagonal), then one exact
     # test of all of them: (first rectangle, second rectangle, message), in step order
