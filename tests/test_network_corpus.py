@@ -1,0 +1,121 @@
+"""The lot attached to a sample of the network corpus (sumo_net/corpus), each case run as a user
+would (`fleetpark run` in a subprocess) and checked by sumo_net/corpus/check.py; and the checker's
+own checks on planted data. The whole corpus: benchmarks/bench_networks.py."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from fleetpark_cosim.paths import PROJECT_ROOT
+
+sys.path.insert(0, str(PROJECT_ROOT / "sumo_net" / "corpus"))
+from check import demand_count, find_jumps, run_case, through_the_lot  # noqa: E402
+from make_corpus import write_corpus  # noqa: E402
+
+
+
+def _xfail(*defects: str):
+    return pytest.mark.xfail(strict=True, reason="; ".join(defects))
+
+
+# the defects today's code shows on these cases (benchmarks/bench_networks.py has the whole list)
+LANE_CHANGE = ("lane-change jump: SUMO's change onto the drawn lane at the start of the approach is "
+               "instantaneous, 3.5 m in one step of trajectories.parquet")
+CROSSINGS = ("the merged network's crossings keep link indices past the lot junction's new signal plan "
+             "(SUMO: 'Invalid linkIndex 27 in connection controlled by B1'): exit 2 with SUMO's lines on stderr")
+LEFTHAND = "left-hand traffic: at the takeover line a vehicle moves 3 m sideways (outside -> queuing)"
+GZ = "a .net.xml.gz or .rou.xml.gz is parsed as plain XML: refused as 'not a SUMO network' / 'does not load'"
+BEGIN = "the fleet departs from 0 s while the .sumocfg begins at 3600 s: trips measured from 10 s (trip_s 3737 s)"
+FLOWS = "flows with begin/end/period are not counted in background.loaded (0 of 100)"
+# (case, what it covers); a mark where today's code fails it, with its defects
+SAMPLE = [
+    pytest.param("grid_traffic_light_1lane", id="traffic_lights", marks=_xfail(LANE_CHANGE)),
+    pytest.param("sidewalks_crossings_pedestrians", id="sidewalks_crossings", marks=_xfail(CROSSINGS)),
+    pytest.param("lefthand_grid_tl", id="lefthand", marks=_xfail(LANE_CHANGE, LEFTHAND)),
+    pytest.param("gz_both", id="gz_files", marks=_xfail(GZ)),
+    pytest.param("begin_3600", id="begin_3600", marks=_xfail(LANE_CHANGE, BEGIN)),
+    pytest.param("demand_bus_flows", id="bus_flows", marks=_xfail(LANE_CHANGE, FLOWS)),
+    pytest.param("bikelanes_grid_bicycles", id="bicycles", marks=_xfail(LANE_CHANGE)),
+    pytest.param("placement_rot90", id="rotated_placement", marks=_xfail(LANE_CHANGE)),
+    pytest.param("example_cross", id="sumo_example", marks=_xfail(LANE_CHANGE)),
+    pytest.param("dt_mismatch", id="step_length_refused"),
+]
+NAMES = [p.values[0] for p in SAMPLE]
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory) -> dict[str, Path]:
+    folders = write_corpus(tmp_path_factory.mktemp("corpus"), names=NAMES)
+    return {f.name: f for f in folders}
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SAMPLE)
+def test_a_corpus_case_runs_as_it_should(name: str, corpus, tmp_path) -> None:
+    """The outcome is one the case allows (ok; where a refusal is allowed, one line saying why)."""
+    result = run_case(corpus[name], tmp_path, timeout_s=150.0)
+    assert result.passed, f"{result.line()} | {' / '.join(result.printed[:3])}"
+
+
+@pytest.mark.sumo
+def test_the_corpus_is_the_same_bytes_on_every_build(tmp_path) -> None:
+    """Two builds of the same cases (netgenerate, randomTrips.py, a copied SUMO example) in different
+    folders give the same files."""
+    names = ["demand_flows", "gz_net", "example_cross"]
+    a = write_corpus(tmp_path / "a", names=names)
+    b = write_corpus(tmp_path / "b", names=names)
+    files = 0
+    for fa, fb in zip(a, b):
+        for path in sorted(fa.iterdir()):
+            assert path.read_bytes() == (fb / path.name).read_bytes(), path.name
+            files += 1
+    assert files >= 3 * 4 and sorted(p.name for p in a[1].iterdir())[-1] == "net.net.xml.gz"
+
+
+def test_a_sideways_step_is_a_lane_change_and_a_fast_one_a_jump() -> None:
+    t = np.round(np.arange(6) * 0.1, 9)
+    rows = pd.DataFrame({"t_s": np.concatenate([t, t]), "vehicle_id": ["a"] * 6 + ["b"] * 6,
+                         "x": [0, 0.4, 0.8, 1.2, 1.6, 2.0] + [0, 0.4, 0.8, 5.0, 5.4, 5.8],
+                         "y": [0, 0, 3.0, 3.0, 3.0, 3.0] + [0] * 6,
+                         "heading": [0.0] * 12, "mode": ["outside"] * 6 + ["maneuvering"] * 6})
+    jumps = find_jumps(rows, v_max=5.0)
+    assert [k for k, _ in jumps] == ["jump", "lane-change jump"]
+    assert jumps[0][1].startswith("b moved 4.20 m") and "at t=0.3" in jumps[0][1]
+    assert find_jumps(rows[rows.vehicle_id == "a"].iloc[2:], v_max=5.0) == []
+
+
+def test_the_demand_count_reads_vehicles_trips_flows_and_the_time_window(tmp_path) -> None:
+    (tmp_path / "a.rou.xml").write_text(
+        '<routes><vehicle id="v" depart="10"><route edges="e"/></vehicle><trip id="t" depart="5000" from="e" to="f"/>'
+        '<flow id="f" begin="0" end="100" period="10" from="e" to="f"/>'
+        '<person id="p" depart="0"><walk from="e" to="f"/></person></routes>')
+    (tmp_path / "b.add.xml").write_text('<additional><flow id="n" begin="0" end="50" number="7" from="e" to="f"/>'
+                                        '</additional>')
+    cfg = tmp_path / "c.sumocfg"
+    cfg.write_text('<configuration><input><net-file value="x.net.xml"/><route-files value="a.rou.xml"/>'
+                   '<additional-files value="b.add.xml"/></input><time><end value="3600"/></time></configuration>')
+    assert demand_count(cfg) == 1 + 10 + 7          # the trip at 5000 s is after the end; persons are not vehicles
+    (tmp_path / "b.add.xml").write_text('<additional><flow id="q" begin="0" end="50" probability="0.1" from="e" '
+                                        'to="f"/></additional>')
+    assert demand_count(cfg) is None                # by probability: no fixed number
+
+
+def test_a_background_route_over_a_lot_edge_is_named(tmp_path) -> None:
+    cfg = tmp_path / "c.sumocfg"
+    cfg.write_text('<configuration><output><vehroute-output value="r.xml"/></output></configuration>')
+    (tmp_path / "r.xml").write_text(
+        '<routes><vehicle id="v000" depart="1"><route edges="A lot_access approach lot_near"/></vehicle>'
+        '<vehicle id="bg1" depart="2"><route edges="A B"/></vehicle>'
+        '<vehicle id="bg2" depart="3"><routeDistribution><route edges="A lot_access"/>'
+        '<route edges="A lot_access approach lot_far exit lot_egress B"/></routeDistribution></vehicle>'
+        '<person id="p1" depart="0"><walk edges="B lot_egress"/></person></routes>')
+    found = through_the_lot(cfg, {"v000"})
+    assert len(found) == 1 and found[0].startswith("through the lot: 2 background")
+    assert "vehicle bg2 via lot_access approach lot_far exit lot_egress" in found[0]
+    assert through_the_lot(cfg, {"v000", "bg2", "p1"}) == []
