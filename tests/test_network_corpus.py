@@ -4,6 +4,8 @@ own checks on planted data. The whole corpus: benchmarks/bench_networks.py."""
 
 from __future__ import annotations
 
+import importlib.util
+import subprocess
 import sys
 from pathlib import Path
 
@@ -11,12 +13,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fleetpark_cosim.paths import PROJECT_ROOT
+from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
 
 sys.path.insert(0, str(PROJECT_ROOT / "sumo_net" / "corpus"))
-from check import demand_count, find_jumps, run_case, through_the_lot  # noqa: E402
+from check import check_run, demand_count, find_jumps, fleetpark_command, run_case, through_the_lot  # noqa: E402
 from make_corpus import write_corpus  # noqa: E402
 
+OSM = PROJECT_ROOT / "sumo_net" / "osm"
 
 
 def _xfail(*defects: str):
@@ -76,6 +79,34 @@ def test_the_corpus_is_the_same_bytes_on_every_build(tmp_path) -> None:
             assert path.read_bytes() == (fb / path.name).read_bytes(), path.name
             files += 1
     assert files >= 3 * 4 and sorted(p.name for p in a[1].iterdir())[-1] == "net.net.xml.gz"
+
+
+@pytest.mark.sumo
+def test_the_openstreetmap_district_is_rebuilt_byte_for_byte(tmp_path) -> None:
+    spec = importlib.util.spec_from_file_location("make_osm", OSM / "make_osm.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    written = module.make_osm(tmp_path)
+    assert [p.name for p in written] == ["osm_district.net.xml", "osm_district.rou.xml", "osm_district.ped.rou.xml",
+                                         "osm_district.sumocfg"]
+    for path in written:
+        assert path.read_bytes() == (OSM / path.name).read_bytes(), path.name
+    net = written[0].read_text()
+    assert net.count('function="crossing"') > 50 and '<tlLogic' in net   # sidewalks, crossings, a signal
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="SUMO segfaults loading the merged network (priority junctions with "
+                                       "crossings: `sumo -n merged.net.xml` alone crashes; the district's own loads)")
+def test_the_openstreetmap_district_runs(tmp_path) -> None:
+    """configs/osm_district.toml as a user runs it: every fleet vehicle parks, no body overlaps, no
+    jump, the background counted and arrived (check.py's checks of a run folder)."""
+    out = tmp_path / "run"
+    done = subprocess.run(fleetpark_command(CONFIG_DIR / "osm_district.toml", out), capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr[-500:]
+    assert check_run(out) == []
 
 
 def test_a_sideways_step_is_a_lane_change_and_a_fast_one_a_jump() -> None:
