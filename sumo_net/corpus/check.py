@@ -142,11 +142,15 @@ def merged_network_loads(case: Path) -> str:
 
 
 def _crash_site(stderr: str) -> str:
-    """The innermost frame of the package in faulthandler's dump ('sumo/adapter.py:278 open_sumo')."""
-    for m in re.finditer(r'File "([^"]+)", line (\d+) in (\S+)', stderr):
-        path = m.group(1).replace("\\", "/")
+    """The innermost frame of the package ('sumo/adapter.py:278 open_sumo') in faulthandler's dump
+    (innermost first) or a traceback (innermost last)."""
+    frames = [(m.group(1).replace("\\", "/"), m.group(2), m.group(3))
+              for m in re.finditer(r'File "([^"]+)", line (\d+),? in (\S+)', stderr)]
+    if "Traceback (most recent call last)" in stderr:
+        frames.reverse()
+    for path, line, func in frames:
         if "/fleetpark_cosim/" in path:
-            return f"{path.split('/fleetpark_cosim/', 1)[1]}:{m.group(2)} {m.group(3)}"
+            return f"{path.split('/fleetpark_cosim/', 1)[1]}:{line} {func}"
     return ""
 
 
@@ -160,7 +164,8 @@ def classify(result: CaseResult, code: int, stdout: str, stderr: str, case: Path
         return
     if "Traceback (most recent call last)" in stderr:
         last = next((ln for ln in reversed(lines) if not ln.startswith(" ")), lines[-1])
-        result.outcome, result.reasons = "crash", [f"traceback: {last.strip()[:300]}"]
+        where = _crash_site(stderr)
+        result.outcome, result.reasons = "crash", [f"traceback{' in ' + where if where else ''}: {last.strip()[:300]}"]
         return
     if code == 2:
         written = out.exists() and any(out.iterdir())

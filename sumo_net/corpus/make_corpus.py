@@ -351,6 +351,9 @@ def _cases() -> list[Case]:
              "for the junction the lot joins", Example("square", programs=True), cars, Site("inside", ROT4), max_sim_time_s=3600.0))
     add(Case("example_bs3d_fringe_origins", "examples", "Braunschweig with no origins given (every fringe edge)",
              Example("bs3d"), cars, Site("inside", ROT4), origins="fringe", max_sim_time_s=3600.0))
+    add(Case("example_A10KW_fringe_origins", "examples", "the A10 network with no origins given (its fringe "
+             "has cycleways and footways)", Example("A10KW"), cars, Site("inside", ROT4), origins="fringe",
+             max_sim_time_s=3600.0))
     add(Case("example_cross_step_0.2", "examples", "cross at its own step length 0.2 s", Example("cross"),
              cars, Site("inside", ROT4), dt_s=0.2, expect=("ok", "refused"), refusal=r"dt_s|step", max_sim_time_s=3600.0))
     add(Case("example_bs3d_compare_no_fleet", "examples", "Braunschweig with the run without the fleet "
