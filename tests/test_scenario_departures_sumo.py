@@ -138,12 +138,14 @@ def test_a_full_lot_holds_arrivals_at_the_line_until_a_vehicle_leaves(tmp_path) 
 
 
 def test_a_burst_of_departures_waits_at_the_outlet_for_the_full_exit_road(tmp_path) -> None:
-    """The 40 vehicles parked at the start ask to leave within two minutes: a short exit road (10 m) fills
-    back to the outlet (its vehicles yield at the lot's junction), a vehicle handed over waits there until
-    SUMO can insert it, and the lot's vehicles behind keep clear of it and of SUMO's vehicles on the exit road."""
+    """The 40 vehicles parked at the start ask to leave within two minutes, all for one street: a short exit
+    road (10 m) fills back to the outlet (its vehicles yield at the lot's junction), a vehicle handed over
+    waits there until SUMO can insert it, and the lot's vehicles behind keep clear of it and of SUMO's
+    vehicles on the exit road."""
     cfg = load_config(TOWN_DAY).with_overrides(
         arrivals={"vehicles": 10, "mean_headway_s": 20.0}, demand={"initial_stay_max_s": 120.0},
-        departures={"requests_until_s": 1500.0}, scenario={"compare_no_fleet": False}, lot={"exit_length_m": 10.0})
+        departures={"requests_until_s": 1500.0}, lot={"exit_length_m": 10.0},
+        scenario={"compare_no_fleet": False, "destinations": [{"edge": "A0B0"}]})
     out = tmp_path / "run"
     r = run_scenario(cfg, out)["results"]
     assert r["status"] == "completed" and r["sumo_teleports"] == 0 and r["n_left"] == r["n_departure_requests"]
