@@ -54,7 +54,7 @@ TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", 
 # exit road and its arrival at the destination (docs/scenarios.md, "Vehicles that leave")
 TRIP_OUT_COLUMNS = ["destination", "request_s", "outlet_s", "time_to_leave_s", "sumo_depart_s", "destination_s",
                     "trip_out_s", "arrival_edge", "trip_out_time_loss_s"]
-NO_FLEET_VERSION = 2
+NO_FLEET_VERSION = 3
 BACKGROUND_BATCH_STEPS = 1000  # the recording's background positions go out in batches of steps
 
 
