@@ -151,7 +151,8 @@ class GridConfig:
 class TimingConfig:
     dt_s: float = 0.1                    # sampling time, also SUMO's step length
     v_ref_mps: float = 4.0               # queuing speed when not yielding (eq. 1)
-    playback: Literal["per_step", "physical"] = "per_step"  # per_step: one stored sample per step (paper)
+    playback: Literal["per_step", "physical"] = "per_step"  # per_step: one stored sample per 0.1 s (the
+                                         # paper's step); physical: at the optimizer's own times
     max_sim_time_s: float = 3600.0       # a run still going then ends as stalled
 
 

@@ -19,7 +19,7 @@ from .geometry import Pose2D
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot, build_lot
 from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
-from .playback import playback_poses
+from .playback import PER_STEP, PER_STEP_S, playback_poses
 from .departures import ExitManeuvers, check_exitable_spots, leaving_tail_m
 from .maneuvers.exits import load_exits
 
@@ -132,9 +132,16 @@ def check_table_size(cfg: ScenarioConfig, lot: Lot, grid: Grid, tail_m: float) -
 
 
 def check_step_against_samples(cfg: ScenarioConfig, library: ManeuverLibrary, what: str) -> None:
-    """A step no longer than the library's sample time: per-step playback plays one stored sample per
-    step (the paper: 0.1 s steps, samples of about 0.3 s), and physical playback would skip samples,
-    between which the grid would not see the body."""
+    """A step no longer than the time between two samples as they are played: a step that passed
+    over a sample would leave the body's pose there out of the grid. Per-step playback plays one
+    stored sample per 0.1 s (playback.PER_STEP_S, the paper's step), physical playback at the
+    library's own sample times (about 0.3 s)."""
+    if cfg.timing.playback == PER_STEP:
+        if cfg.timing.dt_s > PER_STEP_S + 1e-9:
+            raise ConfigError(f"timing.dt_s: {cfg.timing.dt_s:g} s is longer than the {PER_STEP_S:g} s per sample of "
+                              f"timing.playback = \"per_step\" (the paper's pace): a step may not pass over a "
+                              f"maneuver's samples; use timing.playback = \"physical\" or a shorter step")
+        return
     sample_s = min(float(np.diff(m.t_s).min()) for m in library)
     if cfg.timing.dt_s > sample_s + 1e-9:
         raise ConfigError(f"timing.dt_s: {cfg.timing.dt_s:g} s is longer than the {what}'s shortest sample "

@@ -331,7 +331,9 @@ LIBRARY = f'library = "{PROJECT_ROOT}/maneuver_library/paper.json"'
      "lot.approach_length_m: 1e+30 m is longer than the 10000 m a straight road"),
     ("exit_length_m = 60.0", "exit_length_m = 20000.0", "lot.exit_length_m: 20000 m is longer than the 10000 m"),
     ("dt_s = 0.1", "dt_s = 1e6", "timing.dt_s: 1e+06 s is longer than SUMO's driver reaction time tau (1 s)"),
-    ("dt_s = 0.1", "dt_s = 0.5",
+    ("dt_s = 0.1", "dt_s = 0.2",
+     "timing.dt_s: 0.2 s is longer than the 0.1 s per sample of timing.playback = \"per_step\""),
+    ('dt_s = 0.1\nv_ref_mps = 4.0\nplayback = "per_step"', 'dt_s = 0.5\nv_ref_mps = 4.0\nplayback = "physical"',
      "timing.dt_s: 0.5 s is longer than the maneuver library's shortest sample time (0.292 s)"),
     ("build_processes = 2", "build_processes = 0", "maneuvers.build_processes: must be at least 1, got 0"),
     # the values themselves, not a library that does not match them

@@ -46,7 +46,7 @@ from .joiners import twin_type
 from .measures import (LoadedVehicles, SpillbackLog, background_summary, lot_cost, read_exit_trips, read_statistics,
                        read_tripinfo)
 from .driveway import access_edge, access_edges, driveway_edges, egress_edge, exit_route_head, lot_route
-from .merge import STREET_TYPE
+from .merge import DRIVEWAY_TYPE, STREET_TYPE
 from .prepare import PreparedScenario, prepare_scenario, scenario_command, statistics_path
 
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
@@ -119,6 +119,7 @@ class StreetCoSimulation(CoSimulation):
         # (destination, lane on the exit road) -> the route from the exit road there
         self._exit_routes: dict[tuple[str, LaneId], list[str]] = {}
         self._on_exit_road: set[str] = set()   # handed to SUMO, not yet past the exit road: it keeps its lane
+        self._on_egress: set[str] = set()      # past it, not yet in the streets
         self._handed_pose: dict[str, Pose2D] = {}  # where each was handed over (until SUMO inserts it there)
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
         for rec in self.log.records.values():
@@ -256,7 +257,7 @@ class StreetCoSimulation(CoSimulation):
             for vid in streets.on_edge(access):
                 if vid in self.fleet and vid not in self._on_driveway:
                     self._on_driveway.add(vid)
-                    streets.keep_lane(vid)   # no lane changes on the lot's roads (driveway.py)
+                    streets.keep_lane(vid, self.prefix + DRIVEWAY_TYPE)   # no lane changes (driveway.py)
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
@@ -266,7 +267,7 @@ class StreetCoSimulation(CoSimulation):
                 self.n_arrived += 1
         if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
             self.trips_out.note(t, streets.departed(), streets.arrived())
-        if self._on_exit_road:
+        if self._on_exit_road or self._on_egress:
             self._past_exit_road()
         if self.day is not None:
             self.controller.outside_bits = self._exit_road_bits()
@@ -332,7 +333,8 @@ class StreetCoSimulation(CoSimulation):
         vid = agent.vehicle_id
         dest = self.destination_of[vid]
         self.bridge.reenter(vid, exit_route_id(dest, self.prefix, agent.lane), self._exit_routes[(dest, agent.lane)],
-                            sumo_lane_index(agent.lane, self.prepared.lefthand), front_m, speed_mps)
+                            sumo_lane_index(agent.lane, self.prepared.lefthand), front_m, speed_mps,
+                            type_id=self.prefix + DRIVEWAY_TYPE)
         self.trips_out.handed(vid, dest, t_s)
         self._on_exit_road.add(vid)
         self._handed_pose[vid] = agent.pose()
@@ -353,14 +355,22 @@ class StreetCoSimulation(CoSimulation):
 
     def _past_exit_road(self) -> None:
         """A vehicle that left the lot keeps its lane on the exit road, where the lot's leaving vehicles
-        behind it (which SUMO does not see) may be on the other lane; past it, SUMO changes its lanes as
-        it does its own (only the egress road's right lane leads into the streets)."""
+        behind it (which SUMO does not see) may be on the other lane, and on the egress road; in the
+        streets SUMO changes its lanes as it does its own, and it teleports as they do."""
         exit_edge, road, trips = self.prefix + EXIT_EDGE, self.streets.road, self.trips_out.trips
         for vid in [v for v in self._on_exit_road if trips[v].sumo_depart_s is not None]:
             if trips[vid].arrived_s is not None or road(vid) != exit_edge:
                 self._on_exit_road.discard(vid)
                 if trips[vid].arrived_s is None:
-                    self.streets.drive_as_sumo(vid)
+                    self._on_egress.add(vid)
+        for vid in list(self._on_egress):
+            if trips[vid].arrived_s is not None:
+                self._on_egress.discard(vid)
+                continue
+            here = road(vid)
+            if here not in self._driveway and not here.startswith(":"):   # a street (not a junction's lane)
+                self._on_egress.discard(vid)
+                self.streets.drive_as_sumo(vid, self.prefix + STREET_TYPE)
 
     def _send_background(self) -> None:
         self.recorder.log_background(np.array(self._background_t), self._background_xy)

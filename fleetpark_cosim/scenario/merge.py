@@ -37,7 +37,7 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
                             placed_action_step_s)
 from .errors import ScenarioError
 from .frame import LotFrame
-from .driveway import access_edges, driveway_xml, egress_edges, lot_route
+from .driveway import access_edges, driveway_edges, driveway_xml, egress_edges, lot_route
 from .junction import STREET_VCLASS, crossings_xml, leg_angle, street_links_xml
 from .loadcheck import check_loads
 from .netfile import NetInfo, UserScenario, read_net
@@ -46,7 +46,8 @@ from .placement_search import search_placement
 from .joiners import adapted_demand
 from .signals import programs_xml
 
-STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets, up to the lot's approach
+STREET_TYPE = "fleet_street"   # a fleet vehicle's type in the streets: it teleports as the scenario's do
+DRIVEWAY_TYPE = "fleet_driveway"  # the same on the lot's roads up to the approach: it never teleports
 MERGE_VERSION = 5              # bump when the files written here change for the same inputs
 
 
@@ -168,6 +169,7 @@ def ensure_merged(cfg: ScenarioConfig, lot: Lot, user: UserScenario, net: NetInf
     for site in sites:
         if site.junction not in net.junctions:
             raise ScenarioError(f"{site.key}.junction: {site.junction!r} is not a junction of {user.net.name}")
+        check_ids_free(site, net, user.net)
         if not any(e.lanes_allowing(STREET_VCLASS) for e in net.edges.values()
                    if site.junction in (e.from_node, e.to_node)):
             raise ScenarioError(f"{site.key}.junction: no street a car may use meets junction {site.junction!r}")
@@ -235,6 +237,19 @@ def _build(sites: list[Site], frames: list[LotFrame], user: UserScenario, user_n
     _write(files.sumocfg, _sumocfg_xml(cfg, user, files))
     check_loads(files.sumocfg, user, cfg.timing.dt_s)
     _write(files.stamp, json.dumps({"input_hash": files.input_hash}, indent=2) + "\n")
+
+
+def check_ids_free(site: Site, net: NetInfo, net_path: Path) -> None:
+    """The ids the lot's edges and nodes take are not the network's own already."""
+    nodes = {site.prefix + n for n in node_positions(site.lot)}
+    for kind, taken, ours in (("an edge", net.edges, driveway_edges(site.lot, site.prefix)),
+                              ("a junction", net.junctions, nodes)):
+        clash = sorted(ours & set(taken))
+        if clash:
+            raise ScenarioError(f"scenario.net: {net_path.name} has {kind} named {clash[0]!r}, an id the lot's "
+                                f"network takes ({', '.join(sorted(ours))}); rename it in your network"
+                                + ("" if site.prefix else ", or give the lot another name as a further lot "
+                                   "(scenario.more_lots)"))
 
 
 def lot_areas(sites: list[Site]) -> set[str]:
@@ -321,10 +336,12 @@ def _parking_xml(lot: Lot, vehicle_length_m: float, frame: LotFrame, prefix: str
 
 
 def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps: float | None = None) -> str:
-    """The fleet's vehicle types: in the streets, on the approach (the lot's), and placed, all of the
-    fleet's class. None of them ever teleports (a per-type setting: the scenario's --time-to-teleport
-    stays the background's). A further lot's types carry its prefix and take the street speed of the
-    config's [scenario]."""
+    """The fleet's vehicle types, all of the fleet's class: in the streets, on the lot's roads (the same
+    driver), on the approach (the lot's), and placed. In the streets a fleet vehicle teleports where
+    the scenario's --time-to-teleport has its own traffic teleport (a jam of the user's network); on
+    the lot's roads it never does (a per-type setting: it may wait at the takeover line for a free
+    spot as long as it takes). A further lot's types carry its prefix and take the street speed of
+    the config's [scenario]."""
     veh, sumo, sc = cfg.vehicle, cfg.sumo, cfg.scenario
     street = street_max_speed_mps if street_max_speed_mps is not None else sc.street_max_speed_mps
     vclass = sc.fleet_vclass
@@ -334,6 +351,8 @@ def fleet_types_xml(cfg: ScenarioConfig, prefix: str = "", street_max_speed_mps:
     never = 'timeToTeleport="-1"'  # the vType attribute (SUMO reads no generic param of that name)
     types = [
         f'    <vType id="{prefix}{STREET_TYPE}" vClass="{vclass}" {body} maxSpeed="{_fmt(street)}" '
+        f'{driver} color="0.2,0.5,1"/>',
+        f'    <vType id="{prefix}{DRIVEWAY_TYPE}" vClass="{vclass}" {body} maxSpeed="{_fmt(street)}" '
         f'{driver} color="0.2,0.5,1" {never}/>',
         f'    <vType id="{prefix}{VehicleTypeId.DRIVEN.value}" vClass="{vclass}" {body} '
         f'maxSpeed="{_fmt(cfg.timing.v_ref_mps)}" {driver} color="0.2,0.5,1" {never}/>',
@@ -415,5 +434,5 @@ def read_merged(files: MergedFiles) -> NetInfo:
     return read_net(files.net, "scenario (merged network)")
 
 
-__all__ = ["STREET_TYPE", "MergedFiles", "check_origins", "ensure_merged",
+__all__ = ["DRIVEWAY_TYPE", "STREET_TYPE", "MergedFiles", "check_origins", "ensure_merged",
            "fleet_types_xml", "lot_route", "placement_problem", "read_merged", "EXIT_EDGE"]

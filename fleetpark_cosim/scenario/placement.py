@@ -2,7 +2,8 @@
 its roads lie in free space (the search for the nearest free place is placement_search.py).
 
 The access and egress roads leave the junction side by side between two of its streets (the gap
-that holds the lot's direction), the access road on the side traffic keeps to. From where both
+that holds the lot's direction), the access road on the side where the lot's approach lies (so the
+two never cross). From where both
 are clear of every street lane they run parallel for `road_lead_m`, then each turns towards the lot:
 the access road to a point `road_lead_m` before the start of the lot's approach and straight into
 it, the egress road out of the end of the exit road for `road_lead_m` first. Every bend is a
@@ -256,7 +257,6 @@ class JunctionSite:
     name: str
     xy: Point
     legs: tuple[float, ...]
-    lefthand: bool
     streets: StreetGeometry          # the street lanes within MAX_CLEAR_M of it
     road_half_m: float               # a lot road's half width (its two lanes)
     _clear: dict[tuple[float, float], float | None] = field(default_factory=dict, compare=False, repr=False)
@@ -264,12 +264,8 @@ class JunctionSite:
     @classmethod
     def of(cls, net: NetInfo, junction: str, lane_width_m: float) -> "JunctionSite":
         xy = net.junctions[junction]
-        return cls(junction, xy, tuple(junction_legs(net, junction)), net.lefthand,
+        return cls(junction, xy, tuple(junction_legs(net, junction)),
                    StreetGeometry.of(net).around(xy, MAX_CLEAR_M + 10.0), lane_width_m)
-
-    def side_m(self) -> float:
-        """The access road's centre line this far right of the leaving direction (left where traffic keeps left)."""
-        return (-1.0 if self.lefthand else 1.0) * (self.road_half_m + ROAD_GAP_M / 2)
 
     def out(self, u: float, r: float, offset: float) -> Point:
         """The point `r` out from the junction along direction u and `offset` to its right."""
@@ -281,7 +277,7 @@ class JunctionSite:
         lane for `lead_m`; None if there is none within MAX_CLEAR_M."""
         key = (u, lead_m)
         if key not in self._clear:
-            side = self.side_m()
+            side = self.road_half_m + ROAD_GAP_M / 2
             r = np.arange(0.0, MAX_CLEAR_M + lead_m, CLEAR_STEP_M)
             pts = np.array([self.out(u, x, o) for o in (side, -side) for x in r])
             if len(self.streets.p0):
@@ -326,7 +322,10 @@ def lot_roads(cfg: ScenarioConfig, lot: Lot, frame: LotFrame, site: JunctionSite
     clear = site.clear_radius(u, lead)
     if clear is None:
         return LotRoads(None, None, MAX_CLEAR_M)
-    side = site.side_m()
+    # the access road on the side of the two where the approach lies, so that the roads never cross
+    ux, uy = math.cos(u), math.sin(u)
+    right = ((before[0] - after[0]) * uy - (before[1] - after[1]) * ux) >= 0.0
+    side = (1.0 if right else -1.0) * (site.road_half_m + ROAD_GAP_M / 2)
     access = rounded([site.xy, site.out(u, clear, side), site.out(u, clear + lead, side), before, s_net],
                      sc.road_turn_radius_m, min_r)
     egress = rounded([e_net, after, site.out(u, clear + lead, -side), site.out(u, clear, -side), site.xy],

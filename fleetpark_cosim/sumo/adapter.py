@@ -678,10 +678,11 @@ class SumoAdapter:
         return True
 
     def reenter(self, vehicle_id: str, route_id: str, edges: Sequence[str], lane_index: int, pos_m: float,
-                speed_mps: float) -> None:
+                speed_mps: float, type_id: str | None = None) -> None:
         """A vehicle that is not on SUMO's road (it left it, or never was there) enters it now on a route of
         its own (added on first use) at a front-bumper lane position and speed, and SUMO drives it until
-        its route ends. It never reaches the gate, so it is never due for takeover."""
+        its route ends (of type `type_id`, default the driven type). It never reaches the gate, so it is
+        never due for takeover."""
         rec = self._records.get(vehicle_id)
         if rec is not None and rec.state is not _S.REMOVED:
             check_transition(vehicle_id, rec.state, Verb.INSERT)
@@ -689,7 +690,7 @@ class SumoAdapter:
             self._api.route.add(route_id, list(edges))
             self._routes.add(route_id)
         veh = self._api.vehicle
-        veh.add(vehicle_id, route_id, typeID=self._road.driven_type, depart="now", departLane=str(lane_index),
+        veh.add(vehicle_id, route_id, typeID=type_id or self._road.driven_type, depart="now", departLane=str(lane_index),
                 departPos=repr(float(pos_m)), departSpeed=repr(float(speed_mps)))
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
         rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records), planned_pos_m=float(pos_m))

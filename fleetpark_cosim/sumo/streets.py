@@ -43,9 +43,12 @@ class Streets:
         """Vehicles that ended their route in the last step (SUMO removed them)."""
         return self._api.simulation.getArrivedIDList()
 
-    def drive_as_sumo(self, vehicle_id: str) -> None:
-        """SUMO changes this vehicle's lanes as it does any of its own (a vehicle it drives on a route of ours)."""
-        self._api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
+    def drive_as_sumo(self, vehicle_id: str, type_id: str) -> None:
+        """Past the lot's roads: SUMO changes this vehicle's lanes as it does any of its own (a vehicle
+        it drives on a route of ours), and it takes the streets' type again."""
+        veh = self._api.vehicle
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
+        veh.setType(vehicle_id, type_id)
 
     def type_of(self, vehicle_id: str) -> str:
         return self._api.vehicle.getTypeID(vehicle_id)
@@ -61,9 +64,12 @@ class Streets:
             veh.replaceStop(vehicle_id, i, "")
         veh.setRoute(vehicle_id, edges)
 
-    def keep_lane(self, vehicle_id: str) -> None:
-        """SUMO changes none of this vehicle's lanes on its own from now on (on the lot's roads)."""
-        self._api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
+    def keep_lane(self, vehicle_id: str, type_id: str) -> None:
+        """On the lot's roads: SUMO changes none of this vehicle's lanes on its own from now on, and it
+        takes the lot roads' type (which never teleports)."""
+        veh = self._api.vehicle
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
+        veh.setType(vehicle_id, type_id)
 
     def positions(self, skip: set[str]) -> list[tuple[float, float]]:
         """Positions (front bumper, the network's coordinates) of every vehicle on the road but `skip`."""
