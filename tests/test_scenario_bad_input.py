@@ -208,3 +208,36 @@ def test_scenario_picture_with_a_bad_out_or_run(tmp_path, capsys, flags, message
     err = capsys.readouterr().err
     assert code == 2 and err.strip() == "fleetpark: error: " + message.format(tmp=tmp_path), err
     assert not build.exists() and not (tmp_path / "town.png").exists()  # checked before the network is built
+
+
+def test_a_network_whose_ids_are_the_lots_own(tmp_path, capsys) -> None:
+    # the one-way street with its first edge renamed "approach", an edge id the lot's network takes
+    net = _one_way_street(tmp_path)
+    net.write_text(net.read_text().replace('"e01', '"approach').replace(':e01', ':approach'))
+    line = _refused(tmp_path, f'net = "{net}"\njunction = "n1"\norigins = [{{ edge = "approach" }}]', capsys)
+    assert "scenario.net" in line and "edge named 'approach'" in line and "rename it" in line
+
+
+def test_a_scenario_sumo_cannot_load_is_refused_with_sumos_message(tmp_path, capsys) -> None:
+    # a bus stop on a lane the network lacks: SUMO refuses the merged scenario when it is built
+    add = tmp_path / "stops.add.xml"
+    add.write_text('<additional><busStop id="s" lane="nowhere_0" startPos="0" endPos="10"/></additional>\n')
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{TOWN_ROUTES}"]\nadditional = ["{add}"]\n'
+                    f'junction = "B1"', capsys)
+    assert "SUMO cannot load the merged scenario" in line and "merged.sumocfg" in line and "nowhere_0" in line
+
+
+def test_a_vehicle_type_of_the_users_with_the_fleets_class(tmp_path, capsys) -> None:
+    routes = tmp_path / "taxis.rou.xml"
+    routes.write_text('<routes><vType id="taxi" vClass="custom1"/></routes>\n')
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{routes}"]\njunction = "B1"', capsys)
+    assert "scenario.fleet_vclass" in line and "'taxi'" in line
+
+
+def test_a_gzipped_file_that_is_not_xml(tmp_path, capsys) -> None:
+    import gzip
+
+    broken = tmp_path / "broken.rou.xml.gz"
+    broken.write_bytes(gzip.compress(b"<routes><vehicle id='a'"))
+    line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{broken}"]\njunction = "B1"', capsys)
+    assert "scenario.routes" in line and "broken.rou.xml.gz is not valid XML" in line

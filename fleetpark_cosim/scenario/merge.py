@@ -1,23 +1,20 @@
 """The merged network: the user's network with the lot joined at a junction, built with netconvert.
 
 The lot's edges (network.py: approach, lot_<section>, lot_turn_<i>, exit) are written in the
-network's coordinates (the lot's frame, frame.py) and joined to the user's junction by two more:
-
-    edge          from             to              what
-    lot_access    <junction>       approach_start  from the junction to the straight approach
-    lot_egress    exit_end         <junction>      from the lot's exit back to the junction
-
-netconvert reads the user's .net.xml and these plain files and writes merged.net.xml as it
-builds it (nothing is edited afterwards); the user's files are never written. The lot's roads allow
-the fleet's vehicle class alone (`scenario.fleet_vclass`), so no background vehicle can route
-through the lot, and every street lane a passenger car may use admits that class too. How the
-roads meet the junction is junction.py; its signal programs stay the user's (signals.py). Beside the network: the lot's parkingAreas and the fleet's
-vehicle types in the network's coordinates, a .sumocfg of the merged scenario that opens in
+network's coordinates (the lot's frame, frame.py) and joined to the user's junction by its
+driveway (driveway.py: an access road into the approach and an egress road out of the exit road,
+each two one-lane edges, along placement.lot_roads). netconvert reads the user's .net.xml and these
+plain files and writes merged.net.xml as it builds it (nothing is edited afterwards); the user's
+files are never written. The lot's roads allow the fleet's vehicle class alone
+(`scenario.fleet_vclass`), so no background vehicle can route through the lot, and every street
+lane a passenger car may use admits that class too. How the roads meet the junction is
+junction.py; its signal programs stay the user's (signals.py). Beside the network: the lot's
+parkingAreas and the fleet's vehicle types in the network's coordinates, the user's route files
+with vehicles bound for the lot (joiners.py), a .sumocfg of the merged scenario that opens in
 sumo-gui, and a stamp with the hash of every input (the lot, the placement, the user's files'
 bytes): a folder whose stamp matches is used as it is. A new build is loaded in SUMO for a few
 steps (loadcheck.py) before its stamp is written, so a network SUMO cannot run is refused then.
 """
-
 from __future__ import annotations
 
 import json

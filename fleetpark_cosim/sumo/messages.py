@@ -21,8 +21,9 @@ from pathlib import Path
 
 def expected_warnings(placed_type: str) -> tuple[re.Pattern[str], ...]:
     """The warnings that are expected and explained (full lines of SUMO 1.28's wording)."""
+    # every lot's placed type (a further lot's carries its name as prefix: "<name>_fleet_placed")
     return (re.compile(r"Warning: Action step length '[^']*' is used for vehicle type "
-                       rf"'{re.escape(placed_type)}' but step-method\.ballistic was not set\. "
+                       rf"'(?:[^']*_)?{re.escape(placed_type)}' but step-method\.ballistic was not set\. "
                        r"This may cause collisions\."),)
 
 
