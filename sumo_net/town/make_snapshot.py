@@ -14,7 +14,7 @@ from fleetpark_cosim.scenario.cosim import StreetCoSimulation
 from fleetpark_cosim.scenario.prepare import prepare_scenario
 
 T_S = 175.0
-CENTRE = (262.0, 222.0)   # between junction B1 and the lot
+CENTRE = (250.0, 215.0)   # between junction B1 and the lot
 ZOOM = 700.0              # sumo-gui's zoom, in percent
 OUT = PROJECT_ROOT / "docs" / "img" / "town_heavy_gui.png"
 
