@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.layout import build_lot
 from fleetpark_cosim.maneuvers import ManeuverLibrary
 from fleetpark_cosim.paths import DEFAULT_CONFIG

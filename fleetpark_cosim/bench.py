@@ -17,7 +17,7 @@ from typing import Iterator
 from .arrivals import make_arrivals, run_streams
 from .config import ScenarioConfig
 from .context import context_for
-from .cosim import run_scenario
+from .run import run_scenario
 from .sumo.alone import run_sumo_alone
 from .sumo.network import ensure_network
 

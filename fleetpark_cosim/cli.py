@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .config import ConfigError, ScenarioConfig, load_config
+from .errors import UsageError
 from .guard import run_guarded
 from .outdir import RunFolder, output_path
 from .paths import DEFAULT_CONFIG
@@ -38,10 +39,6 @@ SUBSYSTEM_COMMANDS = (
     "fleetpark_cosim.recording.commands",
     "fleetpark_cosim.scenario.commands",
 )
-
-
-class UsageError(ValueError):
-    """A bad command-line value; the message names it."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -140,23 +137,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _run_into(folder: RunFolder, cfg: ScenarioConfig, args: argparse.Namespace, target, out: Path) -> int:
     """The run itself (in the guarded child process): its folder written whole, its line printed."""
-    from . import cosim
+    from .lines import run_line
+    from .run import run_scenario
 
     with folder as run_dir:
-        if cfg.scenario is not None:
-            from .scenario import cosim as street_cosim
-
-            summary = street_cosim.run_street_scenario(cfg, run_dir, record=target, no_fleet=args.no_fleet,
-                                                       gui=args.gui)
-        else:
-            summary = cosim.run_scenario(cfg, run_dir, record=target)
+        summary = run_scenario(cfg, run_dir, record=target, no_fleet=args.no_fleet, gui=args.gui)
         replaced = folder.commit()
-    if cfg.scenario is not None:
-        from .scenario.commands import run_line
-
-        print(run_line(summary, out, args.no_fleet))
-    else:
-        print(summary_line(summary, out))
+    print(run_line(summary, out))
     if replaced:
         print(f"fleetpark: replaced the earlier run in {out}", file=sys.stderr)
     return run_exit_code(summary["results"])
@@ -166,29 +153,6 @@ def run_exit_code(results: dict) -> int:
     """0 for a completed run; else the code of its status, the worst of every lot's (scenario.more_lots)."""
     lots = results.get("scenario", {}).get("lots", {})
     return max(RUN_EXIT_CODES[s] for s in (results["status"], *(r["status"] for r in lots.values())))
-
-
-def summary_line(summary: dict, out: Path | None) -> str:
-    r = summary["results"]
-    mtt = "n/a" if r["mtt_s"] is None else f"{r['mtt_s']:.2f} s"
-    where = f" | {out}" if out is not None else ""
-    left = ""
-    if "n_left" in r:  # a scenario where vehicles leave
-        ttl = "n/a" if r["mean_time_to_leave_s"] is None else f"{r['mean_time_to_leave_s']:.2f} s"
-        left = f"left {r['n_left']}/{r['n_departure_requests']} (time to leave {ttl}) | "
-    return (f"MTT {mtt} | MQL {r['mql']} | parked {r['n_parked']}/{r['n_vehicles']} | {left}"
-            f"deadlocks {r['deadlocks']} ({_resolved_by(r)}{r['deadlocks_unresolved']} unresolved) | "
-            f"status {r['status']} | "
-            f"wall {r['wall_time_s']:.2f} s{where}")
-
-
-def _resolved_by(results: dict) -> str:
-    """'2 proceed, 1 re-plan, ' for the resolutions that cleared any deadlock (older summaries: '')."""
-    names = (("proceed", "proceed"), ("alternative", "alternative"), ("replan", "re-plan"),
-             ("central", "central order"))
-    parts = [f"{results[f'deadlocks_{how}']} {word}" for how, word in names
-             if results.get(f"deadlocks_{how}")]
-    return "".join(p + ", " for p in parts)
 
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:

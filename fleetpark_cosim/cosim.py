@@ -15,10 +15,8 @@ One `step()` per 0.1 s, always in this order:
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field, replace
 from enum import Enum
-from pathlib import Path
 
 import numpy as np
 
@@ -26,7 +24,7 @@ from .allocation import LotState, initial_occupancy, make_policy
 from .arrivals import Arrival, run_streams
 from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
-from .context import LotContext, context_for
+from .context import LotContext
 from .day import DayLog
 from .demand import arrival_stays, demand_streams, make_demand_arrivals, parked_at_start
 from .departures import DepartureSchedule, exit_lane, leaving_agent
@@ -35,11 +33,10 @@ from .controller import Agent, Controller, StepOutcome
 from .frames import Event, EventKind, Mode
 from .geometry import Pose2D, rear_axle_to_center
 from .layout import LaneId
-from .outputs import (OccupancyBuffer, TrajectoryBuffer, VehicleRecord, events_frame, spots_frame,
-                      vehicles_frame, write_run_folder)
+from .outputs import OccupancyBuffer, TrajectoryBuffer, VehicleRecord, spots_frame
 from .sumo.adapter import SumoAdapter
 from .sumo.bridge import open_lot_sumo
-from .sumo.network import EXIT_EDGE, ensure_network, sumo_lane_index, unreachable_past_gate_m
+from .sumo.network import EXIT_EDGE, sumo_lane_index, unreachable_past_gate_m
 
 
 _OUTSIDE, _QUEUING, _MANEUVERING = Mode.OUTSIDE, Mode.QUEUING, Mode.MANEUVERING  # plain values for the loops
@@ -514,48 +511,3 @@ def _centres(poses: np.ndarray, shape) -> np.ndarray:
     """Body-centre points (M, 2) of rear-axle poses (M, 3)."""
     cx, cy = rear_axle_to_center(poses[:, 0], poses[:, 1], poses[:, 2], shape)
     return np.column_stack([cx, cy])
-
-
-def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None) -> dict:
-    """Co-simulate one run; write its folder to out_dir if given; return the summary.json dict.
-
-    record: a recording.RecordingTarget to stream the run to Rerun (file, spawned or connected viewer).
-    """
-    if cfg.policy.name == "sumo":
-        from .baseline_run import run_baseline
-
-        return run_baseline(cfg, out_dir)
-    if cfg.scenario is not None:  # the lot inside the user's SUMO scenario
-        from .scenario.cosim import run_street_scenario
-
-        return run_street_scenario(cfg, out_dir, record)
-    start = time.perf_counter()
-    ctx = context_for(cfg)
-    net = ensure_network(cfg, ctx.lot)
-    recorder = None
-    if record is not None:
-        from .recording import RunRecorder
-
-        if record.path is not None:
-            Path(record.path).parent.mkdir(parents=True, exist_ok=True)
-        g = ctx.grid
-        name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
-        recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
-    sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorder)
-    try:
-        sim.run(net)
-    finally:
-        if recorder is not None:
-            recorder.close()
-    summary = sim.summary(time.perf_counter() - start)
-    if out_dir is not None:
-        log = sim.log
-        records = [log.records[a.vehicle_id] for a in sim.arrivals]
-        day = sim.day
-        if day is not None:
-            records += [log.records[p.vehicle_id] for p in day.parked_at_start]
-        write_run_folder(Path(out_dir), summary, vehicles_frame(records, departures=day is not None),
-                         spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                         log.trajectories.to_frame(),
-                         events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
-    return summary

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from bodies import overlaps_in_run
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 RUN_FILES = ("summary.json", "vehicles.csv", "spots.csv", "trajectories.parquet", "events.csv", "occupancy.npz")

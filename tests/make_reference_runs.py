@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from run_compare import DECISION_CSVS, REFERENCE_DIR, read_run, save_references  # noqa: E402
 
 from fleetpark_cosim.config import load_config  # noqa: E402
-from fleetpark_cosim.cosim import run_scenario  # noqa: E402
+from fleetpark_cosim.run import run_scenario  # noqa: E402
 from fleetpark_cosim.paths import DEFAULT_CONFIG  # noqa: E402
 
 RUNS_JSON = Path(__file__).parent / "data" / "reference_runs.json"

@@ -10,7 +10,7 @@ import pytest
 
 from bodies import overlaps_in_run
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.geometry import VehicleShape, body_corners
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.sumo.adapter import SumoAdapter
@@ -166,7 +166,7 @@ def test_every_vehicle_appears_behind_the_takeover_line(run_1l, run_2l):
 # A 2L run where two lead vehicles stand at the takeover line in the same step: their
 # admission order once followed Python's per-process string hashing (set iteration).
 _TIE_RUN = "from fleetpark_cosim.config import load_config\n" \
-           "from fleetpark_cosim.cosim import run_scenario\n" \
+           "from fleetpark_cosim.run import run_scenario\n" \
            "from fleetpark_cosim.paths import DEFAULT_CONFIG\n" \
            "cfg = load_config(DEFAULT_CONFIG).with_overrides(policy={'name': 'rs', 'lanes': 2}, " \
            "arrivals={'mean_headway_s': 4.0}, run={'seed': 175201521})\n" \

@@ -18,7 +18,7 @@ import pytest
 from bodies import overlaps_in_run
 from run_compare import value_differences
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 pytestmark = pytest.mark.sumo

@@ -13,7 +13,7 @@ import pytest
 
 from bodies import overlaps_in_run
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR
 
 pytestmark = pytest.mark.sumo

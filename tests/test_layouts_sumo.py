@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from test_cosim_sumo import assert_no_two_bodies_overlap
 

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 from fleetpark_cosim.recording import RecordingTarget, readback, record_run_dir, style
 

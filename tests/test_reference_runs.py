@@ -16,7 +16,7 @@ import pytest
 
 from make_reference_runs import RUNS_JSON, reference_config
 from run_compare import assert_same_run, load_reference, read_run, reference_names, write_run
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 
 REFERENCE = json.loads(RUNS_JSON.read_text())
 

@@ -21,7 +21,7 @@ TOWN_ROUTES = PROJECT_ROOT / "sumo_net" / "town" / "town.rou.xml"
 def no_simulation(monkeypatch: pytest.MonkeyPatch) -> None:
     def refuse(*args, **kwargs):
         raise AssertionError("a run started despite the bad input")
-    monkeypatch.setattr(street_cosim, "run_street_scenario", refuse)
+    monkeypatch.setattr(street_cosim, "run_together", refuse)
 
 
 def _config(tmp_path: Path, scenario: str) -> Path:

@@ -13,7 +13,7 @@ from bodies import overlaps_in_run
 from fleetpark_cosim.cli import main
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR
 from fleetpark_cosim.scenario.cosim import StreetCoSimulation
 from fleetpark_cosim.scenario.prepare import prepare_scenario

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
 
 pytestmark = [pytest.mark.sumo,

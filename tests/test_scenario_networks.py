@@ -17,7 +17,7 @@ import pytest
 
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
 from fleetpark_cosim.scenario.driveway import driveway_edges
 from fleetpark_cosim.scenario.netfile import read_net

@@ -9,7 +9,7 @@ import pytest
 from rerun.chunk import RrdReader
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR
 from fleetpark_cosim.recording import RecordingTarget
 

@@ -12,9 +12,10 @@ import pytest
 from bodies import overlaps_in_run
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
-from fleetpark_cosim.scenario.cosim import StreetCoSimulation, run_background_only
+from fleetpark_cosim.scenario.cosim import StreetCoSimulation
+from fleetpark_cosim.scenario.reference import run_background_only
 from fleetpark_cosim.scenario.merge import lot_route
 from fleetpark_cosim.scenario.prepare import prepare_scenario
 from fleetpark_cosim.sumo.convert import pose_to_sumo

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.cosim import run_scenario
+from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR
 from fleetpark_cosim.sweep import Policy, SweepConfig, SweepGrid, read_results, run_seed, run_sweep
 

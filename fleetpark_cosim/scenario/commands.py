@@ -1,5 +1,4 @@
-"""`fleetpark run` of a config with a [scenario]: its line (the CLI's run command checks, builds and
-writes it); `fleetpark scenario build | picture`."""
+"""`fleetpark scenario build | picture`: the merged network of a config with a [scenario], and its picture."""
 
 from __future__ import annotations
 
@@ -10,41 +9,6 @@ from ..config import ScenarioConfig
 from ..context import context_for
 from ..outdir import ensure_writable_dir
 from .prepare import prepare_scenario
-
-
-def run_line(summary: dict, out: Path, no_fleet: bool) -> str:
-    """What `fleetpark run` prints for a run of a config with a [scenario] (or its traffic alone)."""
-    from ..cli import summary_line
-
-    return scenario_line(summary, out) if no_fleet else summary_line(summary, out) + " | " + street_line(summary)
-
-
-def street_line(summary: dict) -> str:
-    sc = summary["results"]["scenario"]
-    bg = sc["background"]
-    cost = sc.get("lot_cost", {}).get("extra_mean_time_loss_s")
-    trip = "n/a" if sc["mean_trip_s"] is None else f"{sc['mean_trip_s']:.1f} s"
-    if "n_handed_to_streets" in sc:  # vehicles that leave: their trips from the outlet to their destinations
-        out = "n/a" if sc["mean_trip_out_s"] is None else f"{sc['mean_trip_out_s']:.1f} s"
-        trip += f" | out {sc['n_reached_destination']}/{sc['n_handed_to_streets']} at destination (trip out {out})"
-    line = (f"trip {trip} | queue {sc['max_queue_m']:.0f} m ({' '.join(sc['queue_edges']) or '-'}) | "
-            f"background {bg['arrived']}/{bg['loaded']} arrived, time loss {bg['mean_time_loss_s']} s"
-            + ("" if cost is None else f" ({cost:+.2f} s with the fleet)"))
-    where = summary["settings"].get("scenario", {})
-    if where.get("placement_auto"):  # scenario.placement = "auto": where the search put the lot
-        line += f" | lot at [{', '.join(f'{v:g}' for v in where['placement'])}] (auto)"
-    if "lots" in sc:  # several lots: the line above is the config's own lot's; each lot in brief
-        line += " | lots: " + ", ".join(
-            f"{name} at {r['junction']} {r['n_parked']}/{r['n_vehicles']} parked, MTT "
-            f"{'n/a' if r['mtt_s'] is None else format(r['mtt_s'], '.1f') + ' s'}, queue {r['max_queue_m']:.0f} m"
-            for name, r in sc["lots"].items())
-    return line
-
-
-def scenario_line(summary: dict, out: Path) -> str:
-    bg = summary["results"]["scenario"]["background"]
-    return (f"no fleet | background {bg['arrived']}/{bg['loaded']} arrived | mean travel time "
-            f"{bg['mean_travel_time_s']} s | mean time loss {bg['mean_time_loss_s']} s | {out}")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -61,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _scenario_config(path: Path) -> ScenarioConfig:
-    from ..cli import UsageError
+    from ..errors import UsageError
     from ..config import load_config
 
     cfg = load_config(path)
@@ -84,7 +48,7 @@ def _run_summary(run: Path) -> dict:
     """summary.json of a run folder of a [scenario] config (`scenario picture --run`)."""
     import json
 
-    from ..cli import UsageError
+    from ..errors import UsageError
 
     path = run / "summary.json"
     if not path.is_file():
@@ -98,7 +62,7 @@ def _run_summary(run: Path) -> dict:
 
 
 def _cmd_picture(args: argparse.Namespace) -> int:
-    from ..cli import UsageError
+    from ..errors import UsageError
     from .picture import draw_scenario
 
     if args.out.is_dir() or args.out.suffix.lower() != ".png":

@@ -14,9 +14,7 @@ The loop is the lot's (cosim.CoSimulation) with these differences:
 
 from __future__ import annotations
 
-import json
 import tempfile
-import time
 import xml.etree.ElementTree as ET
 from dataclasses import replace
 from pathlib import Path
@@ -27,14 +25,13 @@ import pandas as pd
 from ..arrivals import STREAMS, Arrival
 from ..capture import EXPLICIT
 from ..config import ScenarioConfig
-from ..context import LotContext, context_for
+from ..context import LotContext
 from ..controller import Agent
-from ..cosim import CoSimulation, RunStatus, run_end_s
+from ..cosim import CoSimulation, RunStatus
 from ..frames import Event, EventKind, Mode
 from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose
-from ..outputs import (FLOAT_FORMAT, VehicleRecord, _atomic, events_frame, spots_frame, vehicles_frame,
-                       write_run_folder)
+from ..outputs import VehicleRecord
 from ..sumo.adapter import SumoAdapter
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
 from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, lot_edges, sumo_lane_index
@@ -43,18 +40,16 @@ from ..sumo.streets import Streets
 from .errors import ScenarioError
 from .leaving import ORIGINS_WITH_PIECEWISE_CHILD, TripsOut, assign_destinations, child_stream, draw_edges, exit_route_id
 from .joiners import twin_type
-from .measures import (LoadedVehicles, SpillbackLog, background_summary, lot_cost, read_exit_trips, read_statistics,
-                       read_tripinfo)
+from .measures import LoadedVehicles, SpillbackLog, background_summary, read_exit_trips, read_statistics, read_tripinfo
 from .driveway import access_edge, access_edges, driveway_edges, egress_edge, exit_route_head, lot_route
 from .merge import DRIVEWAY_TYPE, STREET_TYPE
-from .prepare import PreparedScenario, prepare_scenario, scenario_command, statistics_path
+from .prepare import PreparedScenario, scenario_command, statistics_path
 
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
 # where vehicles leave, each trip goes on: the request to leave, the outlet, SUMO's insertion on the
 # exit road and its arrival at the destination (docs/scenarios.md, "Vehicles that leave")
 TRIP_OUT_COLUMNS = ["destination", "request_s", "outlet_s", "time_to_leave_s", "sumo_depart_s", "destination_s",
                     "trip_out_s", "arrival_edge", "trip_out_time_loss_s"]
-NO_FLEET_VERSION = 3
 BACKGROUND_BATCH_STEPS = 1000  # the recording's background positions go out in batches of steps
 
 
@@ -195,17 +190,6 @@ class StreetCoSimulation(CoSimulation):
                 self._exit_routes[(dest, lane)] = exit_route_head(p, lane) + edges[1:]
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         return adapter
-
-    def run(self, net=None) -> None:
-        self.begin()
-        try:
-            self._step_until_done()
-        finally:
-            self.sim_time_s = self.bridge.time_s - self.begin_s
-            self.sumo_counters = self.bridge.counters()
-            self.bridge.close()
-            self.end()
-        self.read_background(self.fleet)
 
     def _busy(self) -> bool:
         """The lot's work, and until the background has left the network."""
@@ -454,132 +438,6 @@ class StreetCoSimulation(CoSimulation):
         return out
 
 
-def write_scenario_files(out_dir: Path, sim: StreetCoSimulation) -> None:
-    _atomic(out_dir / "trips.csv", lambda p: sim.trips_frame().to_csv(p, index=False, float_format=FLOAT_FORMAT))
-    _atomic(out_dir / "spillback.csv", lambda p: sim.spillback.frame().to_csv(p, index=False,
-                                                                              float_format=FLOAT_FORMAT))
-    _atomic(out_dir / "background.csv", lambda p: sim.background.to_csv(p, index=False, float_format=FLOAT_FORMAT))
-
-
-def run_background_only(cfg: ScenarioConfig, ctx: LotContext,
-                        prepared: PreparedScenario) -> tuple[dict, pd.DataFrame, float]:
-    """The scenario's own demand on the merged network, with no fleet: (summary, trips, end time)."""
-    mapping = build_lot_mapping(cfg, ctx.lot, prepared.lefthand)
-    road = replace(road_settings(cfg, mapping), driven_type=STREET_TYPE, frame=prepared.merged.frame)
-    user = prepared.user
-    until = run_end_s(user.begin_s, user.end_s, cfg.timing.max_sim_time_s)
-    loaded = LoadedVehicles()
-    with tempfile.TemporaryDirectory(prefix="fleetpark-nofleet-") as tmp:
-        tripinfo = Path(tmp) / "tripinfo.xml"
-        try:
-            adapter = SumoAdapter(scenario_command(cfg, prepared, cfg.run.seed, tripinfo), road)
-        except Exception as exc:
-            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
-                from None
-        streets = Streets(adapter.api)
-        loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
-        try:
-            while adapter.expected_vehicles() > 0 and adapter.time_s < until - 1e-9:
-                adapter.step()
-                loaded.note(streets.loaded(), streets.vehicle_class)
-            end = adapter.time_s
-            counters = adapter.counters()
-        finally:
-            adapter.close()
-        trips = read_tripinfo(tripinfo, set())
-        persons = read_statistics(statistics_path(tripinfo))
-    summary = background_summary(trips, loaded.classes, persons)
-    summary["teleports"] = counters.teleports
-    return summary, trips, end
-
-
-def no_fleet_reference(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario) -> dict:
-    """The background alone on the merged network (reference.py), cached beside it per SUMO seed and step."""
-    path = prepared.merged.directory / f"no_fleet_seed{sumo_seed(cfg.run.seed)}_dt{cfg.timing.dt_s:g}.json"
-    key = {"version": NO_FLEET_VERSION, "max_sim_time_s": cfg.timing.max_sim_time_s}
-    try:
-        cached = json.loads(path.read_text())
-        if cached.get("key") == key:
-            return cached["background"]
-    except (OSError, ValueError):
-        pass
-    from .reference import background_reference
-
-    summary = background_reference(cfg)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps({"key": key, "background": summary}, indent=2) + "\n")
-    tmp.replace(path)
-    return summary
-
-
-def run_street_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None,
-                        no_fleet: bool = False, gui: bool = False) -> dict:
-    """One run of the lot in the user's scenario (or of the scenario alone, no_fleet); writes its folder."""
-    start = time.perf_counter()
-    ctx = context_for(cfg)
-    prepared = prepare_scenario(cfg, ctx.lot)
-    if no_fleet:
-        return _run_no_fleet(cfg, ctx, prepared, out_dir, start)
-    recorder = None
-    if record is not None:
-        from ..recording import RunRecorder
-
-        if record.path is not None:
-            Path(record.path).parent.mkdir(parents=True, exist_ok=True)
-        g = ctx.grid
-        name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
-        recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
-    if len(prepared.configs) > 1:
-        return _run_lots(cfg, prepared, out_dir, recorder, gui, start)
-    sim = StreetCoSimulation(cfg, ctx, prepared, detailed=out_dir is not None, recorder=recorder, gui=gui)
-    try:
-        sim.run()
-    finally:
-        if recorder is not None:
-            recorder.close()
-    reference = no_fleet_reference(cfg, ctx, prepared) if cfg.scenario.compare_no_fleet else None
-    summary = sim.summary(time.perf_counter() - start)
-    if reference is not None:
-        res = summary["results"]["scenario"]
-        res["background_no_fleet"] = reference
-        res["lot_cost"] = lot_cost(res["background"], reference)
-    if out_dir is not None:
-        log = sim.log
-        out_dir = Path(out_dir)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        write_scenario_files(out_dir, sim)
-        records = [log.records[a.vehicle_id] for a in sim.arrivals]
-        day = sim.day
-        if day is not None:
-            records += [log.records[p.vehicle_id] for p in day.parked_at_start]
-        write_run_folder(out_dir, summary, vehicles_frame(records, departures=day is not None),
-                         spots_frame(ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                         log.trajectories.to_frame(),
-                         events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
-    return summary
-
-
-def _run_no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, out_dir: Path | None,
-                  start: float) -> dict:
-    bg, trips, end = run_background_only(cfg, ctx, prepared)
-    from ..config import to_dict
-
-    frame = prepared.merged.frame
-    summary = {"settings": {"seed": cfg.run.seed, "no_fleet": True, "config": to_dict(cfg),
-                            "scenario": {"junction": cfg.scenario.junction,
-                                         "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
-                                         "merged_network": prepared.merged.input_hash,
-                                         "sumo_seed": sumo_seed(cfg.run.seed)}},
-               "results": {"status": "completed", "sim_time_s": round(end, 9),
-                           "wall_time_s": round(time.perf_counter() - start, 4), "scenario": {"background": bg}}}
-    if out_dir is not None:
-        out_dir = Path(out_dir)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        _atomic(out_dir / "background.csv", lambda p: trips.to_csv(p, index=False, float_format=FLOAT_FORMAT))
-        _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2)))
-    return summary
-
-
 def run_together(sims: list[StreetCoSimulation]) -> None:
     """Several lots in one SUMO: the first lot's adapter runs and steps it, the others share it; each
     step is the first lot's loop step (SUMO advances), then the others' (their controllers)."""
@@ -611,47 +469,3 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
     for s in sims[1:]:
         s.background, s.persons, s.all_fleet = lead.background, lead.persons, lead.all_fleet
         s._tmp.cleanup()
-
-
-def _run_lots(cfg: ScenarioConfig, prepared: PreparedScenario, out_dir: Path | None, recorder, gui: bool,
-              start: float) -> dict:
-    """The run with scenario.more_lots: the config's own lot's folder as for one lot, with each
-    further lot's files in lots/<name>/ and every lot's results in summary.json."""
-    from .lots import lot_names
-
-    names = lot_names(cfg)
-    detailed = out_dir is not None
-    sims = [StreetCoSimulation(c, context_for(c), prepared, detailed, recorder if k == 0 else None,
-                               gui and k == 0, site=k) for k, c in enumerate(prepared.configs)]
-    try:
-        run_together(sims)
-    finally:
-        if recorder is not None:
-            recorder.close()
-    reference = no_fleet_reference(cfg, sims[0].ctx, prepared) if cfg.scenario.compare_no_fleet else None
-    wall = time.perf_counter() - start
-    summaries = [s.summary(wall) for s in sims]
-    for k, summ in enumerate(summaries):
-        summ["settings"]["scenario"]["lot"] = names[k]
-        if reference is not None:
-            res = summ["results"]["scenario"]
-            res["background_no_fleet"] = reference
-            res["lot_cost"] = lot_cost(res["background"], reference)
-    top = summaries[0]
-    top["results"]["scenario"]["lots"] = {
-        names[k]: {key: summ["results"][key] for key in ("mtt_s", "mql", "n_vehicles", "n_parked", "deadlocks",
-                                                            "status")}
-        | {key: summ["results"]["scenario"][key] for key in ("mean_trip_s", "max_queue_m", "queue_edges")}
-        | {"seed": summ["settings"]["seed"], "junction": summ["settings"]["scenario"]["junction"]}
-        for k, summ in enumerate(summaries)}
-    if out_dir is not None:
-        out_dir = Path(out_dir)
-        for k, (sim, summ) in enumerate(zip(sims, summaries)):
-            folder = out_dir if k == 0 else out_dir / "lots" / names[k]
-            folder.mkdir(parents=True, exist_ok=True)
-            write_scenario_files(folder, sim)
-            records = [sim.log.records[a.vehicle_id] for a in sim.arrivals]
-            write_run_folder(folder, summ, vehicles_frame(records),
-                             spots_frame(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                             sim.log.trajectories.to_frame(), events_frame(sim.log.events), sim.log.occupancy)
-    return top

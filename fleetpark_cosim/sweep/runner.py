@@ -26,7 +26,7 @@ def execute(spec: RunSpec) -> dict:
         from ..baseline_run import run_baseline  # imported here: the baseline pulls in SUMO's parking setup
 
         return run_baseline(cfg)
-    from ..cosim import run_scenario
+    from ..run import run_scenario
 
     return run_scenario(cfg, None)
 

@@ -1,0 +1,156 @@
+"""Where a run begins: the lot alone, the lot inside a SUMO scenario (one lot or several, or the
+scenario's traffic alone), or SUMO's own parking (the baseline). Every kind of run goes through
+`run_scenario`, with one recorder set-up and one run-folder writer; the loops are the
+simulations' own (cosim.py, scenario/cosim.py).
+
+    summary = run_scenario(cfg, out_dir, record=target)
+
+returns the summary.json dict and, with out_dir, writes the run folder (SPEC "The data a run
+leaves"; inside a scenario also trips.csv, spillback.csv and background.csv, and with several lots
+each further lot's files in lots/<name>/).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from .config import ScenarioConfig, to_dict
+from .context import LotContext, context_for
+from .cosim import CoSimulation
+from .outputs import (FLOAT_FORMAT, _atomic, events_frame, spots_frame, vehicles_frame, write_run_folder)
+from .sumo.network import ensure_network
+
+
+def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None, no_fleet: bool = False,
+                 gui: bool = False) -> dict:
+    """One run of cfg; its folder written to out_dir if given; the summary.json dict.
+
+    record: a recording.RecordingTarget (a file, a spawned or a connected viewer); no_fleet: a
+    [scenario]'s own traffic alone on the merged network; gui: the run watched in sumo-gui."""
+    start = time.perf_counter()
+    if cfg.policy.name == "sumo":
+        from .baseline_run import run_baseline
+
+        return run_baseline(cfg, out_dir)
+    ctx = context_for(cfg)
+    if cfg.scenario is None:
+        net = ensure_network(cfg, ctx.lot)
+        with _recorder(cfg, ctx, record, out_dir) as recorder:
+            sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorder)
+            sim.run(net)
+        summary = sim.summary(time.perf_counter() - start)
+        if out_dir is not None:
+            write_lot_folder(Path(out_dir), sim, summary)
+        return summary
+    from .scenario.prepare import prepare_scenario
+
+    prepared = prepare_scenario(cfg, ctx.lot)
+    if no_fleet:
+        return _no_fleet(cfg, ctx, prepared, out_dir, start)
+    return _streets(cfg, prepared, out_dir, record, gui, start)
+
+
+class _recorder:
+    """The run's recorder (none without a target), closed when the run ends whatever happens."""
+
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, record, out_dir: Path | None) -> None:
+        self.recorder = None
+        if record is not None:
+            from .recording import RunRecorder
+
+            if record.path is not None:
+                Path(record.path).parent.mkdir(parents=True, exist_ok=True)
+            g = ctx.grid
+            name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
+            self.recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+
+    def __enter__(self):
+        return self.recorder
+
+    def __exit__(self, *exc: object) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+
+
+def write_lot_folder(folder: Path, sim: CoSimulation, summary: dict) -> None:
+    """A lot's run folder: the lot's files, and inside a scenario the streets' too."""
+    from .scenario.cosim import StreetCoSimulation
+
+    folder.mkdir(parents=True, exist_ok=True)
+    log, day = sim.log, sim.day
+    records = [log.records[a.vehicle_id] for a in sim.arrivals]
+    if day is not None:
+        records += [log.records[p.vehicle_id] for p in day.parked_at_start]
+    if isinstance(sim, StreetCoSimulation):
+        frames = {"trips.csv": sim.trips_frame(), "spillback.csv": sim.spillback.frame(),
+                  "background.csv": sim.background}
+        for name, frame in frames.items():
+            _atomic(folder / name, lambda p, f=frame: f.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+    write_run_folder(folder, summary, vehicles_frame(records, departures=day is not None),
+                     spots_frame(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                     log.trajectories.to_frame(),
+                     events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
+
+
+def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: bool, start: float) -> dict:
+    """The lot (or every lot) in the user's scenario: one SUMO, each lot's loop stepped in turn; the
+    config's own lot's folder, each further lot's in lots/<name>/, and every lot's results in its
+    summary.json."""
+    from .scenario.cosim import StreetCoSimulation, run_together
+    from .scenario.lots import lot_names
+    from .scenario.measures import lot_cost
+    from .scenario.reference import no_fleet_reference
+
+    names = lot_names(cfg)
+    detailed = out_dir is not None
+    ctx = context_for(cfg)
+    with _recorder(cfg, ctx, record, out_dir) as recorder:
+        sims = [StreetCoSimulation(c, context_for(c), prepared, detailed, recorder if k == 0 else None,
+                                   gui and k == 0, site=k) for k, c in enumerate(prepared.configs)]
+        run_together(sims)
+    reference = no_fleet_reference(cfg, prepared) if cfg.scenario.compare_no_fleet else None
+    wall = time.perf_counter() - start
+    summaries = [s.summary(wall) for s in sims]
+    for k, summ in enumerate(summaries):
+        if len(sims) > 1:
+            summ["settings"]["scenario"]["lot"] = names[k]
+        if reference is not None:
+            res = summ["results"]["scenario"]
+            res["background_no_fleet"] = reference
+            res["lot_cost"] = lot_cost(res["background"], reference)
+    top = summaries[0]
+    if len(sims) > 1:
+        top["results"]["scenario"]["lots"] = {
+            names[k]: {key: summ["results"][key] for key in ("mtt_s", "mql", "n_vehicles", "n_parked", "deadlocks",
+                                                                "status")}
+            | {key: summ["results"]["scenario"][key] for key in ("mean_trip_s", "max_queue_m", "queue_edges")}
+            | {"seed": summ["settings"]["seed"], "junction": summ["settings"]["scenario"]["junction"]}
+            for k, summ in enumerate(summaries)}
+    if out_dir is not None:
+        for k, (sim, summ) in enumerate(zip(sims, summaries)):
+            write_lot_folder(Path(out_dir) if k == 0 else Path(out_dir) / "lots" / names[k], sim, summ)
+    return top
+
+
+def _no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared, out_dir: Path | None, start: float) -> dict:
+    """The scenario's own traffic alone on the merged network: its background and its summary."""
+    from .scenario.reference import run_background_only
+    from .sumo.seed import sumo_seed
+
+    bg, trips, end = run_background_only(cfg, ctx, prepared)
+    frame = prepared.merged.frame
+    summary = {"settings": {"seed": cfg.run.seed, "no_fleet": True, "config": to_dict(cfg),
+                            "scenario": {"junction": cfg.scenario.junction,
+                                         "placement": [frame.x_m, frame.y_m, frame.rotation_deg],
+                                         "merged_network": prepared.merged.input_hash,
+                                         "sumo_seed": sumo_seed(cfg.run.seed)}},
+               "results": {"status": "completed", "sim_time_s": round(end - prepared.user.begin_s, 9),
+                           "wall_time_s": round(time.perf_counter() - start, 4), "scenario": {"background": bg}}}
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        _atomic(out_dir / "background.csv", lambda p: trips.to_csv(p, index=False, float_format=FLOAT_FORMAT))
+        _atomic(out_dir / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2)))
+    return summary
