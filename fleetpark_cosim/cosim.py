@@ -126,6 +126,10 @@ class CoSimulation:
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoAdapter | None = None
+        # this lot's road on the run's SUMO adapter, and whether its loop steps SUMO (several lots in
+        # one SUMO: the first one's does, scenario/cosim.run_together)
+        self.road = 0
+        self.steps_sumo = True
         self._placements: dict[str, tuple] = {}  # vehicle -> (its plan's poses, their SUMO placements)
         self._maneuver_centres: dict[tuple, np.ndarray] = {}  # the recorder's plan points per maneuver
         # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
@@ -178,7 +182,8 @@ class CoSimulation:
         """One 0.1 s step in the fixed order of the module docstring; True if the run is stalled."""
         bridge = self.bridge
         assert bridge is not None
-        bridge.step()
+        if self.steps_sumo:
+            bridge.step()
         t = bridge.time_s
         events: list[Event] = []
         self._note_arrivals(t, events)
@@ -261,7 +266,7 @@ class CoSimulation:
     def _take_over(self, t: float, events: list[Event]) -> None:
         """Allocation mode for vehicles at the takeover line."""
         line_m = self.takeover_m + 1e-9
-        for av in self.bridge.due_for_takeover(line_m):
+        for av in self.bridge.due_for_takeover(line_m, self.road):
             self._before_takeover(av.vehicle_id)
             self.bridge.take_over(av.vehicle_id)
             if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
@@ -405,7 +410,7 @@ class CoSimulation:
         lane_of = self._capture_lane
         # the approach lane's arc length of the reference point: the gate is at s = 0
         back_m = self.shape.front_m - self.controller.ref_offset
-        outside = self.bridge.outside_distances()
+        outside = self.bridge.outside_distances(self.road)
         for vid, to_gate in outside:
             if to_gate >= 0.0:
                 rows.append((t, vid, _OUTSIDE, None, lane_of[vid], -to_gate - back_m))

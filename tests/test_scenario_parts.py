@@ -9,7 +9,7 @@ import pytest
 
 from fleetpark_cosim.config import ConfigError, load_config, to_dict
 from fleetpark_cosim.paths import CONFIG_DIR, DEFAULT_CONFIG
-from fleetpark_cosim.scenario.frame import LotFrame
+from fleetpark_cosim.sumo.frame import LotFrame
 from fleetpark_cosim.scenario.measures import SpillbackLog
 from fleetpark_cosim.scenario.placement import beyond, leaving_direction, rounded, segment_distances
 from fleetpark_cosim.sumo.convert import heading_to_sumo_angle

@@ -14,7 +14,7 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.context import context_for
 from fleetpark_cosim.run import run_scenario
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
-from fleetpark_cosim.scenario.cosim import StreetCoSimulation
+from fleetpark_cosim.scenario.cosim import StreetCoSimulation, run_together
 from fleetpark_cosim.scenario.reference import run_background_only
 from fleetpark_cosim.scenario.merge import lot_route
 from fleetpark_cosim.scenario.prepare import prepare_scenario
@@ -80,16 +80,15 @@ def test_a_background_vehicle_past_the_lots_junction_is_never_taken_over(tmp_pat
         return stalled
 
     sim.step = watched_step
-    opened = sim.open
+    attach = sim.attach
 
-    def watched_open(shares=None):
-        bridge = opened(shares)
-        take_over = bridge.take_over
-        bridge.take_over = lambda vid: (taken.append(vid), take_over(vid))[1]
-        return bridge
+    def watched_attach(adapter, road):
+        take_over = adapter.take_over
+        adapter.take_over = lambda vid: (taken.append(vid), take_over(vid))[1]
+        attach(adapter, road)
 
-    sim.open = watched_open
-    sim.run()
+    sim.attach = watched_attach
+    run_together([sim])
     assert len(seen_at_junction) > 50          # background traffic drove through the lot's junction ...
     assert sorted(taken) == sorted(sim.fleet)  # ... and only the fleet was taken over, each vehicle once
 

@@ -32,7 +32,7 @@ from ..frames import Event, EventKind, Mode
 from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose
 from ..outputs import VehicleRecord
-from ..sumo.adapter import SumoAdapter
+from ..sumo.adapter import RoadSettings, SumoAdapter
 from ..sumo.lot_mapping import LotMapping, build_lot_mapping, road_settings
 from ..sumo.network import APPROACH_EDGE, EXIT_EDGE, VehicleTypeId, aisle_edge, lane_from_sumo_index, lot_edges, sumo_lane_index
 from ..sumo.seed import sumo_seed
@@ -155,19 +155,18 @@ class StreetCoSimulation(CoSimulation):
             self._capture_lane = {prefix + vid: i for vid, i in self._capture_lane.items()}
 
     # ------------------------------------------------------------------ SUMO
-    def open(self, shares: SumoAdapter | None = None) -> SumoAdapter:
-        """SUMO for this lot: started here, or (shares) the SUMO another lot's adapter runs."""
+    def road_settings(self) -> RoadSettings:
+        """This lot's part of the run's one SUMO adapter: its gate, pieces, frame and types."""
         cfg, p = self.cfg, self.prefix
-        lefthand = self.prepared.lefthand
-        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot, lefthand), p)
-        road = replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
+        mapping = prefixed_mapping(build_lot_mapping(cfg, self.ctx.lot, self.prepared.lefthand), p)
+        return replace(road_settings(cfg, mapping), driven_type=p + STREET_TYPE,
                        placed_type=p + VehicleTypeId.PLACED.value, frame=self.frame)
-        cmd = scenario_command(cfg, self.prepared, cfg.run.seed, self.tripinfo, gui=self.gui)
-        try:
-            adapter = SumoAdapter(cmd, road, gui=self.gui, shares=shares)
-        except Exception as exc:  # SUMO refused the scenario (its message says why)
-            raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
-                from None
+
+    def attach(self, adapter: SumoAdapter, road: int) -> None:
+        """This lot on the run's SUMO, as the adapter's road `road`: its routes and its fleet given to SUMO.
+        Road 0's loop steps SUMO; the other lots' loops step after it on the same step."""
+        self.bridge, self.road, self.steps_sumo = adapter, road, road == 0
+        p = self.prefix
         self.streets = streets = Streets(adapter.api)
         self.loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
         # a vehicle's lane is its route's branch of the driveway (driveway.py); under 1L every
@@ -176,30 +175,30 @@ class StreetCoSimulation(CoSimulation):
         for origin, lane in sorted({(self.origin_of[a.vehicle_id], a.lane) for a in self.arrivals}):
             edges = streets.route_edges(origin, p + access_edge(lane), p + STREET_TYPE)
             if not edges:
-                adapter.close()
                 raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
             streets.add_route(p + route_id(origin, lane), edges + lot_route(lot, p, lane)[1:])
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
-            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id], a.lane), a.t_s)
+            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id], a.lane), a.t_s,
+                                    road=road)
         for dest in sorted(set(self.destination_of.values())):
             for lane in LaneId:
                 edges = streets.route_edges(p + egress_edge(lane), dest, p + STREET_TYPE)
                 if not edges:
-                    adapter.close()
                     raise ScenarioError(f"scenario.destinations: no route from the lot to {dest!r}")
                 self._exit_routes[(dest, lane)] = exit_route_head(p, lane) + edges[1:]
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
-        return adapter
+        if self.recorder is not None:
+            self._log_static_spots()
+            self.recorder.log_streets(self._street_lanes())
+
+    def run(self, net=None) -> None:
+        """This lot alone in the scenario (`net` is the lot-alone run's and unused: the merged network
+        is the prepared scenario's)."""
+        run_together([self])
 
     def _busy(self) -> bool:
         """The lot's work, and until the background has left the network."""
         return super()._busy() or self.bridge.expected_vehicles() > 0
-
-    def begin(self, shares: SumoAdapter | None = None) -> None:
-        self.bridge = self.open(shares)
-        if self.recorder is not None:
-            self._log_static_spots()
-            self.recorder.log_streets(self._street_lanes())
 
     def end(self) -> None:
         """After SUMO closed: the last captured steps, and the run's status and waits."""
@@ -241,7 +240,7 @@ class StreetCoSimulation(CoSimulation):
             for vid in streets.on_edge(access):
                 if vid in self.fleet and vid not in self._on_driveway:
                     self._on_driveway.add(vid)
-                    streets.keep_lane(vid, self.prefix + DRIVEWAY_TYPE)   # no lane changes (driveway.py)
+                    self.bridge.keep_lane(vid, self.prefix + DRIVEWAY_TYPE)   # no lane changes (driveway.py)
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
@@ -274,7 +273,6 @@ class StreetCoSimulation(CoSimulation):
         if len(self.arrivals) >= self.cfg.lot.initially_free:
             return  # no free spot left for it: it stays background
         here = streets.road(vid)
-        streets.join_class(vid, self.cfg.scenario.fleet_vclass)   # the lot's roads allow the fleet's class alone
         i = len(self.arrivals)
         draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
         arr = self.cfg.arrivals
@@ -283,8 +281,9 @@ class StreetCoSimulation(CoSimulation):
         edges = streets.route_edges(here, self.prefix + access_edge(lane), self.prefix + STREET_TYPE)
         if not edges:
             return  # no way to the lot from where it starts: it stays background
-        streets.reroute_to(vid, edges + lot_route(self.ctx.lot, self.prefix, lane)[1:])
-        self.bridge.adopt(vid)
+        # the lot's roads allow the fleet's class alone
+        self.bridge.adopt(vid, self.road, self.cfg.scenario.fleet_vclass,
+                          edges + lot_route(self.ctx.lot, self.prefix, lane)[1:])
         pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE
         a = Arrival(vid, i, t, lane, pose)
         self.arrivals.append(a)
@@ -318,7 +317,7 @@ class StreetCoSimulation(CoSimulation):
         dest = self.destination_of[vid]
         self.bridge.reenter(vid, exit_route_id(dest, self.prefix, agent.lane), self._exit_routes[(dest, agent.lane)],
                             sumo_lane_index(agent.lane, self.prepared.lefthand), front_m, speed_mps,
-                            type_id=self.prefix + DRIVEWAY_TYPE)
+                            type_id=self.prefix + DRIVEWAY_TYPE, road=self.road)
         self.trips_out.handed(vid, dest, t_s)
         self._on_exit_road.add(vid)
         self._handed_pose[vid] = agent.pose()
@@ -354,7 +353,7 @@ class StreetCoSimulation(CoSimulation):
             here = road(vid)
             if here not in self._driveway and not here.startswith(":"):   # a street (not a junction's lane)
                 self._on_egress.discard(vid)
-                self.streets.drive_as_sumo(vid, self.prefix + STREET_TYPE)
+                self.bridge.drive_as_sumo(vid, self.prefix + STREET_TYPE)
 
     def _send_background(self) -> None:
         self.recorder.log_background(np.array(self._background_t), self._background_xy)
@@ -368,7 +367,7 @@ class StreetCoSimulation(CoSimulation):
 
     def _sample_queue(self, t: float) -> None:
         streets = self.streets
-        halting = [(to_gate, streets.road(vid)) for vid, to_gate in self.bridge.outside_distances()
+        halting = [(to_gate, streets.road(vid)) for vid, to_gate in self.bridge.outside_distances(self.road)
                    if to_gate >= 0.0 and streets.speed(vid) < 0.1]
         self.spillback.sample(t, halting)
 
@@ -379,7 +378,7 @@ class StreetCoSimulation(CoSimulation):
         rows = cap.rows
         leaving, exit_edge, road = self._leaving, self.prefix + EXIT_EDGE, self.streets.road
         n = 0
-        for vid, _ in self.bridge.outside_distances():
+        for vid, _ in self.bridge.outside_distances(self.road):
             if (vid in self.at_lot and vid not in leaving) or (vid in leaving and road(vid) == exit_edge):
                 rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
                 n += 1
@@ -438,16 +437,33 @@ class StreetCoSimulation(CoSimulation):
         return out
 
 
-def run_together(sims: list[StreetCoSimulation]) -> None:
-    """Several lots in one SUMO: the first lot's adapter runs and steps it, the others share it; each
-    step is the first lot's loop step (SUMO advances), then the others' (their controllers)."""
+def open_sumo(sims: list[StreetCoSimulation]) -> SumoAdapter:
+    """The run's one SUMO for every lot of `sims` (the first lot's command line: the merged scenario),
+    each lot attached as a road of its adapter."""
     lead = sims[0]
-    lead.begin()
-    for sim in sims[1:]:
-        sim.begin(shares=lead.bridge)
+    cmd = scenario_command(lead.cfg, lead.prepared, lead.cfg.run.seed, lead.tripinfo, gui=lead.gui)
+    try:
+        adapter = SumoAdapter(cmd, [s.road_settings() for s in sims], gui=lead.gui)
+    except Exception as exc:  # SUMO refused the scenario (its message says why)
+        raise ScenarioError(f"scenario: SUMO could not load the scenario: {' '.join(str(exc).split())[:300]}") \
+            from None
+    try:
+        for k, sim in enumerate(sims):
+            sim.attach(adapter, k)
+    except ScenarioError:
+        adapter.close()
+        raise
+    return adapter
+
+
+def run_together(sims: list[StreetCoSimulation]) -> None:
+    """One or several lots in one SUMO: each step is the first lot's loop step (SUMO advances), then
+    the others' (their controllers)."""
+    lead = sims[0]
+    adapter = open_sumo(sims)
     try:
         while any(s._busy() for s in sims):
-            if lead.bridge.time_s >= lead.until_s - 1e-9:
+            if adapter.time_s >= lead.until_s - 1e-9:
                 for s in sims:
                     if CoSimulation._busy(s):
                         s.status = RunStatus.TIMEOUT
@@ -459,9 +475,9 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
                 break
     finally:
         for s in sims:
-            s.sim_time_s = lead.bridge.time_s - lead.begin_s
-            s.sumo_counters = lead.bridge.counters()
-        lead.bridge.close()  # and the others' adapters
+            s.sim_time_s = adapter.time_s - lead.begin_s
+            s.sumo_counters = adapter.counters()
+        adapter.close()
         for s in sims:
             s.end()
     fleet = set().union(*(s.fleet for s in sims))

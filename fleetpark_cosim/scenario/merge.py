@@ -33,7 +33,7 @@ from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DEC
                             input_hash, lot_edges, node_positions, parking_area_id, parking_xml,
                             placed_action_step_s)
 from .errors import ScenarioError
-from .frame import LotFrame
+from ..sumo.frame import LotFrame
 from .driveway import access_edges, driveway_edges, driveway_xml, egress_edges, lot_route
 from .junction import STREET_VCLASS, crossings_xml, leg_angle, street_links_xml
 from .loadcheck import check_loads

@@ -23,7 +23,7 @@ import numpy as np
 from ..config import ScenarioConfig
 from ..layout import Lot
 from .errors import ScenarioError
-from .frame import LotFrame
+from ..sumo.frame import LotFrame
 from .netfile import NetInfo
 
 Point = tuple[float, float]

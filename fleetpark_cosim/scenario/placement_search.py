@@ -19,7 +19,7 @@ import numpy as np
 from ..config import ScenarioConfig
 from ..layout import Lot
 from .errors import ScenarioError
-from .frame import LotFrame
+from ..sumo.frame import LotFrame
 from .netfile import NetInfo
 from .placement import JunctionSite, StreetGeometry, approach_start, exit_end, lot_footprint, lot_roads, placement_problem
 

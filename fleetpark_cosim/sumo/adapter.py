@@ -29,7 +29,7 @@ from __future__ import annotations
 import heapq
 import math
 from bisect import insort
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 from types import ModuleType
 from typing import Iterable, Sequence
@@ -37,7 +37,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from ..geometry import Pose2D, VehicleShape
-from ..scenario.frame import LotFrame
+from .frame import LotFrame
 from .convert import pose_to_sumo, poses_to_sumo, sumo_to_pose
 from .messages import SumoWarnings
 
@@ -47,6 +47,7 @@ KEEP_ROUTE_FREE = 2
 OFF_ROAD_MATCH_M = 0.0
 SPEED_MODE_PLACED = 0      # no safe-speed, acceleration, deceleration or right-of-way checks
 LANE_CHANGE_MODE_KEEP = 0  # never change lanes on SUMO's own initiative
+LANE_CHANGE_MODE_SUMO = 1621  # SUMO's default: a vehicle changes lanes as any of SUMO's own
 REMOVE_PARKING = 1         # libsumo's REMOVE_PARKING reason code
 FAST_AFTER_PLACEMENTS = 2  # moveToXY placements on a straight piece before moveTo takes over
 INVALID_DISTANCE = -1073741824.0  # libsumo's INVALID_DOUBLE_VALUE: the gate is not ahead on the route
@@ -73,6 +74,7 @@ class VehicleState(Enum):
 
 class Verb(Enum):
     INSERT = "insert"
+    DRIVE = "drive"          # how SUMO drives one of ours (its lane-change mode, its type)
     TAKE_OVER = "take_over"
     PLACE = "place"
     HAND_BACK = "hand_back"
@@ -85,6 +87,7 @@ _ON_ROAD = _OURS_ON_ROAD | {_S.DRIVEN, _S.HANDED_BACK, _S.REMOVING}
 # The states each verb may be called in (insert creates the record, so none).
 LEGAL_FROM: dict[Verb, frozenset[VehicleState]] = {
     Verb.INSERT: frozenset(),
+    Verb.DRIVE: frozenset({_S.DRIVEN}),
     Verb.TAKE_OVER: frozenset({_S.DRIVEN, _S.HANDED_BACK}),
     Verb.PLACE: _OURS_ON_ROAD,
     Verb.HAND_BACK: _OURS_ON_ROAD,
@@ -243,6 +246,7 @@ class VehicleRecord:
     vehicle_id: str
     state: VehicleState
     rank: int                          # insertion order: breaks ties in distance to the gate
+    road: "_Road"                      # the lot (its gate, pieces, frame and types) it drives to
     entrance: Entrance | None = None   # SCHEDULED .. DRIVEN: where it was inserted (None: on a route's start)
     route_id: str = ""                 # SCHEDULED: the route it is inserted on (entrance None)
     depart_s: float = 0.0              # SCHEDULED: SUMO's depart time
@@ -290,28 +294,40 @@ def _moved_into(frame: LotFrame, move_to_xy):
 _DRIVEN, _CRUISING, _INSERTING = _S.DRIVEN, _S.CRUISING, _S.INSERTING  # plain values for the hot paths
 
 
-class SumoAdapter:
-    """One run's SUMO. `cmd` is SUMO's command line (binary first); the adapter adds its warning log."""
+@dataclass(slots=True)
+class _Road:
+    """One lot's part of the adapter: its settings and what the hot paths read of them."""
 
-    def __init__(self, cmd: Sequence[str], road: RoadSettings, gui: bool = False,
-                 shares: "SumoAdapter | None" = None) -> None:
-        self._road = road
-        self._shape = road.shape
-        self._dt = road.dt_s
-        # shares: a second lot's adapter on the SUMO that `shares` runs (and steps)
-        self._followers: list[SumoAdapter] = []
-        self._leader = shares
-        if shares is not None:
-            self._warnings = shares._warnings
-            self._api = api = shares._api
-            shares._followers.append(self)
-        else:
-            self._warnings = SumoWarnings(road.placed_type)
-            try:
-                self._api = api = open_sumo([*cmd, *self._warnings.options()], gui)
-            except Exception:
-                self._warnings.collect()  # what SUMO wrote before it gave up
-                raise
+    index: int
+    settings: RoadSettings
+    pieces: StraightPieces
+    move_to_xy: object                 # moveToXY taking the lot's coordinates (its frame applied)
+    frame: LotFrame | None             # None: the lot is the network (no transform)
+    scheduled: list[VehicleRecord] = field(default_factory=list)  # SCHEDULED, by depart time ...
+    next: int = 0                      # ... the first not given to SUMO yet
+    driven: dict[str, VehicleRecord] = field(default_factory=dict)  # DRIVEN, in the order SUMO inserted them
+    # Takeover checks: (step, rank, record), one per DRIVEN vehicle. It is read again only at the
+    # first step it could reach the line driving at its top speed (docs/sumo.md, "Takeover from the route").
+    checks: list[tuple[int, int, VehicleRecord]] = field(default_factory=list)
+    line_m: float = math.nan
+
+
+class SumoAdapter:
+    """One run's SUMO, for every lot in it. `cmd` is SUMO's command line (binary first); the adapter
+    adds its warning log. `roads`: each lot's RoadSettings (one for a lot alone); a vehicle belongs
+    to the lot (road) it was inserted or adopted for, and the queries about the gate take the road's
+    index."""
+
+    def __init__(self, cmd: Sequence[str], roads: RoadSettings | Sequence[RoadSettings], gui: bool = False) -> None:
+        roads = (roads,) if isinstance(roads, RoadSettings) else tuple(roads)
+        self._shape = roads[0].shape
+        self._dt = roads[0].dt_s
+        self._warnings = SumoWarnings(roads[0].placed_type)
+        try:
+            self._api = api = open_sumo([*cmd, *self._warnings.options()], gui)
+        except Exception:
+            self._warnings.collect()  # what SUMO wrote before it gave up
+            raise
         self._closed = False
         self._time_s = api.simulation.getTime()
         self._steps = 0
@@ -319,11 +335,13 @@ class SumoAdapter:
         # Bound methods: a step calls these many times. libsumo's Python wrappers only forward to its
         # extension module; the hottest calls go there directly.
         ext = getattr(api, "_libsumo", None)
-        self._move_to_xy = getattr(ext, "vehicle_moveToXY", veh.moveToXY)
-        # A lot inside a wider network: the one transform of poses to and from its coordinates.
-        self._frame = road.frame if road.frame is not None and not road.frame.is_identity else None
-        if self._frame is not None:
-            self._move_to_xy = _moved_into(self._frame, self._move_to_xy)
+        move_to_xy = getattr(ext, "vehicle_moveToXY", veh.moveToXY)
+        self._roads = []
+        for k, road in enumerate(roads):
+            # A lot inside a wider network: the one transform of poses to and from its coordinates.
+            frame = road.frame if road.frame is not None and not road.frame.is_identity else None
+            self._roads.append(_Road(k, road, StraightPieces(road.pieces),
+                                     _moved_into(frame, move_to_xy) if frame is not None else move_to_xy, frame))
         self._driving_distance = getattr(ext, "vehicle_getDrivingDistance", veh.getDrivingDistance)
         self._get_position = veh.getPosition
         self._get_angle = veh.getAngle
@@ -337,20 +355,11 @@ class SumoAdapter:
         self._departed = getattr(ext, "simulation_getDepartedIDList", sim.getDepartedIDList)
         self._arrived = getattr(ext, "simulation_getArrivedIDList", sim.getArrivedIDList)
         self._lane_ids = api.lane.getLastStepVehicleIDs
-        self._pieces = StraightPieces(road.pieces)
-        self._gate_edge, self._gate_pos = road.gate.edge_id, road.gate.pos_m
-        self._depart_speed = repr(float(road.depart_speed_mps))
         self._records: dict[str, VehicleRecord] = {}
-        # Indexes over the records, kept by the transitions (the state lives in the record):
-        self._scheduled: list[VehicleRecord] = []   # SCHEDULED, by depart time; _next: first not added
-        self._next = 0
+        # Indexes over the records, kept by the transitions (the state lives in the record; SCHEDULED
+        # and DRIVEN ones per road):
         self._inserting: dict[str, VehicleRecord] = {}  # INSERTING
-        self._driven: dict[str, VehicleRecord] = {}     # DRIVEN, in the order SUMO inserted them
         self._leaving: list[VehicleRecord] = []         # REMOVING
-        # Takeover checks: (step, rank, record), one per DRIVEN vehicle. It is read again only at the
-        # first step it could reach the line driving at its top speed (docs/sumo.md, "Takeover from the route").
-        self._checks: list[tuple[int, int, VehicleRecord]] = []
-        self._line_m = math.nan
         self._routes: set[str] = set()   # routes added by `reenter`
 
     # ------------------------------------------------------------------ records
@@ -376,36 +385,65 @@ class SumoAdapter:
         return rec
 
     # ------------------------------------------------------------------ insert and step
-    def insert(self, vehicle_id: str, entrance: Entrance, depart_s: float) -> None:
-        """SUMO inserts this vehicle at `depart_s` on `entrance`, behind the last vehicle there.
+    def insert(self, vehicle_id: str, entrance: Entrance, depart_s: float, road: int = 0) -> None:
+        """SUMO inserts this vehicle at `depart_s` on `entrance` (of lot `road`), behind the last
+        vehicle there.
 
         It is given to SUMO during the step before its depart time, with the lane position
         computed then (`_entry_position`), and SUMO drives it from its insertion on."""
-        if vehicle_id in self._records:
-            check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
-        rec = VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), entrance=entrance, depart_s=float(depart_s))
-        self._records[vehicle_id] = rec
-        insort(self._scheduled, rec, lo=self._next, key=lambda r: (r.depart_s, r.rank))
+        self._schedule(VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), self._roads[road],
+                                     entrance=entrance, depart_s=float(depart_s)))
 
-    def insert_on_route(self, vehicle_id: str, route_id: str, depart_s: float) -> None:
-        """SUMO inserts this vehicle at `depart_s` at the start of a route (known to SUMO) and drives it."""
-        if vehicle_id in self._records:
-            check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
-        rec = VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), route_id=route_id, depart_s=float(depart_s))
-        self._records[vehicle_id] = rec
-        insort(self._scheduled, rec, lo=self._next, key=lambda r: (r.depart_s, r.rank))
+    def insert_on_route(self, vehicle_id: str, route_id: str, depart_s: float, road: int = 0) -> None:
+        """SUMO inserts this vehicle (bound for lot `road`) at `depart_s` at the start of a route
+        (known to SUMO) and drives it."""
+        self._schedule(VehicleRecord(vehicle_id, _S.SCHEDULED, len(self._records), self._roads[road],
+                                     route_id=route_id, depart_s=float(depart_s)))
 
-    def adopt(self, vehicle_id: str) -> None:
-        """A vehicle SUMO drives that is not ours becomes ours (DRIVEN): a takeover candidate from now on."""
+    def _schedule(self, rec: VehicleRecord) -> None:
+        if rec.vehicle_id in self._records:
+            check_transition(rec.vehicle_id, self._records[rec.vehicle_id].state, Verb.INSERT)
+        self._records[rec.vehicle_id] = rec
+        road = rec.road
+        insort(road.scheduled, rec, lo=road.next, key=lambda r: (r.depart_s, r.rank))
+
+    def adopt(self, vehicle_id: str, road: int = 0, vehicle_class: str | None = None,
+              route: Sequence[str] = ()) -> None:
+        """A vehicle SUMO drives that is not ours becomes ours (DRIVEN), bound for lot `road`: a takeover
+        candidate from now on. With `vehicle_class` it takes that class first (its type's own copy), and
+        with `route` its stops are dropped and it drives that route from its current edge on."""
         if vehicle_id in self._records:
             check_transition(vehicle_id, self._records[vehicle_id].state, Verb.INSERT)
-        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records))
+        veh = self._api.vehicle
+        if vehicle_class is not None:
+            veh.setVehicleClass(vehicle_id, vehicle_class)
+        if route:
+            for i in reversed(range(len(veh.getStops(vehicle_id)))):
+                veh.replaceStop(vehicle_id, i, "")
+            veh.setRoute(vehicle_id, list(route))
+        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records), self._roads[road])
         self._records[vehicle_id] = rec
         self._inserting[vehicle_id] = rec
         self._start_driving(rec, self._get_distance(vehicle_id))
 
-    def _add_due(self) -> None:
-        """Give SUMO the vehicles that depart during the coming step, at the back of their lane.
+    def keep_lane(self, vehicle_id: str, type_id: str) -> None:
+        """A vehicle SUMO drives for us changes no lane on SUMO's own initiative from now on, and takes
+        the type `type_id` (the lot's roads: driveway.py)."""
+        self._record(vehicle_id, Verb.DRIVE)
+        veh = self._api.vehicle
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
+        veh.setType(vehicle_id, type_id)
+
+    def drive_as_sumo(self, vehicle_id: str, type_id: str) -> None:
+        """A vehicle SUMO drives for us changes lanes as SUMO's own do from now on, and takes the type
+        `type_id` (past the lot's roads, in the streets)."""
+        self._record(vehicle_id, Verb.DRIVE)
+        veh = self._api.vehicle
+        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
+        veh.setType(vehicle_id, type_id)
+
+    def _add_due(self, road: _Road) -> None:
+        """Give SUMO the vehicles of a lot that depart during the coming step, at the back of their lane.
 
         The position is computed here rather than with SUMO's departPos "last", which puts a vehicle
         at the lane's end whenever the lane happens to be empty at insertion. One that does not fit
@@ -413,30 +451,31 @@ class SumoAdapter:
         """
         due = self._time_s + self._dt * 1.5
         veh = self._api.vehicle
-        road = self._road
-        while self._next < len(self._scheduled) and self._scheduled[self._next].depart_s < due:
-            rec = self._scheduled[self._next]
-            self._next += 1
+        settings = road.settings
+        scheduled = road.scheduled
+        while road.next < len(scheduled) and scheduled[road.next].depart_s < due:
+            rec = scheduled[road.next]
+            road.next += 1
             if rec.state is not _S.SCHEDULED:
                 continue  # removed before it was due
             entrance = rec.entrance
             if entrance is None:  # at the start of its route, where SUMO finds room
-                veh.add(rec.vehicle_id, rec.route_id, typeID=road.driven_type, depart=repr(rec.depart_s),
+                veh.add(rec.vehicle_id, rec.route_id, typeID=settings.driven_type, depart=repr(rec.depart_s),
                         departLane="best", departPos="base", departSpeed="max")
                 rec.state = _S.INSERTING
                 self._inserting[rec.vehicle_id] = rec
                 continue
-            rec.planned_pos_m = pos = self._entry_position(entrance)
-            veh.add(rec.vehicle_id, road.route_id, typeID=road.driven_type, depart=repr(rec.depart_s),
-                    departLane=str(entrance.lane_index), departPos=repr(pos), departSpeed=self._depart_speed)
+            rec.planned_pos_m = pos = self._entry_position(entrance, settings.spacing_m)
+            veh.add(rec.vehicle_id, settings.route_id, typeID=settings.driven_type, depart=repr(rec.depart_s),
+                    departLane=str(entrance.lane_index), departPos=repr(pos),
+                    departSpeed=repr(float(settings.depart_speed_mps)))
             veh.setLaneChangeMode(rec.vehicle_id, LANE_CHANGE_MODE_KEEP)
             rec.state = _S.INSERTING
             self._inserting[rec.vehicle_id] = rec
 
-    def _entry_position(self, entrance: Entrance) -> float:
-        """Front-bumper lane position for a new arrival on `entrance` (m): behind every vehicle on
-        the lane (ours or not) and every one of ours still waiting to be inserted there."""
-        spacing = self._road.spacing_m
+    def _entry_position(self, entrance: Entrance, spacing: float) -> float:
+        """Front-bumper lane position for a new arrival on `entrance` (m): `spacing` behind every
+        vehicle on the lane (ours or not) and every one of ours still waiting to be inserted there."""
         pos = entrance.entry_pos_m
         lane_pos = self._api.vehicle.getLanePosition
         for vid in self._lane_ids(entrance.lane_id):
@@ -447,15 +486,12 @@ class SumoAdapter:
         return max(pos, self._shape.length_m)
 
     def step(self) -> None:
-        """One simulationStep: inserts due vehicles first, applies pending removals after.
-
-        An adapter that shares another's SUMO does not step it: its leader's step inserts its due
-        vehicles too, and this call (after the leader's) reads the step's outcome for its vehicles."""
-        if self._leader is None:
-            for follower in self._followers:
-                follower._add_due()
-            self._add_due()
-            self._step()
+        """One simulationStep: inserts due vehicles first (every lot's: the further lots', then the
+        first's), applies pending removals after."""
+        for road in self._roads[1:]:
+            self._add_due(road)
+        self._add_due(self._roads[0])
+        self._step()
         self._after_step()
 
     def _after_step(self) -> None:
@@ -475,7 +511,7 @@ class SumoAdapter:
         for vid in self._arrived():  # SUMO ended its route (SUMO alone, or handed back)
             rec = records.get(vid)
             if rec is not None:
-                self._driven.pop(vid, None)
+                rec.road.driven.pop(vid, None)
                 rec.state = _S.REMOVED
 
     def _start_driving(self, rec: VehicleRecord, odometer_m: float = 0.0) -> None:
@@ -484,13 +520,15 @@ class SumoAdapter:
         vid = rec.vehicle_id
         del self._inserting[vid]
         rec.state = _DRIVEN
-        self._driven[vid] = rec
-        to_gate = self._driving_distance(vid, self._gate_edge, self._gate_pos)
+        road = rec.road
+        road.driven[vid] = rec
+        gate = road.settings.gate
+        to_gate = self._driving_distance(vid, gate.edge_id, gate.pos_m)
         if to_gate == INVALID_DISTANCE:
             return  # the gate is not ahead on its route: never due
         rec.gate_odometer_m = to_gate + odometer_m
         rec.max_step_m = max(self._api.vehicle.getMaxSpeed(vid) * self._dt * (1.0 + 1e-9) + 1e-9, 1e-9)
-        heapq.heappush(self._checks, (self._steps, rec.rank, rec))
+        heapq.heappush(road.checks, (self._steps, rec.rank, rec))
 
     # ------------------------------------------------------------------ vehicles SUMO drives
     def _to_gate(self, rec: VehicleRecord) -> float:
@@ -500,22 +538,23 @@ class SumoAdapter:
         it is the number earlier versions reported (their run folders stay byte-identical)."""
         return rec.gate_odometer_m - self._get_distance(rec.vehicle_id)
 
-    def due_for_takeover(self, line_m: float) -> list[ApproachVehicle]:
-        """Vehicles SUMO drives for us whose front is at most line_m before the gate (SUMO's
+    def due_for_takeover(self, line_m: float, road: int = 0) -> list[ApproachVehicle]:
+        """Vehicles SUMO drives for lot `road` whose front is at most line_m before its gate (SUMO's
         driving distance along the vehicle's route, `getDrivingDistance`), nearest first.
 
         A vehicle is read only from the first step at which it could be there at its top speed,
         so a step reads about one distance per lane head standing at the line, whatever the
         traffic around (docs/sumo.md)."""
-        heap = self._checks
+        lot = self._roads[road]
+        heap = lot.checks
         now = self._steps
-        if line_m != self._line_m:  # a new line: check everyone now
-            self._line_m = line_m
+        if line_m != lot.line_m:  # a new line: check everyone now
+            lot.line_m = line_m
             for i, (_, seq, rec) in enumerate(heap):
                 heap[i] = (now, seq, rec)
             heapq.heapify(heap)
         due: list[tuple[VehicleRecord, float]] = []
-        distance, edge, pos = self._driving_distance, self._gate_edge, self._gate_pos
+        distance, edge, pos = self._driving_distance, lot.settings.gate.edge_id, lot.settings.gate.pos_m
         while heap and heap[0][0] <= now:
             _, seq, rec = heap[0]
             if rec.state is not _DRIVEN:
@@ -535,9 +574,9 @@ class SumoAdapter:
             heapq.heapreplace(heap, (now + wait, seq, rec))
         return self._approach_vehicles(due) if due else []
 
-    def approaching(self) -> list[ApproachVehicle]:
-        """Every vehicle SUMO drives for us (DRIVEN), nearest to the gate first."""
-        return self._approach_vehicles([(rec, self._to_gate(rec)) for rec in self._driven.values()])
+    def approaching(self, road: int = 0) -> list[ApproachVehicle]:
+        """Every vehicle SUMO drives for lot `road` (DRIVEN), nearest to its gate first."""
+        return self._approach_vehicles([(rec, self._to_gate(rec)) for rec in self._roads[road].driven.values()])
 
     def _approach_vehicles(self, vehicles: Iterable[tuple[VehicleRecord, float]]) -> list[ApproachVehicle]:
         out = []
@@ -559,11 +598,11 @@ class SumoAdapter:
         out.sort(key=lambda v: (v.front_to_gate_m, self._records[v.vehicle_id].rank))
         return out
 
-    def outside_distances(self) -> list[tuple[str, float]]:
-        """(vehicle, driving distance of its front to the gate) of every vehicle SUMO drives for
-        us, in the order SUMO inserted them: cheaper than `approaching` when every one is needed."""
+    def outside_distances(self, road: int = 0) -> list[tuple[str, float]]:
+        """(vehicle, driving distance of its front to the gate) of every vehicle SUMO drives for lot
+        `road`, in the order SUMO inserted them: cheaper than `approaching` when every one is needed."""
         to_gate = self._to_gate
-        return [(vid, to_gate(rec)) for vid, rec in self._driven.items()]
+        return [(vid, to_gate(rec)) for vid, rec in self._roads[road].driven.items()]
 
     # ------------------------------------------------------------------ take over, place, hand back
     def take_over(self, vehicle_id: str) -> None:
@@ -575,17 +614,18 @@ class SumoAdapter:
         if rec is None:
             if vehicle_id not in veh.getIDList():
                 check_transition(vehicle_id, None, Verb.TAKE_OVER)
-            rec = self._records[vehicle_id] = VehicleRecord(vehicle_id, _S.HANDED_BACK, len(self._records))
+            rec = self._records[vehicle_id] = VehicleRecord(vehicle_id, _S.HANDED_BACK, len(self._records),
+                                                            self._roads[0])
         elif rec.state not in LEGAL_FROM[Verb.TAKE_OVER]:
             check_transition(vehicle_id, rec.state, Verb.TAKE_OVER)
-        self._driven.pop(vehicle_id, None)
+        rec.road.driven.pop(vehicle_id, None)
         rec.seen = None
         rec.own_type = veh.getTypeID(vehicle_id)
         rec.own_speed_mode = veh.getSpeedMode(vehicle_id)
         rec.own_lane_change_mode = veh.getLaneChangeMode(vehicle_id)
         veh.setSpeedMode(vehicle_id, SPEED_MODE_PLACED)
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
-        veh.setType(vehicle_id, self._road.placed_type)
+        veh.setType(vehicle_id, rec.road.settings.placed_type)
         rec.state = _S.TAKEN_OVER
 
     def place(self, vehicle_id: str, pose: Pose2D, on_lane: bool) -> None:
@@ -599,7 +639,7 @@ class SumoAdapter:
         if rec is None or rec.state not in _OURS_ON_ROAD:  # inlined _record: called for most vehicles each step
             rec = self._record(vehicle_id, Verb.PLACE)
         x, y, angle = pose_to_sumo(pose, self._shape)
-        hit = self._pieces.locate(x, y, pose.heading) if on_lane else None
+        hit = rec.road.pieces.locate(x, y, pose.heading) if on_lane else None
         if hit is None:
             self._place_xy(rec, x, y, angle)
             return
@@ -631,7 +671,7 @@ class SumoAdapter:
         self._stop_cruising(rec)
         rec.state = _S.ON_LANE
         rec.moved_step = self._steps
-        self._move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
+        rec.road.move_to_xy(vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_ON_LANE)
 
     def _stop_cruising(self, rec: VehicleRecord) -> None:
         if rec.state is _CRUISING:
@@ -654,7 +694,7 @@ class SumoAdapter:
         rec.piece = None
         rec.state = _S.PLACED
         rec.moved_step = self._steps
-        self._move_to_xy(rec.vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
+        rec.road.move_to_xy(rec.vehicle_id, "", -1, x, y, angle, KEEP_ROUTE_FREE, OFF_ROAD_MATCH_M)
 
     def keeps_cruising(self, vehicle_id: str, moved_m: float) -> bool:
         """The cheap form of `place` for a vehicle that moved `moved_m` along its lane since its last
@@ -678,7 +718,7 @@ class SumoAdapter:
         return True
 
     def reenter(self, vehicle_id: str, route_id: str, edges: Sequence[str], lane_index: int, pos_m: float,
-                speed_mps: float, type_id: str | None = None) -> None:
+                speed_mps: float, type_id: str | None = None, road: int = 0) -> None:
         """A vehicle that is not on SUMO's road (it left it, or never was there) enters it now on a route of
         its own (added on first use) at a front-bumper lane position and speed, and SUMO drives it until
         its route ends (of type `type_id`, default the driven type). It never reaches the gate, so it is
@@ -690,10 +730,11 @@ class SumoAdapter:
             self._api.route.add(route_id, list(edges))
             self._routes.add(route_id)
         veh = self._api.vehicle
-        veh.add(vehicle_id, route_id, typeID=type_id or self._road.driven_type, depart="now", departLane=str(lane_index),
-                departPos=repr(float(pos_m)), departSpeed=repr(float(speed_mps)))
+        lot = self._roads[road]
+        veh.add(vehicle_id, route_id, typeID=type_id or lot.settings.driven_type, depart="now",
+                departLane=str(lane_index), departPos=repr(float(pos_m)), departSpeed=repr(float(speed_mps)))
         veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
-        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records), planned_pos_m=float(pos_m))
+        rec = VehicleRecord(vehicle_id, _S.INSERTING, len(self._records), lot, planned_pos_m=float(pos_m))
         self._records[vehicle_id] = rec
         self._inserting[vehicle_id] = rec
 
@@ -716,7 +757,7 @@ class SumoAdapter:
         it: SUMO warns about removing a vehicle whose moveToXY is still pending.
         """
         rec = self._record(vehicle_id, Verb.REMOVE)
-        self._driven.pop(vehicle_id, None)
+        rec.road.driven.pop(vehicle_id, None)
         self._inserting.pop(vehicle_id, None)
         if rec.state is _S.SCHEDULED:
             rec.state = _S.REMOVED  # SUMO never heard of it
@@ -730,7 +771,7 @@ class SumoAdapter:
     # ------------------------------------------------------------------ queries
     def expected_vehicles(self) -> int:
         """Vehicles on the road or still to be inserted (0 once every one has left the network)."""
-        return self._api.simulation.getMinExpectedNumber() + len(self._scheduled) - self._next
+        return self._api.simulation.getMinExpectedNumber() + sum(len(r.scheduled) - r.next for r in self._roads)
 
     def is_off_road(self, vehicle_id: str) -> bool:
         """Whether SUMO has this vehicle off its lanes (placed beside them by moveToXY)."""
@@ -740,8 +781,10 @@ class SumoAdapter:
         """SUMO's current pose of any vehicle on the road, as a rear-axle pose."""
         x, y = self._get_position(vehicle_id)
         angle = self._get_angle(vehicle_id)
-        if self._frame is not None:
-            x, y, angle = self._frame.sumo_to_lot(x, y, angle)
+        rec = self._records.get(vehicle_id)
+        frame = rec.road.frame if rec is not None else self._roads[0].frame
+        if frame is not None:
+            x, y, angle = frame.sumo_to_lot(x, y, angle)
         return sumo_to_pose(x, y, angle, self._shape)
 
     def counters(self) -> SumoCounters:
@@ -758,16 +801,8 @@ class SumoAdapter:
         removed first, after one more step that applies pending moves, so that SUMO neither warns
         about them nor carries them into the next run of this process. Others are left alone.
         """
-        if not self._closed and self._leader is not None:  # its vehicles go; the leader closes SUMO
-            self._closed = True
-            on_road = set(self._api.vehicle.getIDList())
-            for vid in sorted(rec.vehicle_id for rec in self._records.values()
-                              if rec.state in _ON_ROAD and rec.vehicle_id in on_road):
-                self._api.vehicle.remove(vid, REMOVE_PARKING)
         if not self._closed:
             self._closed = True
-            for follower in self._followers:
-                follower.close()
             ours = [rec for rec in self._records.values() if rec.state in _ON_ROAD]
             if ours:
                 if any(rec.moved_step == self._steps for rec in ours):
