@@ -13,6 +13,7 @@ each further lot's files in lots/<name>/).
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
@@ -37,8 +38,8 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None, 
     ctx = context_for(cfg)
     if cfg.scenario is None:
         net = ensure_network(cfg, ctx.lot)
-        with _recorder(cfg, ctx, record, out_dir) as recorder:
-            sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorder)
+        with _recorder(cfg, ctx, record, out_dir) as recorders:
+            sim = CoSimulation(cfg, ctx, detailed=out_dir is not None, recorder=recorders[0])
             sim.run(net)
         summary = sim.summary(time.perf_counter() - start)
         if out_dir is not None:
@@ -53,10 +54,16 @@ def run_scenario(cfg: ScenarioConfig, out_dir: Path | None = None, record=None, 
 
 
 class _recorder:
-    """The run's recorder (none without a target), closed when the run ends whatever happens."""
+    """The run's recorder (none without a target), closed when the run ends whatever happens.
 
-    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, record, out_dir: Path | None) -> None:
+    With further lots (`more`: each lot's config, context and placement in the first lot's frame,
+    and its name), one recorder per lot on the one stream, the lot view framing them all. Entering
+    gives the list of recorders (one a lot, the first lot's first; None each without a target)."""
+
+    def __init__(self, cfg: ScenarioConfig, ctx: LotContext, record, out_dir: Path | None,
+                 more: list[tuple[ScenarioConfig, LotContext, tuple[float, float, float], str]] | None = None) -> None:
         self.recorder = None
+        self.recorders: list = [None] * (1 + len(more or ()))
         if record is not None:
             from .recording import RunRecorder
 
@@ -64,14 +71,44 @@ class _recorder:
                 Path(record.path).parent.mkdir(parents=True, exist_ok=True)
             g = ctx.grid
             name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
-            self.recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name)
+            extent = _extent(ctx, more) if more else None
+            self.recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name,
+                                        extent=extent)
+            self.recorders = [self.recorder] + [
+                self.recorder.for_lot(c, k.lot, k.grid.origin_x, k.grid.origin_y, k.grid.cell_m, k.grid.nx, k.grid.ny,
+                                      lot_name, placement) for c, k, placement, lot_name in more or ()]
 
-    def __enter__(self):
-        return self.recorder
+    def __enter__(self) -> list:
+        return self.recorders
 
     def __exit__(self, *exc: object) -> None:
-        if self.recorder is not None:
-            self.recorder.close()
+        for recorder in reversed(self.recorders):  # the first lot's last: it closes the stream
+            if recorder is not None:
+                recorder.close()
+
+
+def _extent(ctx: LotContext, more) -> tuple[float, float, float, float]:
+    """(x_min, x_max, y_min, y_max) in the first lot's frame covering every lot's bounds."""
+    b = ctx.lot.bounds
+    xs, ys = [b.x_min, b.x_max], [b.y_min, b.y_max]
+    for _, k, (x, y, rotation_deg), _ in more:
+        c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
+        kb = k.lot.bounds
+        for px, py in ((kb.x_min, kb.y_min), (kb.x_max, kb.y_min), (kb.x_max, kb.y_max), (kb.x_min, kb.y_max)):
+            xs.append(x + c * px - s * py)
+            ys.append(y + s * px + c * py)
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def lot_placements(prepared, n: int) -> list[tuple[float, float, float]]:
+    """Where each of the n lots of a merged network lies in the first lot's frame: (x, y, rotation)."""
+    first = prepared.merged.site(0)[1]
+    out = []
+    for k in range(n):
+        frame = prepared.merged.site(k)[1]
+        x, y = first.point_to_lot(frame.x_m, frame.y_m)
+        out.append((x, y, frame.rotation_deg - first.rotation_deg))
+    return out
 
 
 def write_lot_folder(folder: Path, sim: CoSimulation, summary: dict) -> None:
@@ -105,10 +142,12 @@ def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: b
 
     names = lot_names(cfg)
     detailed = out_dir is not None
-    ctx = context_for(cfg)
-    with _recorder(cfg, ctx, record, out_dir) as recorder:
-        sims = [StreetCoSimulation(c, context_for(c), prepared, detailed, recorder if k == 0 else None,
-                                   gui and k == 0, site=k) for k, c in enumerate(prepared.configs)]
+    contexts = [context_for(c) for c in prepared.configs]
+    placements = lot_placements(prepared, len(contexts))
+    more = [(c, k, pl, name) for c, k, pl, name in zip(prepared.configs[1:], contexts[1:], placements[1:], names[1:])]
+    with _recorder(cfg, contexts[0], record, out_dir, more) as recorders:
+        sims = [StreetCoSimulation(c, contexts[k], prepared, detailed, recorders[k], gui and k == 0, site=k)
+                for k, c in enumerate(prepared.configs)]
         run_together(sims)
     reference = no_fleet_reference(cfg, prepared) if cfg.scenario.compare_no_fleet else None
     wall = time.perf_counter() - start

@@ -20,11 +20,15 @@ pytestmark = [pytest.mark.sumo,
                                  reason="sumo-gui needs a display (or xvfb-run)")]
 
 
-def test_a_run_watched_in_sumo_gui_is_the_headless_run(tmp_path: Path) -> None:
-    cfg_path = tmp_path / "town12.toml"
-    text = (CONFIG_DIR / "town.toml").read_text().replace('"../', f'"{PROJECT_ROOT}/')
-    text = text.replace("vehicles = 48", "vehicles = 12").replace(
-        "[scenario]\n", f'[scenario]\nbuild_dir = "{PROJECT_ROOT / "build" / "scenarios"}"\n')
+@pytest.mark.parametrize("config", ["town.toml", "town_two_lots.toml"])
+def test_a_run_watched_in_sumo_gui_is_the_headless_run(config: str, tmp_path: Path) -> None:
+    """The run in sumo-gui gives the headless run's results; with two lots in one network, both
+    lots' (sumo-gui shows the one SUMO, every lot in it)."""
+    cfg_path = tmp_path / config
+    text = (CONFIG_DIR / config).read_text().replace('"../', f'"{PROJECT_ROOT}/')
+    text = text.replace("vehicles = 48", "vehicles = 12").replace('config = "town.toml"',
+                                                                  f'config = "{CONFIG_DIR / "town.toml"}"')
+    text = text.replace("[scenario]\n", f'[scenario]\nbuild_dir = "{PROJECT_ROOT / "build" / "scenarios"}"\n')
     cfg_path.write_text(text + f'[sumo]\nnet_dir = "{PROJECT_ROOT / "sumo_net"}"\n[maneuvers]\n'
                                f'library = "{PROJECT_ROOT / "maneuver_library" / "paper.json"}"\n')
     cmd = [sys.executable, "-m", "fleetpark_cosim.cli", "run", "--config", str(cfg_path), "--gui",
@@ -38,8 +42,14 @@ def test_a_run_watched_in_sumo_gui_is_the_headless_run(tmp_path: Path) -> None:
     for key in ("mtt_s", "mql", "n_parked", "sim_time_s", "deadlocks"):
         assert gui["results"][key] == headless["results"][key], key
     assert gui["results"]["scenario"]["background"] == headless["results"]["scenario"]["background"]
-    for name in ("vehicles.csv", "trips.csv", "spillback.csv"):
-        assert (tmp_path / "gui" / name).read_bytes() == (tmp_path / "headless" / name).read_bytes(), name
+    folders = [Path()] + [Path("lots") / name for name in headless["results"]["scenario"].get("lots", {})
+                          if name != "lot"]
+    assert len(folders) == (2 if config == "town_two_lots.toml" else 1)
+    for folder in folders:
+        assert (tmp_path / "gui" / folder / "vehicles.csv").read_text().count("\n") > 6, folder
+        for name in ("vehicles.csv", "trips.csv", "spillback.csv"):
+            assert (tmp_path / "gui" / folder / name).read_bytes() == \
+                (tmp_path / "headless" / folder / name).read_bytes(), folder / name
 
 
 def test_sumo_gui_opens_the_merged_scenario_and_runs_its_demand(tmp_path: Path) -> None:

@@ -10,12 +10,14 @@ from . import style
 VIEW_MARGIN_M = 2.0  # space shown around the lot's bounds
 
 
-def build_blueprint(lot: Lot) -> rrb.Blueprint:
-    """Lot view (y up, framed on the lot) on the left; counts, running MTT and events on the right."""
+def build_blueprint(lot: Lot, extent: tuple[float, float, float, float] | None = None) -> rrb.Blueprint:
+    """Lot view (y up, framed on the lot, or on `extent` = (x_min, x_max, y_min, y_max) of the lot's
+    frame: every lot of a network) on the left; counts, running MTT and events on the right."""
     b = lot.bounds
+    x_min, x_max, y_min, y_max = extent if extent is not None else (b.x_min, b.x_max, b.y_min, b.y_max)
     # The lot view shows LOT through its y-flip, so its visual y range is the negated world range.
-    bounds = rrb.VisualBounds2D(x_range=[b.x_min - VIEW_MARGIN_M, b.x_max + VIEW_MARGIN_M],
-                                y_range=[-b.y_max - VIEW_MARGIN_M, -b.y_min + VIEW_MARGIN_M])
+    bounds = rrb.VisualBounds2D(x_range=[x_min - VIEW_MARGIN_M, x_max + VIEW_MARGIN_M],
+                                y_range=[-y_max - VIEW_MARGIN_M, -y_min + VIEW_MARGIN_M])
     lot_view = rrb.Spatial2DView(name="Lot", origin="/", contents=[f"/{style.LOT}/**"],
                                  visual_bounds=bounds)
     counts = rrb.TimeSeriesView(name="Vehicles", origin=f"/{style.STATS}/counts")

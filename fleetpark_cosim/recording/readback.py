@@ -14,6 +14,10 @@ from . import style
 from .target import RecordingError
 
 _VEHICLE_ENTITIES = (f"/{style.VEHICLES_ACTIVE}", f"/{style.VEHICLES_PARKED}")
+
+
+def _vehicle_entities(paths: style.EntityPaths) -> tuple[str, str]:
+    return f"/{paths.vehicles_active}", f"/{paths.vehicles_parked}"
 _TIME_TOL_S = 1e-6
 _SHOWN_COLUMNS = ["t_s", "vehicle_id", "x", "y", "heading", "r", "g", "b"]
 
@@ -48,12 +52,13 @@ def _entity_rows(path: Path, entity: str, columns: tuple[str, ...]) -> tuple[np.
     return t[order], [rows[i] for i in order]
 
 
-def vehicles_at(path: Path, times: np.ndarray) -> pd.DataFrame:
+def vehicles_at(path: Path, times: np.ndarray, paths: style.EntityPaths = style.MAIN_LOT) -> pd.DataFrame:
     """The vehicles the viewer shows at each time (the latest row at or before it of each vehicle
-    entity): t_s, vehicle_id, x, y, heading (body centre, world frame, radians), r, g, b (0-255)."""
+    entity of the lot `paths`): t_s, vehicle_id, x, y, heading (body centre, that lot's frame,
+    radians), r, g, b (0-255)."""
     records = []
     columns = ("LineStrips2D:labels", "Arrows2D:origins", "Arrows2D:vectors", "LineStrips2D:colors")
-    for entity in _VEHICLE_ENTITIES:
+    for entity in _vehicle_entities(paths):
         row_t, rows = _entity_rows(path, entity, columns)
         idx = np.searchsorted(row_t, np.asarray(times, dtype=float) + _TIME_TOL_S, side="right") - 1
         for t, i in zip(times, idx):
@@ -66,14 +71,15 @@ def vehicles_at(path: Path, times: np.ndarray) -> pd.DataFrame:
     return pd.DataFrame(records, columns=_SHOWN_COLUMNS).sort_values(["vehicle_id", "t_s"], ignore_index=True)
 
 
-def _vehicle_row_times(path: Path) -> np.ndarray:
-    times = [_entity_rows(path, e, ("Arrows2D:origins",))[0] for e in _VEHICLE_ENTITIES]
+def _vehicle_row_times(path: Path, paths: style.EntityPaths = style.MAIN_LOT) -> np.ndarray:
+    times = [_entity_rows(path, e, ("Arrows2D:origins",))[0] for e in _vehicle_entities(paths)]
     return np.unique(np.concatenate(times))
 
 
-def vehicle_poses(path: Path) -> pd.DataFrame:
-    """The vehicle poses shown at every time a vehicle row was logged: t_s, vehicle_id, x, y, heading."""
-    return vehicles_at(path, _vehicle_row_times(path))[["t_s", "vehicle_id", "x", "y", "heading"]]
+def vehicle_poses(path: Path, paths: style.EntityPaths = style.MAIN_LOT) -> pd.DataFrame:
+    """The vehicle poses shown at every time a vehicle row was logged (of the lot `paths`): t_s,
+    vehicle_id, x, y, heading."""
+    return vehicles_at(path, _vehicle_row_times(path, paths), paths)[["t_s", "vehicle_id", "x", "y", "heading"]]
 
 
 def vehicle_colors(path: Path) -> pd.DataFrame:

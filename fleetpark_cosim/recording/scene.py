@@ -1,10 +1,14 @@
 """The static lot: spot outlines, parked cars, lane centre lines, walls and gates (world frame).
 
 The viewer's 2D views draw y downwards; a y-flip on the LOT entity shows the lot with y up
-while every logged value stays in the project's world frame (metres, y up).
+while every logged value stays in the project's world frame (metres, y up). With several lots in
+one network, each further lot's entities lie under LOTS/<name>, whose transform places that lot's
+frame in the main lot's.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pandas as pd
@@ -40,22 +44,25 @@ def spot_colors(states: list[style.SpotState]) -> np.ndarray:
 
 
 def log_scene(rec: rr.RecordingStream, lot: Lot, vehicle: VehicleConfig, spots: pd.DataFrame,
-              grid_placement: tuple[float, float, float]) -> None:
+              grid_placement: tuple[float, float, float], paths: style.EntityPaths = style.MAIN_LOT,
+              placement: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
     """Log everything that does not change during a run (static): the lot's parts, the same for every
-    run on it, go out as component batches built once per lot; the spots and parked cars of this run."""
-    for path, batches in _lot_batches(lot, grid_placement):
+    run on it, go out as component batches built once per lot; the spots and parked cars of this run.
+    A further lot (`paths` not the main lot's) is drawn at `placement` (x, y, rotation in degrees)
+    in the main lot's frame."""
+    for path, batches in _lot_batches(lot, grid_placement, paths, placement):
         rec.log(path, batches, static=True)
     x, y = spots["x_center"].to_numpy(float), spots["y_center"].to_numpy(float)
     w, d = spots["width"].to_numpy(float) / 2, spots["depth"].to_numpy(float) / 2
     rect = np.stack([np.stack([x - w, y - d], 1), np.stack([x + w, y - d], 1), np.stack([x + w, y + d], 1),
                      np.stack([x - w, y + d], 1)], axis=1)  # (n, 4, 2) as spot_corners
     ids = pa.array([str(int(i)) for i in spots["spot_id"]], type=pa.utf8())
-    rec.log(style.SPOTS, [arrow.batch(_STRIPS, arrow.strips2d(closed(rect))), *_SPOT_STYLE,
+    rec.log(paths.spots, [arrow.batch(_STRIPS, arrow.strips2d(closed(rect))), *_SPOT_STYLE,
                           *rr.AnyValues(spot_id=ids).as_component_batches()], static=True)
     occupied = np.array([s is style.SpotState.INITIALLY_OCCUPIED for s in spot_states(spots)], dtype=bool)
     if occupied.any():
         cars = body_corners(x[occupied], y[occupied], np.full(int(occupied.sum()), np.pi / 2), center_shape(vehicle))
-        rec.log(style.PARKED_CARS, [arrow.batch(_STRIPS, arrow.strips2d(closed(cars))), *_PARKED_CAR_STYLE],
+        rec.log(paths.parked_cars, [arrow.batch(_STRIPS, arrow.strips2d(closed(cars))), *_PARKED_CAR_STYLE],
                 static=True)
 
 
@@ -66,10 +73,12 @@ _PARKED_CAR_STYLE = rr.LineStrips2D.from_fields(radii=0.08, colors=style.PARKED_
 _LOT_CACHE: dict[int, tuple[Lot, tuple[float, float, float], list]] = {}
 
 
-def _lot_batches(lot: Lot, grid_placement: tuple[float, float, float]) -> list[tuple[str, list]]:
+def _lot_batches(lot: Lot, grid_placement: tuple[float, float, float], paths: style.EntityPaths,
+                 placement: tuple[float, float, float]) -> list[tuple[str, list]]:
     """(entity path, component batches) of the lot's static parts, built once per lot and grid."""
+    key = (grid_placement, paths, placement)
     cached = _LOT_CACHE.get(id(lot))
-    if cached is not None and cached[0] is lot and cached[1] == grid_placement:
+    if cached is not None and cached[0] is lot and cached[1] == key:
         return cached[2]
     lanes, names = [], []
     for path in lot.lanes:
@@ -78,20 +87,30 @@ def _lot_batches(lot: Lot, grid_placement: tuple[float, float, float]) -> list[t
         lanes.append(np.stack([x, y], axis=1))
         names.append(f"{lot.lane_name(path.lane)} lane")
     parts = [
-        (style.LOT, rr.Transform3D(mat3x3=np.diag([1.0, -1.0, 1.0]))),
-        (style.LANES, rr.LineStrips2D(lanes, radii=0.05, colors=style.LANE_RGB, labels=names, show_labels=False,
+        (paths.lot, root_transform(paths, placement)),
+        (paths.lanes, rr.LineStrips2D(lanes, radii=0.05, colors=style.LANE_RGB, labels=names, show_labels=False,
                                       draw_order=style.ORDER_LOT)),
-        (style.WALLS, rr.LineStrips2D([list(w) for w in lot.walls], radii=0.15, colors=style.WALL_RGB,
+        (paths.walls, rr.LineStrips2D([list(w) for w in lot.walls], radii=0.15, colors=style.WALL_RGB,
                                       draw_order=style.ORDER_LOT)),
-        (style.GATES, rr.LineStrips2D([list(lot.entrance), list(lot.outlet)], radii=0.25,
+        (paths.gates, rr.LineStrips2D([list(lot.entrance), list(lot.outlet)], radii=0.25,
                                       colors=[style.ENTRANCE_RGB, style.OUTLET_RGB], labels=["entrance", "outlet"],
                                       show_labels=True, draw_order=style.ORDER_LOT)),
     ]
     out = [(path, list(archetype.as_component_batches())) for path, archetype in parts]
-    out.append((style.GRID, [b for a in _grid_placement(*grid_placement) for b in a.as_component_batches()]))
+    out.append((paths.grid, [b for a in _grid_placement(*grid_placement) for b in a.as_component_batches()]))
     _LOT_CACHE.clear()  # one lot at a time is what a process records
-    _LOT_CACHE[id(lot)] = (lot, grid_placement, out)
+    _LOT_CACHE[id(lot)] = (lot, key, out)
     return out
+
+
+def root_transform(paths: style.EntityPaths, placement: tuple[float, float, float]) -> rr.Transform3D:
+    """The main lot's root shows the world with y up (the viewer's 2D y points down); a further
+    lot's root places it in the main lot's frame: turned by placement[2] degrees, then moved."""
+    if paths.is_main:
+        return rr.Transform3D(mat3x3=np.diag([1.0, -1.0, 1.0]))
+    x, y, rotation_deg = placement
+    c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
+    return rr.Transform3D(translation=[x, y, 0.0], mat3x3=np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
 
 
 def _grid_placement(origin_x: float, origin_y: float, cell_m: float) -> list:

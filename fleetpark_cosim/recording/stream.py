@@ -39,9 +39,7 @@ from .vehicles import LOOK, LOOKS, ShownRows, VehicleTable
 DEFAULT_FLUSH_STEPS = 1000
 FLUSH_INTERVAL_S = 1.0      # ... and wall time at most, so a live viewer follows a slow run
 _SPOT_IN_DETAIL = re.compile(r"\bspot=(\d+)\b")
-_STAT_PATHS = (style.STAT_OUTSIDE, style.STAT_IN_LOT, style.STAT_PARKED, style.STAT_MTT)
 _STAT_NAMES = ("outside queue", "in the lot", "parked", "running MTT [s]")
-_STAT_SERIES = [rr.SeriesLines(names=name).as_component_batches() for name in _STAT_NAMES]
 # What never changes on the vehicle and plan entities, sent once (static) with prebuilt batches;
 # the ids' labels shown whatever the number of vehicles in the entity
 _VEHICLE_STRIP_STYLE = rr.LineStrips2D.from_fields(radii=0.1, draw_order=style.ORDER_VEHICLE,
@@ -117,11 +115,17 @@ class RunRecorder:
     Call `log_static` once before the first step, `log_plan` whenever a vehicle's plan is made or
     changes, `log_batch` with the steps in order (or `log_step` per step), and `close` at the end
     (also after an error).
+
+    Several lots in one network: the main lot's recorder opens the stream (`extent`: the part of
+    its frame the lot view frames, every lot's bounds); each further lot's recorder (`for_lot`)
+    writes into the same stream under its own paths, placed in the main lot's frame.
     """
 
     def __init__(self, cfg: ScenarioConfig, lot: Lot, grid_origin_x: float, grid_origin_y: float,
                  cell_m: float, nx: int, ny: int, target: RecordingTarget, run_name: str,
-                 *, flush_steps: int = DEFAULT_FLUSH_STEPS) -> None:
+                 *, flush_steps: int = DEFAULT_FLUSH_STEPS, extent: tuple[float, float, float, float] | None = None,
+                 paths: style.EntityPaths = style.MAIN_LOT, placement: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                 stream: rr.RecordingStream | None = None) -> None:
         if nx < 1 or ny < 1 or not cell_m > 0:
             raise RecordingError(f"grid: nx={nx}, ny={ny}, cell_m={cell_m} do not describe a grid")
         if flush_steps < 1:
@@ -131,10 +135,17 @@ class RunRecorder:
         self._shape = scene.center_shape(cfg.vehicle)
         self._grid = (float(grid_origin_x), float(grid_origin_y), float(cell_m), int(nx), int(ny))
         self._flush_steps = flush_steps
-        self._rec = open_stream(target, run_name, build_blueprint(lot))
-        self._rec.send_recording_name(run_name)
-        for path, series in zip(_STAT_PATHS, _STAT_SERIES):
-            self._rec.log(path, series, static=True)
+        self._target, self._run_name = target, run_name
+        self._paths, self._placement = paths, placement
+        self._owns_stream = stream is None
+        if stream is None:
+            self._rec = open_stream(target, run_name, build_blueprint(lot, extent))
+            self._rec.send_recording_name(run_name)
+        else:
+            self._rec = stream
+        suffix = f" ({paths.name})" if paths.name else ""
+        for path, name in zip(paths.stats, _STAT_NAMES):
+            self._rec.log(path, rr.SeriesLines(names=name + suffix), static=True)
         self._closed = False
         self._steps_buffered = 0
         self._last_flush = time.monotonic()
@@ -170,6 +181,14 @@ class RunRecorder:
 
     # ------------------------------------------------------------------ public API
 
+    def for_lot(self, cfg: ScenarioConfig, lot: Lot, grid_origin_x: float, grid_origin_y: float, cell_m: float,
+                nx: int, ny: int, name: str, placement: tuple[float, float, float]) -> "RunRecorder":
+        """A further lot's recorder on this recorder's stream: its entities under LOTS/<name>, its
+        frame at `placement` (x, y, rotation in degrees) in this lot's. Close it before this one."""
+        return RunRecorder(cfg, lot, grid_origin_x, grid_origin_y, cell_m, nx, ny, self._target, self._run_name,
+                           flush_steps=self._flush_steps, paths=style.EntityPaths.of_lot(name), placement=placement,
+                           stream=self._rec)
+
     def log_static(self, spots: pd.DataFrame) -> None:
         """The lot and the spots table (spots.csv columns); spots turn 'assigned' with ASSIGNED events.
 
@@ -179,7 +198,7 @@ class RunRecorder:
         missing = {"spot_id", "x_center", "y_center", "width", "depth", "initially_occupied"} - set(spots.columns)
         if missing:
             raise RecordingError(f"spots table: missing columns {', '.join(sorted(missing))}")
-        scene.log_scene(self._rec, self._lot, self._cfg.vehicle, spots, self._grid[:3])
+        scene.log_scene(self._rec, self._lot, self._cfg.vehicle, spots, self._grid[:3], self._paths, self._placement)
         self._spot_row = {int(s): i for i, s in enumerate(spots["spot_id"])}
         self._spot_rgb = scene.spot_colors(scene.spot_states(spots))
         if "assigned_to" in spots.columns:
@@ -188,7 +207,7 @@ class RunRecorder:
                     self._spot_of_vehicle[vid] = int(sid)
         # Spot colours are temporal: they change as vehicles are assigned.
         self._rec.set_time(style.TIMELINE, duration=0.0)
-        self._rec.log(style.SPOTS, rr.LineStrips2D.from_fields(colors=self._spot_rgb))
+        self._rec.log(self._paths.spots, rr.LineStrips2D.from_fields(colors=self._spot_rgb))
 
     def log_streets(self, lanes: list[np.ndarray]) -> None:
         """The streets of a wider network around the lot: lane centre lines, (M, 2) each, lot frame."""
@@ -250,13 +269,15 @@ class RunRecorder:
         self._last_flush = time.monotonic()
 
     def close(self) -> None:
-        """Send what is left and close every sink (the .rrd file is complete afterwards)."""
+        """Send what is left and close every sink (the .rrd file is complete afterwards); a further
+        lot's recorder sends what is left, and the main lot's closes the stream."""
         if self._closed:
             return
         self._closed = True
         self.flush(final=True)
-        self._rec.flush()
-        self._rec.disconnect()
+        if self._owns_stream:
+            self._rec.flush()
+            self._rec.disconnect()
 
     def __enter__(self) -> "RunRecorder":
         return self
@@ -336,10 +357,10 @@ class RunRecorder:
             return
         if not self._vehicles_styled:  # what never changes: once, static
             self._vehicles_styled = True
-            for path in (style.VEHICLES_ACTIVE, style.VEHICLES_PARKED):
+            for path in (self._paths.vehicles_active, self._paths.vehicles_parked):
                 self._rec.log(path, [*_VEHICLE_STRIP_STYLE, *_VEHICLE_ARROW_STYLE], static=True)
         labels = pa.array(self._table.ids, type=pa.utf8())
-        for path, parts in ((style.VEHICLES_ACTIVE, self._active), (style.VEHICLES_PARKED, self._parked)):
+        for path, parts in ((self._paths.vehicles_active, self._active), (self._paths.vehicles_parked, self._parked)):
             rows = ShownRows.concat(parts)
             if len(rows.t_s):
                 self._send_vehicles(path, rows, labels)
@@ -383,10 +404,10 @@ class RunRecorder:
         self._plans_sent_t = times[-1]
         if not self._plans_styled:
             self._plans_styled = True
-            self._rec.log(style.PLANS, _PLAN_STYLE, static=True)
+            self._rec.log(self._paths.plans, _PLAN_STYLE, static=True)
         lengths = np.array([len(xy) for xy in strips], dtype=np.int64)
         points = np.concatenate(strips) if strips else np.zeros((0, 2))
-        self._rec.send_columns(style.PLANS, indexes=[_sim_time(times)],
+        self._rec.send_columns(self._paths.plans, indexes=[_sim_time(times)],
                                columns=[arrow.column(_STRIPS, arrow.strips2d(points, lengths),
                                                      lengths=np.asarray(counts, dtype=np.int64))])
 
@@ -394,7 +415,7 @@ class RunRecorder:
         if not self._spot_t:
             return
         rgb = arrow.colors(np.concatenate(self._spot_colors))
-        self._rec.send_columns(style.SPOTS, indexes=[_sim_time(self._spot_t)],
+        self._rec.send_columns(self._paths.spots, indexes=[_sim_time(self._spot_t)],
                                columns=[arrow.column(_STRIP_COLORS, rgb, lengths=[len(c) for c in self._spot_colors])])
         self._spot_t, self._spot_colors = [], []
 
@@ -403,13 +424,13 @@ class RunRecorder:
             return
         nx, ny = self._grid[3], self._grid[4]
         if not self._grid_format_sent:
-            self._rec.log(style.GRID, rr.SegmentationImage.from_fields(
+            self._rec.log(self._paths.grid, rr.SegmentationImage.from_fields(
                 format=rr.components.ImageFormat(width=nx, height=ny, channel_datatype="U8"),
                 opacity=style.GRID_OPACITY, draw_order=style.ORDER_GRID), static=True)
             self._grid_format_sent = True
         buffer = np.concatenate(self._grid_img)
         times = np.concatenate(self._grid_t)
-        self._rec.send_columns(style.GRID, indexes=[_sim_time(times)],
+        self._rec.send_columns(self._paths.grid, indexes=[_sim_time(times)],
                                columns=[arrow.column(_GRID_BUFFER, arrow.blobs(buffer))])
         self._grid_t, self._grid_img = [], []
 
@@ -418,7 +439,7 @@ class RunRecorder:
             return
         t = np.concatenate(self._stats_t)
         values = np.concatenate(self._stats).astype(float)
-        for i, path in enumerate(_STAT_PATHS):
+        for i, path in enumerate(self._paths.stats):
             col = values[:, i]
             keep = ~np.isnan(col)  # no running MTT before the first vehicle parks
             keep[keep] = _line_points(col[keep])
@@ -430,7 +451,7 @@ class RunRecorder:
     def _flush_events(self) -> None:
         if not self._event_t:
             return
-        self._rec.send_columns(style.EVENTS, indexes=[_sim_time(self._event_t)],
+        self._rec.send_columns(self._paths.events, indexes=[_sim_time(self._event_t)],
                                columns=[arrow.column(_TEXT, pa.array(self._event_text, type=pa.utf8())),
                                         arrow.column(_LEVEL, pa.array(self._event_level, type=pa.utf8()))])
         self._event_t, self._event_text, self._event_level = [], [], []

@@ -6,6 +6,7 @@ green); the rest are chosen to stay distinguishable on the viewer's dark backgro
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import Enum
 
 from ..frames import Mode
@@ -32,6 +33,75 @@ STAT_OUTSIDE = f"{STATS}/counts/outside_queue"
 STAT_IN_LOT = f"{STATS}/counts/in_lot"
 STAT_PARKED = f"{STATS}/counts/parked"
 STAT_MTT = f"{STATS}/mtt/running_mtt_s"
+LOTS = f"{LOT}/lots"                    # several lots in one network: each further lot under LOTS/<name>
+
+
+@dataclass(frozen=True)
+class EntityPaths:
+    """One lot's entity paths. The main lot's are the module's constants; a further lot's lie under
+    LOTS/<name> (placed in the main lot's frame by a transform there), its series and events under
+    <name> below the main lot's, so the default views show every lot."""
+
+    lot: str = LOT
+    stat_outside: str = STAT_OUTSIDE
+    stat_in_lot: str = STAT_IN_LOT
+    stat_parked: str = STAT_PARKED
+    stat_mtt: str = STAT_MTT
+    events: str = EVENTS
+    name: str = ""                      # the further lot's name ("" for the main lot)
+
+    @staticmethod
+    def of_lot(name: str) -> "EntityPaths":
+        return EntityPaths(f"{LOTS}/{name}", f"{STATS}/counts/{name}/outside_queue", f"{STATS}/counts/{name}/in_lot",
+                           f"{STATS}/counts/{name}/parked", f"{STATS}/mtt/{name}/running_mtt_s", f"{EVENTS}/{name}",
+                           name)
+
+    @property
+    def is_main(self) -> bool:
+        return self.lot == LOT
+
+    @property
+    def spots(self) -> str:
+        return f"{self.lot}/spots"
+
+    @property
+    def parked_cars(self) -> str:
+        return f"{self.lot}/parked_cars"
+
+    @property
+    def lanes(self) -> str:
+        return f"{self.lot}/lanes"
+
+    @property
+    def walls(self) -> str:
+        return f"{self.lot}/walls"
+
+    @property
+    def gates(self) -> str:
+        return f"{self.lot}/gates"
+
+    @property
+    def grid(self) -> str:
+        return f"{self.lot}/grid"
+
+    @property
+    def vehicles_active(self) -> str:
+        return f"{self.lot}/vehicles/active"
+
+    @property
+    def vehicles_parked(self) -> str:
+        return f"{self.lot}/vehicles/parked"
+
+    @property
+    def plans(self) -> str:
+        return f"{self.lot}/plans"
+
+    @property
+    def stats(self) -> tuple[str, str, str, str]:
+        return self.stat_outside, self.stat_in_lot, self.stat_parked, self.stat_mtt
+
+
+MAIN_LOT = EntityPaths()
 
 
 class VehicleLook(str, Enum):

@@ -139,6 +139,8 @@ class StreetCoSimulation(CoSimulation):
         self.all_fleet: set[str] = set()   # every lot's fleet (set when the run ends)
         self.background = pd.DataFrame()
         self.streets: Streets | None = None
+        self.records_streets = True
+        self.other_fleets: tuple[set[str], ...] = ()   # the other lots' fleets in the same SUMO (run_together)
         self._background_t: list[float] = []        # the recording's background steps not sent yet
         self._background_xy: list[np.ndarray] = []
 
@@ -166,6 +168,7 @@ class StreetCoSimulation(CoSimulation):
         """This lot on the run's SUMO, as the adapter's road `road`: its routes and its fleet given to SUMO.
         Road 0's loop steps SUMO; the other lots' loops step after it on the same step."""
         self.bridge, self.road, self.steps_sumo = adapter, road, road == 0
+        self.records_streets = road == 0   # the first lot's recording draws the streets and the background
         p = self.prefix
         self.streets = streets = Streets(adapter.api)
         self.loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
@@ -189,7 +192,8 @@ class StreetCoSimulation(CoSimulation):
         self._lot_areas = {el.attrib["id"] for el in ET.parse(self.parking).getroot().iter("parkingArea")}
         if self.recorder is not None:
             self._log_static_spots()
-            self.recorder.log_streets(self._street_lanes())
+            if self.records_streets:
+                self.recorder.log_streets(self._street_lanes())
 
     def run(self, net=None) -> None:
         """This lot alone in the scenario (`net` is the lot-alone run's and unused: the merged network
@@ -205,7 +209,7 @@ class StreetCoSimulation(CoSimulation):
         if self.capture is not None:
             self.capture.drop_unfinished_step()
             self._hand_over_capture()
-        if self.recorder is not None:
+        if self.recorder is not None and self.records_streets:
             self._send_background()
         if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
             self.status = RunStatus.TIMEOUT
@@ -256,9 +260,9 @@ class StreetCoSimulation(CoSimulation):
             self.controller.outside_bits = self._exit_road_bits()
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
-        if self.recorder is not None:
+        if self.recorder is not None and self.records_streets:
             frame = self.frame
-            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet)]
+            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet.union(*self.other_fleets))]
             self._background_t.append(t)
             self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
             if len(self._background_t) >= BACKGROUND_BATCH_STEPS:
@@ -460,6 +464,8 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
     """One or several lots in one SUMO: each step is the first lot's loop step (SUMO advances), then
     the others' (their controllers)."""
     lead = sims[0]
+    for s in sims:
+        s.other_fleets = tuple(o.fleet for o in sims if o is not s)
     adapter = open_sumo(sims)
     try:
         while any(s._busy() for s in sims):
