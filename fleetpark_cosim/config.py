@@ -716,11 +716,6 @@ def validate(cfg: ScenarioConfig) -> None:
         raise ConfigError(problem)
     if cfg.scenario is not None:
         check_output_folder(cfg.resolve_path(cfg.scenario.build_dir), "scenario.build_dir")
-    if cfg.scenario is not None and cfg.has_departures and cfg.scenario.more_lots:
-        key, value = (("demand.stay", cfg.demand.stay) if cfg.demand.stay != "none"
-                      else ("demand.initial_departures", cfg.demand.initial_departures))
-        raise ConfigError(f"{key}: {value!r}: vehicles leave only in a [scenario] with one lot "
-                          f"(scenario.more_lots has {len(cfg.scenario.more_lots)})")
 
 
 __all__ = [

@@ -77,12 +77,14 @@ class CoSimulation:
     """One run: SUMO, the controller, and the log, stepped together."""
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, detailed: bool, recorder=None,
-                 begin_s: float = 0.0, end_s: float | None = None) -> None:
+                 begin_s: float = 0.0, end_s: float | None = None, vehicle_prefix: str = "") -> None:
         self.cfg = cfg
         self.ctx = ctx
         # SUMO's clock where the run begins (arrivals and departures are drawn from there) and, in a
         # wider scenario, where it ends (None: at timing.max_sim_time_s after its begin)
         self.begin_s, self.end_s = begin_s, end_s
+        # before every vehicle id of this lot (several lots share one SUMO: scenario/cosim.py)
+        self.vehicle_prefix = vehicle_prefix
         self.until_s = run_end_s(begin_s, end_s, cfg.timing.max_sim_time_s)
         streams = run_streams(cfg.run.seed)
         self.occupied = initial_occupancy(ctx.lot, cfg.lot.initially_free, streams["occupancy"])
@@ -90,6 +92,8 @@ class CoSimulation:
         self.arrivals: list[Arrival] = make_demand_arrivals(cfg, streams, dstreams)
         if begin_s:
             self.arrivals = [replace(a, t_s=round(a.t_s + begin_s, 9)) for a in self.arrivals]
+        if vehicle_prefix:
+            self.arrivals = [replace(a, vehicle_id=vehicle_prefix + a.vehicle_id) for a in self.arrivals]
         self.by_id = {a.vehicle_id: a for a in self.arrivals}
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
@@ -309,7 +313,8 @@ class CoSimulation:
         until = cfg.departures.requests_until_s or cfg.timing.max_sim_time_s
         self.schedule = DepartureSchedule(self.begin_s + until)
         self.stays = arrival_stays(cfg, self.arrivals, dstreams)
-        initial = parked_at_start(cfg, self.ctx.lot, self.occupied, dstreams)
+        initial = [replace(p, vehicle_id=self.vehicle_prefix + p.vehicle_id)
+                   for p in parked_at_start(cfg, self.ctx.lot, self.occupied, dstreams)]
         self.day = DayLog(initial, cfg.timing.dt_s, self.begin_s)
         self._parked_info: dict[str, tuple] = {}   # parked vehicle -> (spot, pose, lane it arrived on)
         lot = self.ctx.lot

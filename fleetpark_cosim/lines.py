@@ -56,6 +56,7 @@ def street_line(summary: dict) -> str:
         line += " | lots: " + ", ".join(
             f"{name} at {r['junction']} {r['n_parked']}/{r['n_vehicles']} parked, MTT "
             f"{'n/a' if r['mtt_s'] is None else format(r['mtt_s'], '.1f') + ' s'}, queue {r['max_queue_m']:.0f} m"
+            + (f", left {r['n_left']}/{r['n_departure_requests']}" if "n_left" in r else "")
             for name, r in sc["lots"].items())
     return line
 

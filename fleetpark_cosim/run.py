@@ -166,11 +166,21 @@ def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: b
                                                                 "status")}
             | {key: summ["results"]["scenario"][key] for key in ("mean_trip_s", "max_queue_m", "queue_edges")}
             | {"seed": summ["settings"]["seed"], "junction": summ["settings"]["scenario"]["junction"]}
+            | _departures_in_brief(summ["results"])
             for k, summ in enumerate(summaries)}
     if out_dir is not None:
         for k, (sim, summ) in enumerate(zip(sims, summaries)):
             write_lot_folder(Path(out_dir) if k == 0 else Path(out_dir) / "lots" / names[k], sim, summ)
     return top
+
+
+def _departures_in_brief(results: dict) -> dict:
+    """A lot's departures for the scenario's table of lots (empty where its vehicles do not leave)."""
+    if "n_left" not in results:
+        return {}
+    return {"n_departure_requests": results["n_departure_requests"], "n_left": results["n_left"],
+            "mean_time_to_leave_s": results["mean_time_to_leave_s"],
+            "n_reached_destination": results["scenario"]["n_reached_destination"]}
 
 
 def _no_fleet(cfg: ScenarioConfig, ctx: LotContext, prepared, out_dir: Path | None, start: float) -> dict:

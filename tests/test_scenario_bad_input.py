@@ -174,12 +174,6 @@ def test_no_route_from_the_lot_to_a_destination(tmp_path, capsys) -> None:
     assert "scenario.destinations[0].edge" in err and "no route" in err
 
 
-def test_vehicles_that_leave_with_several_lots(tmp_path, capsys) -> None:
-    more = f'more_lots = [{{ name = "east", config = "{CONFIG_DIR / "town.toml"}", junction = "C2" }}]'
-    err = _refused_path(_leaving_config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"\n{more}'), capsys, tmp_path)
-    assert "demand.stay" in err and "more_lots" in err
-
-
 def test_a_build_dir_that_is_a_file(tmp_path, capsys) -> None:
     path = _config(tmp_path, f'net = "{TOWN_NET}"\njunction = "B1"')
     notes = tmp_path / "notes.txt"

@@ -154,3 +154,29 @@ def test_a_burst_of_departures_waits_at_the_outlet_for_the_full_exit_road(tmp_pa
     assert (left.arrival_edge == left.destination).all()
     pairs, checked = overlaps_in_run(out)
     assert checked > 0 and pairs == []
+
+
+def test_vehicles_leave_each_of_two_lots_to_their_destinations(tmp_path) -> None:
+    """configs/town_two_lots_day.toml as a user runs it: both lots' vehicles (the further lot's with its
+    prefix, parked-at-start ones too) ask to leave, leave and end their trips on their destination
+    edges in the one SUMO; no two bodies overlap in either lot; the printed lots show both."""
+    out = tmp_path / "run"
+    assert main(["run", "--config", str(CONFIG_DIR / "town_two_lots_day.toml"), "--out", str(out)]) == 0
+    top = json.loads((out / "summary.json").read_text())
+    assert top["results"]["sumo_teleports"] == 0 and top["results"]["sumo_collisions"] == 0
+    lots = top["results"]["scenario"]["lots"]
+    assert set(lots) == {"lot", "east"}
+    for name, folder, prefix in (("lot", out, ""), ("east", out / "lots" / "east", "east_")):
+        r = json.loads((folder / "summary.json").read_text())["results"]
+        assert r["status"] == "completed" and r["n_parked"] == r["n_vehicles"] > 10, name
+        assert r["n_departure_requests"] > 20 and r["n_left"] == r["n_departure_requests"], name
+        assert lots[name]["n_left"] == r["n_left"], name
+        left = _left(pd.read_csv(folder / "trips.csv"))
+        assert len(left) == r["n_departure_requests"], name
+        assert left.vehicle_id.str.startswith(prefix).all() and left.vehicle_id.str.contains("p").any(), name
+        assert (left.arrival_edge == left.destination).all(), name
+        assert r["scenario"]["n_reached_destination"] == len(left), name
+        pairs, checked = overlaps_in_run(folder)
+        assert checked > 0 and pairs == [], name
+    east_ids = set(pd.read_csv(out / "lots" / "east" / "vehicles.csv").vehicle_id)
+    assert east_ids.isdisjoint(pd.read_csv(out / "vehicles.csv").vehicle_id)

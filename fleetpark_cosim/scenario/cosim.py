@@ -86,18 +86,17 @@ class StreetCoSimulation(CoSimulation):
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, prepared: PreparedScenario, detailed: bool,
                  recorder=None, gui: bool = False, site: int = 0) -> None:
+        # which lot of the merged network this is: 0 the config's own, else one of scenario.more_lots,
+        # whose SUMO ids (and vehicle ids) carry its prefix
+        self.prefix, self.frame, self.parking = prepared.merged.site(site)
         # the scenario's own clock: arrivals start at its begin, and its end ends the run
-        super().__init__(cfg, ctx, detailed, recorder, begin_s=prepared.user.begin_s, end_s=prepared.user.end_s)
+        super().__init__(cfg, ctx, detailed, recorder, begin_s=prepared.user.begin_s, end_s=prepared.user.end_s,
+                         vehicle_prefix=self.prefix)
         self.gui = gui  # SUMO in sumo-gui through traci (libsumo has no GUI), to watch the run live
         sc = cfg.scenario
         assert sc is not None
         self.prepared = prepared
-        # which lot of the merged network this is: 0 the config's own, else one of scenario.more_lots,
-        # whose SUMO ids (and vehicle ids) carry its prefix
-        self.prefix, self.frame, self.parking = prepared.merged.site(site)
         self.junction = sc.junction if site == 0 else prepared.configs[0].scenario.more_lots[site - 1].junction
-        if self.prefix:
-            self._rename_vehicles(self.prefix)
         self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
                                   draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed,
                                                cfg.demand.profile == "piecewise")))
@@ -143,18 +142,6 @@ class StreetCoSimulation(CoSimulation):
         self.other_fleets: tuple[set[str], ...] = ()   # the other lots' fleets in the same SUMO (run_together)
         self._background_t: list[float] = []        # the recording's background steps not sent yet
         self._background_xy: list[np.ndarray] = []
-
-    def _rename_vehicles(self, prefix: str) -> None:
-        """A further lot's vehicles: ids with its prefix (the lots share one SUMO)."""
-        self.arrivals = [replace(a, vehicle_id=prefix + a.vehicle_id) for a in self.arrivals]
-        self.by_id = {a.vehicle_id: a for a in self.arrivals}
-        records = {}
-        for vid, rec in self.log.records.items():
-            rec.vehicle_id = prefix + vid
-            records[rec.vehicle_id] = rec
-        self.log.records = records
-        if self.capture is not None:
-            self._capture_lane = {prefix + vid: i for vid, i in self._capture_lane.items()}
 
     # ------------------------------------------------------------------ SUMO
     def road_settings(self) -> RoadSettings:
@@ -216,14 +203,12 @@ class StreetCoSimulation(CoSimulation):
         for agent in self.controller.agents:
             self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
 
-    def read_background(self, fleet: set[str]) -> None:
-        """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
-        self.background = read_tripinfo(self.tripinfo, fleet)
-        self.persons = read_statistics(statistics_path(self.tripinfo))
-        self.all_fleet = fleet
+    def note_trips(self, background: pd.DataFrame, persons: dict, fleet: set[str], tripinfo: Path) -> None:
+        """After the run: the background's trips and persons (every lot's fleet left out), and this
+        lot's trips out as SUMO's tripinfo `tripinfo` has them."""
+        self.background, self.persons, self.all_fleet = background, persons, fleet
         if self.trips_out.trips:
-            self.trips_out.sumo = read_exit_trips(self.tripinfo, set(self.trips_out.trips), self.prefix + EXIT_EDGE)
-        self._tmp.cleanup()
+            self.trips_out.sumo = read_exit_trips(tripinfo, set(self.trips_out.trips), self.prefix + EXIT_EDGE)
 
     # ------------------------------------------------------------------ arrivals through the streets
     def _note_arrivals(self, t: float, events: list[Event]) -> None:
@@ -487,7 +472,10 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
         for s in sims:
             s.end()
     fleet = set().union(*(s.fleet for s in sims))
-    lead.read_background(fleet)
-    for s in sims[1:]:
-        s.background, s.persons, s.all_fleet = lead.background, lead.persons, lead.all_fleet
+    # the one SUMO's tripinfo (the first lot's command line named it)
+    background = read_tripinfo(lead.tripinfo, fleet)
+    persons = read_statistics(statistics_path(lead.tripinfo))
+    for s in sims:
+        s.note_trips(background, persons, fleet, lead.tripinfo)
+    for s in sims:
         s._tmp.cleanup()

@@ -62,9 +62,6 @@ def lot_configs(cfg: ScenarioConfig, shares: list[float] | None = None) -> list[
                 base = load_config(path)
             except ConfigError as exc:
                 raise ScenarioError(f"{key}.config: {exc}") from None
-            if base.has_departures:  # its vehicles would leave into a network another lot's run shares
-                raise ScenarioError(f"{key}.config: {path.name} has vehicles that leave ([demand]); they leave "
-                                    f"only in a [scenario] with one lot")
         arrivals = {**to_dict(base)["arrivals"], "vehicles": n,
                     "mean_headway_s": cfg.arrivals.mean_headway_s * total / shares[k]}
         scenario = {**to_dict(sc), "more_lots": [] if k > 0 else to_dict(sc)["more_lots"]}
