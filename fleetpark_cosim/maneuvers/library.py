@@ -27,7 +27,7 @@ import numpy as np
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D
-from ..input_files import read_text
+from ..config.files import read_text
 from ..layout import LaneId, ParkPose, RowSide, geometry_hash
 from .cases import ALL_CASES, FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks

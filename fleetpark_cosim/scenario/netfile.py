@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ScenarioConfig
-from ..input_files import existing_file
+from ..config.files import existing_file
 from .errors import ScenarioError
 
 # sumocfg options that change how SUMO drives, read so that the lot's run keeps or checks them

@@ -1,9 +1,10 @@
-"""The [scenario] section of a config: the user's SUMO scenario the lot joins, where and how.
+"""The [scenario] section: the user's SUMO scenario the lot joins, where and how.
 
 Absent from a config, a run is the lot alone (the paper's setting). Present, the lot's network is
-merged into the user's (merge.py) and the fleet arrives through the user's streets (docs/scenarios.md).
-Validation of what needs the network (the junction exists, the lot clears the streets, routes
-exist) happens when the scenario is built; here only the values themselves are checked.
+merged into the user's (scenario/merge.py) and the fleet arrives through the user's streets
+(docs/scenarios.md). Validation of what needs the network (the junction exists, the lot clears the
+streets, routes exist) happens when the scenario is built (scenario/prepare.py); here only the values
+themselves are checked (what they allow of the other sections: cross.py).
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import Literal
+
+from .errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -39,6 +42,11 @@ class MoreLotConfig:
     junction: str = ""
     placement: tuple[float, ...] | str = "auto"  # as scenario.placement
     share: float = 1.0                   # its share of the fleet (against scenario.share)
+
+
+# SUMO's classes that neither its default vehicle types nor netconvert's road types use: a fleet of
+# one of them is told apart from every background vehicle by its class alone
+FLEET_VCLASSES = ("custom1", "custom2")
 
 
 @dataclass(frozen=True)
@@ -83,68 +91,55 @@ class StreetScenarioConfig:
     assign: Literal["share", "nearest"] = "share"  # with more_lots: a fleet vehicle goes to a lot by the
                                          # shares, or to the lot nearest its origin (shortest route)
 
+    def check(self) -> None:
+        """The [scenario] values: one network, a junction, placements, positive lengths and speeds, a
+        fleet class of its own, origins and destinations with positive weights, further lots."""
+        if bool(self.sumocfg) == bool(self.net):
+            raise ConfigError("scenario: give either scenario.sumocfg or scenario.net (exactly one)")
+        if self.sumocfg and (self.routes or self.additional):
+            raise ConfigError("scenario.routes: with scenario.sumocfg the route and additional files come from it")
+        if not self.junction:
+            raise ConfigError("scenario.junction: name the network junction where the lot joins")
+        _check_placement(self.placement, "scenario.placement")
+        for name in ("placement_search_m", "placement_rotation_step_deg", "road_lead_m", "road_turn_radius_m"):
+            value = getattr(self, name)
+            if not (value > 0 and math.isfinite(value)):
+                raise ConfigError(f"scenario.{name}: must be positive, got {value}")
+        if self.placement_rotation_step_deg > 360:
+            raise ConfigError(f"scenario.placement_rotation_step_deg: at most 360, "
+                              f"got {self.placement_rotation_step_deg}")
+        if self.fleet_vclass not in FLEET_VCLASSES:
+            raise ConfigError(f"scenario.fleet_vclass: {self.fleet_vclass!r} is not one of "
+                              f"{', '.join(FLEET_VCLASSES)} (SUMO's classes no road or vehicle uses by default)")
+        if not (self.clearance_m > 0 and math.isfinite(self.clearance_m)):
+            raise ConfigError(f"scenario.clearance_m: must be positive, got {self.clearance_m}")
+        for kind, ends in (("origins", self.origins), ("destinations", self.destinations)):
+            for i, end in enumerate(ends):
+                if not end.edge:
+                    raise ConfigError(f"scenario.{kind}[{i}].edge: must name an edge")
+                if not end.weight > 0:
+                    raise ConfigError(f"scenario.{kind}[{i}].weight: must be positive, got {end.weight}")
+        names = set()
+        for i, more in enumerate(self.more_lots):
+            key = f"scenario.more_lots[{i}]"
+            if not more.name.isalnum() or more.name in names:
+                raise ConfigError(f"{key}.name: {more.name!r} must be a unique name of letters and digits")
+            names.add(more.name)
+            if not more.config or not more.junction:
+                raise ConfigError(f"{key}: name its config and its junction")
+            _check_placement(more.placement, f"{key}.placement")
+            if not more.share > 0:
+                raise ConfigError(f"{key}.share: must be positive, got {more.share}")
+        for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps", "share"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"scenario.{name}: must be positive, got {getattr(self, name)}")
 
-# SUMO's classes that neither its default vehicle types nor netconvert's road types use: a fleet of
-# one of them is told apart from every background vehicle by its class alone
-FLEET_VCLASSES = ("custom1", "custom2")
 
-
-def _placement_problem(placement: tuple[float, ...] | str, key: str) -> str | None:
+def _check_placement(placement: tuple[float, ...] | str, key: str) -> None:
+    """A placement: "auto", or three numbers (x, y, rotation_deg)."""
     if isinstance(placement, str):
-        return None if placement == "auto" else f"{key}: expected \"auto\" or [x, y, rotation_deg], got {placement!r}"
+        if placement != "auto":
+            raise ConfigError(f"{key}: expected \"auto\" or [x, y, rotation_deg], got {placement!r}")
+        return
     if len(placement) != 3:
-        return f"{key}: expected [x, y, rotation_deg], got {list(placement)}"
-    return None
-
-
-def check_scenario_values(sc: StreetScenarioConfig, policy: str = "") -> str | None:
-    """The first bad value as a message naming its key, or None."""
-    if policy == "sumo":
-        return "policy.name: 'sumo' (SUMO's own parking) runs the lot alone; a [scenario] config needs rs, is or fs"
-    if bool(sc.sumocfg) == bool(sc.net):
-        return "scenario: give either scenario.sumocfg or scenario.net (exactly one)"
-    if sc.sumocfg and (sc.routes or sc.additional):
-        return "scenario.routes: with scenario.sumocfg the route and additional files come from it"
-    if not sc.junction:
-        return "scenario.junction: name the network junction where the lot joins"
-    problem = _placement_problem(sc.placement, "scenario.placement")
-    if problem:
-        return problem
-    for name in ("placement_search_m", "placement_rotation_step_deg", "road_lead_m", "road_turn_radius_m"):
-        value = getattr(sc, name)
-        if not (value > 0 and math.isfinite(value)):
-            return f"scenario.{name}: must be positive, got {value}"
-    if sc.placement_rotation_step_deg > 360:
-        return f"scenario.placement_rotation_step_deg: at most 360, got {sc.placement_rotation_step_deg}"
-    if sc.fleet_vclass not in FLEET_VCLASSES:
-        return (f"scenario.fleet_vclass: {sc.fleet_vclass!r} is not one of {', '.join(FLEET_VCLASSES)} "
-                f"(SUMO's classes no road or vehicle uses by default)")
-    if not (sc.clearance_m > 0 and math.isfinite(sc.clearance_m)):
-        return f"scenario.clearance_m: must be positive, got {sc.clearance_m}"
-    for i, o in enumerate(sc.origins):
-        if not o.edge:
-            return f"scenario.origins[{i}].edge: must name an edge"
-        if not o.weight > 0:
-            return f"scenario.origins[{i}].weight: must be positive, got {o.weight}"
-    for i, d in enumerate(sc.destinations):
-        if not d.edge:
-            return f"scenario.destinations[{i}].edge: must name an edge"
-        if not d.weight > 0:
-            return f"scenario.destinations[{i}].weight: must be positive, got {d.weight}"
-    names = set()
-    for i, more in enumerate(sc.more_lots):
-        key = f"scenario.more_lots[{i}]"
-        if not more.name.isalnum() or more.name in names:
-            return f"{key}.name: {more.name!r} must be a unique name of letters and digits"
-        names.add(more.name)
-        if not more.config or not more.junction:
-            return f"{key}: name its config and its junction"
-        problem = _placement_problem(more.placement, f"{key}.placement")
-        if problem:
-            return problem
-        if not more.share > 0:
-            return f"{key}.share: must be positive, got {more.share}"
-    for name in ("street_max_speed_mps", "queue_gap_m", "queue_sample_s", "access_speed_mps", "share"):
-        if not getattr(sc, name) > 0:
-            return f"scenario.{name}: must be positive, got {getattr(sc, name)}"
-    return None
+        raise ConfigError(f"{key}: expected [x, y, rotation_deg], got {list(placement)}")

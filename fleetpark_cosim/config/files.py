@@ -1,8 +1,10 @@
-"""Input files a user names (configs, stays CSVs, maneuver libraries, scenario files): read or checked
-here, so that every way a file can be wrong is one line naming it and the key that names it.
+"""Files a config names: input files a user names (configs, stays CSVs, maneuver libraries, scenario
+files) read or checked here, so that every way a file can be wrong is one line naming it and the key
+that names it; and the folders a config names for what it writes.
 
 A missing file, a folder where a file is expected, a file that cannot be read (permissions) and one
-that is not UTF-8 text each get their own message; nothing else here knows about the file's content.
+that is not UTF-8 text each get their own message; nothing here knows about a file's content (the
+modules that use a file parse it: stays.py the stays CSV, maneuvers/library.py a library, ...).
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import stat
 from pathlib import Path
 
-from .config import ConfigError
+from .errors import ConfigError
 
 
 class InputFileError(ConfigError):
@@ -59,3 +61,14 @@ def read_text(path: Path, key: str | None = None, noun: str = "file") -> str:
     except UnicodeDecodeError as exc:
         raise InputFileError(f"{_prefix(key)}{path} is not UTF-8 text (byte 0x{data[exc.start]:02x} at "
                              f"offset {exc.start})") from None
+
+
+def check_output_folder(path: Path, key: str) -> None:
+    """A folder the config names for files it writes (networks, merged scenarios): neither a file nor
+    below one, so that it can be made when it is needed."""
+    for p in (path, *path.parents):
+        if p.exists():
+            if not p.is_dir():
+                where = "is a file" if p == path else f"is below the file {p}"
+                raise ConfigError(f"{key}: {path} {where}, not a folder")
+            return
