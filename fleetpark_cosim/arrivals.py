@@ -14,16 +14,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import seed_streams
 from .config import ScenarioConfig
 from .layout import LaneId, ParkPose
 
-STREAMS = ("occupancy", "arrivals", "lanes", "poses", "policy")
+STREAMS = seed_streams.PAPER_STREAMS
 
 
 def run_streams(seed: int) -> dict[str, np.random.Generator]:
     """One generator per purpose, derived from the run's seed."""
-    children = np.random.SeedSequence(seed).spawn(len(STREAMS))
-    return {name: np.random.default_rng(child) for name, child in zip(STREAMS, children)}
+    return seed_streams.paper_streams(seed)
 
 
 @dataclass(frozen=True)

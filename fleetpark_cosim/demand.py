@@ -21,19 +21,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .arrivals import STREAMS, Arrival, arrivals_at, make_arrivals
+from . import seed_streams
+from .arrivals import Arrival, arrivals_at, make_arrivals
 from .config import ScenarioConfig
 from .config.stays import read_stays_csv
 from .layout import Lot, ParkPose
 
-DEMAND_STREAMS = ("piecewise_arrivals", "stays", "initial_stays", "initial_poses")
+DEMAND_STREAMS = seed_streams.DEMAND_STREAMS
 
 
 def demand_streams(seed: int) -> dict[str, np.random.Generator]:
     """Generators for the demand's draws: the children of the run seed after the paper's streams
     (a SeedSequence child depends only on its index, so the paper's streams stay what they were)."""
-    return {name: np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(len(STREAMS) + i,)))
-            for i, name in enumerate(DEMAND_STREAMS)}
+    return seed_streams.demand_streams(seed)
 
 
 def piecewise_times(times_s: tuple[float, ...], rates_per_h: tuple[float, ...], end_s: float,

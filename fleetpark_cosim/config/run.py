@@ -15,7 +15,7 @@ MAX_SEED = 2**63 - 1
 class RunConfig:
     """The run's seed and where its folder goes."""
 
-    seed: int = 0                        # root of every random choice in the run, in [0, MAX_SEED]
+    seed: int = 0                        # root of every random choice in the run, in [0, MAX_SEED] (seed_streams.py)
     out_dir: str = "@project/logs"       # run folders go below this
 
     def check(self) -> None:

@@ -24,7 +24,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..arrivals import STREAMS, Arrival
+from .. import seed_streams
+from ..arrivals import Arrival
 from ..capture import EXPLICIT
 from ..config import ScenarioConfig
 from ..context import LotContext, context_for
@@ -65,7 +66,7 @@ def origin_stream(seed: int, piecewise: bool = False) -> np.random.Generator:
     the first child no stream uses."""
     if piecewise:
         return child_stream(seed, ORIGINS_WITH_PIECEWISE_CHILD)
-    return np.random.default_rng(np.random.SeedSequence(seed).spawn(len(STREAMS) + 1)[-1])
+    return seed_streams.origins(seed)
 
 
 def draw_origins(origins: list[tuple[str, float]], n: int, seed: int, piecewise: bool = False) -> list[str]:
@@ -292,7 +293,7 @@ class StreetCoSimulation(CoSimulation):
         here = streets.road(vid)
         streets.join_class(vid, self.cfg.scenario.fleet_vclass)   # the lot's roads allow the fleet's class alone
         i = len(self.arrivals)
-        draw = np.random.default_rng(np.random.SeedSequence([self.cfg.run.seed, i])).random(2)
+        draw = seed_streams.street_vehicle(self.cfg.run.seed, i).random(2)
         arr = self.cfg.arrivals
         lane = LaneId.LEFT if (self.cfg.policy.lanes == 2 and draw[0] < arr.left_lane_probability) or \
             (self.cfg.policy.lanes == 1 and self.cfg.policy.one_lane == self.cfg.lot.lane_names[0]) else LaneId.RIGHT

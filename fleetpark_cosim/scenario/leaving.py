@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import seed_streams
 from ..arrivals import STREAMS
 from ..config import ScenarioConfig
 from ..demand import DEMAND_STREAMS
@@ -31,7 +32,7 @@ START_DESTINATIONS_CHILD = FIRST_FREE_CHILD + 2      # destinations of the vehic
 
 
 def child_stream(seed: int, child: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(child,)))
+    return seed_streams.child(seed, child)
 
 
 def draw_edges(edges: list[tuple[str, float]], n: int, rng: np.random.Generator) -> list[str]:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import seed_streams
 from ..config import MAX_SEED, ConfigError, ScenarioConfig, load_config, to_dict
 from ..layout import build_lot
 from .errors import ScenarioError
@@ -32,7 +33,7 @@ def lot_seed(run_seed: int, index: int) -> int:
     """The seed of lot `index` (0: the run seed itself)."""
     if index == 0:
         return run_seed
-    state = np.random.SeedSequence([run_seed, index]).generate_state(2, np.uint32)
+    state = seed_streams.lot_seed_words(run_seed, index)
     return int((int(state[0]) << 32 | int(state[1])) & MAX_SEED)
 
 
