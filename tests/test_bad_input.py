@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from fleetpark_cosim import cosim
+from fleetpark_cosim import run as run_module
 from fleetpark_cosim.cli import main
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.layout import build_lot
@@ -36,7 +36,7 @@ def no_simulation(monkeypatch: pytest.MonkeyPatch) -> None:
     """A bad input is refused before any run starts."""
     def refuse(*args, **kwargs):
         raise AssertionError("a run started despite the bad input")
-    monkeypatch.setattr(cosim, "run_scenario", refuse)
+    monkeypatch.setattr(run_module, "run_scenario", refuse)
 
 
 @pytest.fixture
