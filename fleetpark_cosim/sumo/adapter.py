@@ -534,8 +534,8 @@ class SumoAdapter:
     def _to_gate(self, rec: VehicleRecord) -> float:
         """Distance of the front bumper to the gate: SUMO's driving distance along the route at
         insertion less the odometer since (one getter; negative once past the gate). It equals
-        SUMO's current driving distance to about 1e-13 m while the vehicle keeps its route, and
-        it is the number earlier versions reported (their run folders stay byte-identical)."""
+        SUMO's current driving distance to about 1e-13 m while the vehicle keeps its route; the
+        reference runs and run folders are made with it, so it stays the one measure."""
         return rec.gate_odometer_m - self._get_distance(rec.vehicle_id)
 
     def due_for_takeover(self, line_m: float, road: int = 0) -> list[ApproachVehicle]:
