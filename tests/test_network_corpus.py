@@ -5,6 +5,8 @@ own checks on planted data. The whole corpus: benchmarks/bench_networks.py."""
 from __future__ import annotations
 
 import importlib.util
+import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +16,7 @@ import pandas as pd
 import pytest
 
 from fleetpark_cosim.paths import CONFIG_DIR, PROJECT_ROOT
+from fleetpark_cosim.sumo.binaries import sumo_binary
 
 sys.path.insert(0, str(PROJECT_ROOT / "sumo_net" / "corpus"))
 from check import check_run, demand_count, find_jumps, fleetpark_command, run_case, through_the_lot  # noqa: E402
@@ -22,30 +25,17 @@ from make_corpus import write_corpus  # noqa: E402
 OSM = PROJECT_ROOT / "sumo_net" / "osm"
 
 
-def _xfail(*defects: str):
-    return pytest.mark.xfail(strict=True, reason="; ".join(defects))
-
-
-# the defects today's code shows on these cases (benchmarks/bench_networks.py has the whole list)
-LANE_CHANGE = ("lane-change jump: SUMO's change onto the drawn lane at the start of the approach is "
-               "instantaneous, 3.5 m in one step of trajectories.parquet")
-CROSSINGS = ("the merged network's crossings keep link indices past the lot junction's new signal plan "
-             "(SUMO: 'Invalid linkIndex 27 in connection controlled by B1'): exit 2 with SUMO's lines on stderr")
-LEFTHAND = "left-hand traffic: at the takeover line a vehicle moves 3 m sideways (outside -> queuing)"
-GZ = "a .net.xml.gz or .rou.xml.gz is parsed as plain XML: refused as 'not a SUMO network' / 'does not load'"
-BEGIN = "the fleet departs from 0 s while the .sumocfg begins at 3600 s: trips measured from 10 s (trip_s 3737 s)"
-FLOWS = "flows with begin/end/period are not counted in background.loaded (0 of 100)"
-# (case, what it covers); a mark where today's code fails it, with its defects
+# (case, what it covers)
 SAMPLE = [
-    pytest.param("grid_traffic_light_1lane", id="traffic_lights", marks=_xfail(LANE_CHANGE)),
-    pytest.param("sidewalks_crossings_pedestrians", id="sidewalks_crossings", marks=_xfail(CROSSINGS)),
-    pytest.param("lefthand_grid_tl", id="lefthand", marks=_xfail(LANE_CHANGE, LEFTHAND)),
-    pytest.param("gz_both", id="gz_files", marks=_xfail(GZ)),
-    pytest.param("begin_3600", id="begin_3600", marks=_xfail(LANE_CHANGE, BEGIN)),
-    pytest.param("demand_bus_flows", id="bus_flows", marks=_xfail(LANE_CHANGE, FLOWS)),
-    pytest.param("bikelanes_grid_bicycles", id="bicycles", marks=_xfail(LANE_CHANGE)),
-    pytest.param("placement_rot90", id="rotated_placement", marks=_xfail(LANE_CHANGE)),
-    pytest.param("example_cross", id="sumo_example", marks=_xfail(LANE_CHANGE)),
+    pytest.param("grid_traffic_light_1lane", id="traffic_lights"),
+    pytest.param("sidewalks_crossings_pedestrians", id="sidewalks_crossings"),
+    pytest.param("lefthand_grid_tl", id="lefthand"),
+    pytest.param("gz_both", id="gz_files"),
+    pytest.param("begin_3600", id="begin_3600"),
+    pytest.param("demand_bus_flows", id="bus_flows"),
+    pytest.param("bikelanes_grid_bicycles", id="bicycles"),
+    pytest.param("placement_rot90", id="rotated_placement"),
+    pytest.param("example_cross", id="sumo_example"),
     pytest.param("dt_mismatch", id="step_length_refused"),
 ]
 NAMES = [p.values[0] for p in SAMPLE]
@@ -97,8 +87,6 @@ def test_the_openstreetmap_district_is_rebuilt_byte_for_byte(tmp_path) -> None:
 
 @pytest.mark.sumo
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="SUMO segfaults loading the merged network (priority junctions with "
-                                       "crossings: `sumo -n merged.net.xml` alone crashes; the district's own loads)")
 def test_the_openstreetmap_district_runs(tmp_path) -> None:
     """configs/osm_district.toml as a user runs it: every fleet vehicle parks, no body overlaps, no
     jump, the background counted and arrived (check.py's checks of a run folder)."""
@@ -107,6 +95,21 @@ def test_the_openstreetmap_district_runs(tmp_path) -> None:
                           timeout=300)
     assert done.returncode == 0, done.stderr[-500:]
     assert check_run(out) == []
+    results = json.loads((out / "summary.json").read_text())["results"]
+    assert results["sumo_teleports"] == 0 and results["scenario"]["background"]["persons"]["persons_jammed"] == 0
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_the_openstreetmap_district_alone_runs_its_hour_without_a_teleport() -> None:
+    """The district's own demand in SUMO alone for 3600 s: no car waits long enough to be teleported
+    and no pedestrian jams (its signal's programs are netconvert's, make_osm.py)."""
+    done = subprocess.run([str(sumo_binary("sumo")), "-c", "osm_district.sumocfg", "--end", "3600", "--no-step-log",
+                           "--duration-log.statistics"], cwd=OSM, capture_output=True, text=True, timeout=120)
+    printed = done.stdout + done.stderr
+    assert done.returncode == 0, printed[-500:]
+    assert "Teleporting" not in printed and " is jammed" not in printed, printed[-500:]
+    assert re.search(r"Vehicles:\n Inserted: 120.*\n Running: 0\n", printed), printed[-500:]
 
 
 def test_a_sideways_step_is_a_lane_change_and_a_fast_one_a_jump() -> None:

@@ -224,7 +224,7 @@ def check_run(out: Path) -> list[str]:
     else:
         reasons.append("no trajectories.parquet or spots.csv in --out")
     fleet = fleet_ids(out)
-    sumocfg = Path(cfg["base_dir"]) / cfg["scenario"]["sumocfg"] if cfg["scenario"].get("sumocfg") else None
+    sumocfg = config_path(cfg, cfg["scenario"]["sumocfg"]) if cfg["scenario"].get("sumocfg") else None
     if sumocfg is not None:
         reasons += through_the_lot(sumocfg, fleet)
         reasons += background_counts(sumocfg, r.get("scenario", {}).get("background", {}))
@@ -263,11 +263,19 @@ def fleet_ids(out: Path) -> set[str]:
     return ids
 
 
+def config_path(cfg: dict, value: str) -> Path:
+    """A path of a recorded config made absolute as the package makes it: relative to the config's
+    folder, or, starting with "@project/" (the defaults), to the project's folder."""
+    if value.startswith("@project/"):
+        return ROOT / value[len("@project/"):]
+    return Path(cfg["base_dir"]) / value
+
+
 def max_speed_mps(cfg: dict) -> float:
     """The fastest a fleet vehicle may move in the lot's frame: SUMO drives it in from the access road
     (scenario.access_speed_mps), it queues at v_ref, and a maneuver plays back at the speed of its
     stored samples (per_step: one sample per the paper's 0.1 s step; physical: its own time grid)."""
-    library = Path(cfg["base_dir"]) / cfg["maneuvers"]["library"]
+    library = config_path(cfg, cfg["maneuvers"]["library"])
     maneuver = 0.0
     for m in json.loads(library.read_text())["maneuvers"]:
         x, y, h, t = (np.asarray(m[k], dtype=float) for k in ("x", "y", "heading", "t_s"))

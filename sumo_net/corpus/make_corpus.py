@@ -2,8 +2,9 @@
 random networks (1-3 lanes; traffic lights, priority and right-before-left junctions; left-hand
 traffic; sidewalks, crossings and bicycle lanes), demand made by randomTrips.py (trips, routes,
 flows, pedestrians and person trips; cars, buses, trucks, bicycles), step lengths from 0.05 s to
-1 s, .sumocfg files with `begin` and `end`, gzipped files, several junctions and rotated
-placements, a few hand-made networks, and some of SUMO's own example scenarios (tools/game).
+1 s, .sumocfg files with `begin` and `end`, gzipped files, several junctions, the lot placed by
+the package's search (`scenario.placement = "auto"`, every case but those below) and at given turns,
+a few hand-made networks, and some of SUMO's own example scenarios (tools/game).
 
     python sumo_net/corpus/make_corpus.py [--out build/corpus] [--group G] [--case NAME] [--list]
 
@@ -24,14 +25,21 @@ import re
 import shutil
 import subprocess
 import sys
+import tomllib
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import sumo
 
+from fleetpark_cosim.config import ScenarioConfig, from_dict
+from fleetpark_cosim.layout import build_lot
+from fleetpark_cosim.scenario.errors import ScenarioError
+from fleetpark_cosim.scenario.netfile import NetInfo, read_net
+from fleetpark_cosim.scenario.placement_search import search_placement
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from freespace import LotShape, Network, origins_for, read_network, sites  # noqa: E402
+from freespace import junctions, origins_for, placement_at_turn  # noqa: E402
 
 SUMO_HOME = Path(sumo.SUMO_HOME)
 GAME = SUMO_HOME / "tools" / "game"
@@ -39,6 +47,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 DEFAULT_OUT = ROOT / "build" / "corpus"
 SPEED_MPS = 13.89                  # netgenerate's streets: 50 km/h
+MAX_SEARCHES = 4                   # junctions tried for room for the lot before one is taken unchecked
 # the lot's config in every case: the paper's lot with the town's roads (configs/town.toml)
 LOT_TOML = """[lot]
 lane_names = ["inner", "outer"]
@@ -51,7 +60,6 @@ always_occupied = [
     { section = "far", X = 21, Y = 1 },
 ]
 """
-SHAPE = LotShape(40.0, 50.0)
 
 
 # ---------------------------------------------------------------------------------------------- specs
@@ -158,13 +166,16 @@ class Demand:
 
 @dataclass(frozen=True)
 class Site:
-    """Where the lot joins: found by freespace.sites (where, rotations, the index-th fit), or given."""
+    """Where the lot joins (make_corpus._site): the index-th junction (freespace.junctions: inside
+    or on the fringe) where the package finds room for it, or a given junction. The lot is placed
+    by the package's search (placement "auto"), or turned by `rotation` at the nearest placement the
+    package's check accepts (freespace.placement_at_turn), or at a given placement."""
 
     where: str = "inside"
-    rotations: tuple[float, ...] = (0.0,)
     index: int = 0
+    rotation: float | None = None  # a placement turned by this much, written into the case
     junction: str = ""             # given: this junction ...
-    placement: tuple[float, ...] = ()   # ... and this placement (empty: the default)
+    placement: tuple[float, ...] = ()   # ... and this placement (empty: "auto")
 
 
 @dataclass(frozen=True)
@@ -198,7 +209,6 @@ GRID = NetSpec()
 GRID_WIDE = NetSpec(spacing_m=320.0)
 SPIDER = NetSpec("spider", junction_type="priority", size=6, spacing_m=160.0)
 RAND = NetSpec("rand", junction_type="priority", size=60, spacing_m=150.0, seed=3)
-ROT4 = (0.0, 90.0, 180.0, 270.0)
 
 
 def _cases() -> list[Case]:
@@ -210,69 +220,69 @@ def _cases() -> list[Case]:
             net = replace(GRID, lanes=lanes, junction_type=jt)
             add(Case(f"grid_{jt}_{lanes}lane", "grid", f"4 x 4 grid, 250 m blocks, {lanes} lane(s), {jt}, "
                      "lot at the junction nearest the centre", net))
-    add(Case("grid_fringe_corner", "grid", "grid, the lot outside the network at a corner junction",
-             GRID, site=Site("fringe", ROT4)))
+    add(Case("grid_fringe_corner", "grid", "grid, the lot at a corner junction",
+             GRID, site=Site("fringe")))
     add(Case("grid_fringe_second", "grid", "grid, the lot at another junction on the edge of the network",
-             GRID, site=Site("fringe", ROT4, index=2)))
+             GRID, site=Site("fringe", index=2)))
     add(Case("grid_turnarounds", "grid", "grid with U-turns at every junction (netgenerate's default)",
              replace(GRID, turnarounds=True)))
     for name, net, about in (
             ("spider_priority_1lane", SPIDER, "spider, 6 arms, 3 circles 160 m apart, priority"),
             ("spider_tl_2lane", replace(SPIDER, lanes=2, junction_type="traffic_light"), "spider, 2 lanes, signals"),
             ("spider_rbl_1lane", replace(SPIDER, junction_type="right_before_left"), "spider, right before left")):
-        add(Case(name, "spider", about + ", the lot at an inner junction", net, site=Site("inside", ROT4)))
+        add(Case(name, "spider", about + ", the lot at an inner junction", net, site=Site()))
     add(Case("spider_fringe", "spider", "spider, the lot at a junction on the outer circle", SPIDER,
-             site=Site("fringe", ROT4)))
+             site=Site("fringe")))
     for name, net, site, about in (
-            ("rand_priority_a", RAND, Site("inside", ROT4), "random network (60 iterations), priority"),
-            ("rand_priority_b", RAND, Site("inside", ROT4, index=1), "the same network, another junction"),
-            ("rand_tl_2lane", replace(RAND, lanes=2, junction_type="traffic_light", seed=4), Site("inside", ROT4),
+            ("rand_priority_a", RAND, Site(), "random network (60 iterations), priority"),
+            ("rand_priority_b", RAND, Site(index=1), "the same network, another junction"),
+            ("rand_tl_2lane", replace(RAND, lanes=2, junction_type="traffic_light", seed=4), Site(),
              "random network, 2 lanes, signals"),
-            ("rand_rbl", replace(RAND, junction_type="right_before_left", seed=5), Site("inside", ROT4),
+            ("rand_rbl", replace(RAND, junction_type="right_before_left", seed=5), Site(),
              "random network, right before left"),
-            ("rand_fringe_default_origins", RAND, Site("fringe", ROT4),
+            ("rand_fringe_default_origins", RAND, Site("fringe"),
              "random network, lot on the fringe, no origins given (every fringe edge)")):
         add(Case(name, "random", about, net, site=site,
                  origins="fringe" if "default_origins" in name else "listed"))
     add(Case("rand_large", "random", "random network of 400 junctions, 450 background vehicles (the benchmark's)",
              NetSpec("rand", junction_type="priority", size=400, spacing_m=100.0, seed=7),
-             (Demand(period_s=600 / 450, end_s=600.0, min_distance_m=500.0),), Site("inside", ROT4),
+             (Demand(period_s=600 / 450, end_s=600.0, min_distance_m=500.0),), Site(),
              vehicles=24, max_sim_time_s=3600.0))
     # left-hand traffic
     for name, net in (("lefthand_grid_tl", replace(GRID, lefthand=True)),
                       ("lefthand_grid_priority_2lane", replace(GRID, lefthand=True, lanes=2, junction_type="priority")),
                       ("lefthand_spider", replace(SPIDER, lefthand=True)),
                       ("lefthand_rand", replace(RAND, lefthand=True))):
-        add(Case(name, "lefthand", f"{name.split('_')[1]} network with --lefthand", net, site=Site("inside", ROT4)))
+        add(Case(name, "lefthand", f"{name.split('_')[1]} network with --lefthand", net, site=Site()))
     # sidewalks, crossings, pedestrians
     walk = replace(GRID, sidewalks=True, crossings=True)
     add(Case("sidewalks_crossings_grid", "pedestrians", "grid with --sidewalks.guess --crossings.guess, cars only",
-             walk, site=Site("inside", ROT4)))
+             walk, site=Site()))
     add(Case("sidewalks_crossings_pedestrians", "pedestrians", "the same grid with walking pedestrians "
              "(randomTrips --pedestrians)", walk,
              (Demand(), Demand("pedestrians", period_s=8.0, persons="pedestrians", min_distance_m=200.0)),
-             Site("inside", ROT4)))
+             Site()))
     add(Case("sidewalks_crossings_persontrips", "pedestrians", "priority grid with sidewalks, crossings and "
              "person trips (randomTrips --persontrips)", replace(walk, junction_type="priority"),
              (Demand(), Demand("persons", period_s=8.0, persons="persontrips", min_distance_m=200.0)),
-             Site("inside", ROT4)))
+             Site()))
     add(Case("sidewalks_only_grid", "pedestrians", "grid with sidewalks but no crossings",
-             replace(GRID, sidewalks=True), site=Site("inside", ROT4)))
+             replace(GRID, sidewalks=True), site=Site()))
     add(Case("sidewalks_crossings_rand", "pedestrians", "random network with sidewalks and crossings, signals",
              replace(RAND, sidewalks=True, crossings=True, junction_type="traffic_light"),
              (Demand(), Demand("pedestrians", period_s=10.0, persons="pedestrians", min_distance_m=200.0)),
-             Site("inside", ROT4)))
+             Site()))
     add(Case("pedestrians_no_sidewalks", "pedestrians", "pedestrians on a grid without sidewalks (they walk on "
              "the road lanes)", GRID, (Demand(), Demand("pedestrians", period_s=10.0, persons="pedestrians"))))
     # bicycle lanes and bicycles
     bike = replace(GRID, bikelanes=True, junction_type="priority")
-    add(Case("bikelanes_grid", "bicycles", "grid with --bikelanes.guess, cars only", bike, site=Site("inside", ROT4)))
+    add(Case("bikelanes_grid", "bicycles", "grid with --bikelanes.guess, cars only", bike, site=Site()))
     add(Case("bikelanes_grid_bicycles", "bicycles", "the same grid with bicycle trips", bike,
-             (Demand(), Demand("bicycles", period_s=8.0, vehicle_class="bicycle")), Site("inside", ROT4)))
+             (Demand(), Demand("bicycles", period_s=8.0, vehicle_class="bicycle")), Site()))
     add(Case("bikelanes_sidewalks_grid", "bicycles", "grid with bicycle lanes, sidewalks and crossings, mixed demand",
              replace(bike, sidewalks=True, crossings=True, junction_type="traffic_light"),
              (Demand(), Demand("bicycles", period_s=10.0, vehicle_class="bicycle"),
-              Demand("pedestrians", period_s=10.0, persons="pedestrians", min_distance_m=200.0)), Site("inside", ROT4)))
+              Demand("pedestrians", period_s=10.0, persons="pedestrians", min_distance_m=200.0)), Site()))
     add(Case("bicycles_no_bikelanes", "bicycles", "bicycles sharing the road lanes of a grid",
              demand=(Demand(), Demand("bicycles", period_s=8.0, vehicle_class="bicycle"))))
     # step lengths
@@ -319,13 +329,13 @@ def _cases() -> list[Case]:
     add(Case("gz_routes", "gzip", "the demand as .rou.xml.gz", gz_routes=True))
     add(Case("gz_both", "gzip", "network and demand gzipped, pedestrians on sidewalks",
              walk, (Demand(), Demand("pedestrians", period_s=10.0, persons="pedestrians", min_distance_m=200.0)),
-             Site("inside", ROT4), gz_net=True, gz_routes=True))
+             Site(), gz_net=True, gz_routes=True))
     # placements
     for rot in (90.0, 180.0, 270.0, 30.0, 315.0, 135.0):
         add(Case(f"placement_rot{rot:g}", "placement", f"grid of 320 m blocks, the lot turned by {rot:g} degrees",
-                 GRID_WIDE, site=Site("inside", (rot,))))
-    add(Case("placement_default_second", "placement", "grid of 320 m blocks, default placement at the second "
-             "junction from the centre", GRID_WIDE, site=Site("inside", (0.0,), index=1)))
+                 GRID_WIDE, site=Site(rotation=rot)))
+    add(Case("placement_default_second", "placement", "grid of 320 m blocks, the default placement (auto) at "
+             "the second junction from the centre", GRID_WIDE, site=Site(index=1)))
     add(Case("placement_over_street", "placement", "a placement with the lot over a street",
              GRID_WIDE, site=Site(junction="B1", placement=(420.0, 325.0, 0.0)),
              expect=("refused",), refusal=r"placement.*lies over the street edge"))
@@ -346,18 +356,18 @@ def _cases() -> list[Case]:
                         ("grid6", "grid6 (signal programs in an additional file)"),
                         ("cross", "cross, one signalised crossing (its signal program in an additional file)")):
         add(Case(f"example_{name}", "examples", f"SUMO's {about}; cars by randomTrips", Example(name), cars,
-                 Site("inside", ROT4), max_sim_time_s=3600.0))
+                 Site(), max_sim_time_s=3600.0))
     add(Case("example_square_programs", "examples", "square with its signal programs (an additional file) "
-             "for the junction the lot joins", Example("square", programs=True), cars, Site("inside", ROT4), max_sim_time_s=3600.0))
+             "for the junction the lot joins", Example("square", programs=True), cars, Site(), max_sim_time_s=3600.0))
     add(Case("example_bs3d_fringe_origins", "examples", "Braunschweig with no origins given (every fringe edge)",
-             Example("bs3d"), cars, Site("inside", ROT4), origins="fringe", max_sim_time_s=3600.0))
+             Example("bs3d"), cars, Site(), origins="fringe", max_sim_time_s=3600.0))
     add(Case("example_A10KW_fringe_origins", "examples", "the A10 network with no origins given (its fringe "
-             "has cycleways and footways)", Example("A10KW"), cars, Site("inside", ROT4), origins="fringe",
+             "has cycleways and footways)", Example("A10KW"), cars, Site(), origins="fringe",
              max_sim_time_s=3600.0))
     add(Case("example_cross_step_0.2", "examples", "cross at its own step length 0.2 s", Example("cross"),
-             cars, Site("inside", ROT4), dt_s=0.2, expect=("ok", "refused"), refusal=r"dt_s|step", max_sim_time_s=3600.0))
+             cars, Site(), dt_s=0.2, expect=("ok", "refused"), refusal=r"dt_s|step", max_sim_time_s=3600.0))
     add(Case("example_bs3d_compare_no_fleet", "examples", "Braunschweig with the run without the fleet "
-             "(scenario.compare_no_fleet = true)", Example("bs3d"), cars, Site("inside", ROT4),
+             "(scenario.compare_no_fleet = true)", Example("bs3d"), cars, Site(),
              compare_no_fleet=True, max_sim_time_s=3600.0))
     return c
 
@@ -455,26 +465,51 @@ def _copy_example(example: Example, folder: Path) -> tuple[Path, list[Path]]:
     return net, programs
 
 
-def _site(case: Case, net: Network, net_path: Path) -> tuple[str, tuple[float, ...]]:
-    """(junction, placement or () for the default placement). Where the default arrangement fits
-    nowhere (its egress road runs close beside a street with a sidewalk), the lot is moved farther
-    from the junction (an explicit placement). Where the case lists origins, only junctions some
-    fringe edge for cars leads to."""
+def _case_config(case: Case, junction: str, folder: Path) -> ScenarioConfig:
+    """The case's config (as case.toml has it) with the lot at `junction`, placed by "auto"."""
+    return from_dict(tomllib.loads(_toml(case, junction, (), [])), base_dir=str(folder))
+
+
+def _place(case: Case, folder: Path, net: NetInfo, junction: str) -> tuple[float, ...] | None:
+    """The placement to write for the lot at `junction` if the package finds it free: () for "auto"
+    where its search finds a place, or the nearest placement at the case's turn its check accepts
+    (freespace.placement_at_turn); None where there is none."""
+    cfg = _case_config(case, junction, folder)
+    lot = build_lot(cfg.lot)
+    if case.site.rotation is not None:
+        frame = placement_at_turn(cfg, lot, net, junction, case.site.rotation)
+        return None if frame is None else (frame.x_m, frame.y_m, frame.rotation_deg)
+    try:
+        search_placement(cfg, lot, net, junction)
+    except ScenarioError:
+        return None
+    return ()
+
+
+def _site(case: Case, folder: Path, net: NetInfo) -> tuple[str, tuple[float, ...]]:
+    """(junction, placement to write; () for "auto"). Given, or of freespace.junctions (where) that
+    a fringe edge for cars leads to (where the case lists origins found here), the index-th where
+    the lot fits (_place) among the first MAX_SEARCHES. If fewer of them have room for it, the
+    index-th of them all with placement "auto": its run then shows the package's refusal."""
     if case.site.junction:
         return case.site.junction, case.site.placement
-    accept = None
+    candidates = junctions(net, case.site.where)
     if case.origins == "listed" and not case.origin_edges:
-        def accept(j: str) -> bool:
-            return bool(origins_for(net, net_path, j))
-    for shape in (SHAPE, replace(SHAPE, clearance_m=25.0), replace(SHAPE, clearance_m=40.0)):
-        found = sites(net, case.site.where, case.site.rotations, shape, limit=case.site.index + 1, accept=accept)
-        if len(found) > case.site.index:
-            junction, placement = found[case.site.index]
-            if placement[2] == 0.0 and shape == SHAPE:  # the default placement: not written
-                return junction, ()
-            return junction, placement
-    raise RuntimeError(f"{case.name}: the lot fits at no {case.site.where} junction of its network "
-                       f"(rotations {case.site.rotations})")
+        candidates = [j for j in candidates if origins_for(net, j)]
+    if len(candidates) <= case.site.index:
+        raise RuntimeError(f"{case.name}: its network has {len(candidates)} {case.site.where} junction(s) "
+                           f"a car can reach, not {case.site.index + 1}")
+    fitting = 0
+    for j in candidates[:MAX_SEARCHES]:
+        placement = _place(case, folder, net, j)
+        if placement is not None:
+            fitting += 1
+            if fitting > case.site.index:
+                return j, placement
+    if case.site.rotation is not None:
+        raise RuntimeError(f"{case.name}: no placement turned by {case.site.rotation:g} degrees fits at the "
+                           f"first {MAX_SEARCHES} junctions")
+    return candidates[case.site.index], ()
 
 
 def _sumocfg(case: Case, net: str, routes: list[str], additional: list[str], step_s: float) -> str:
@@ -501,7 +536,7 @@ def _toml(case: Case, junction: str, placement: tuple[float, ...], origins: list
     if origins:
         sc.append("origins = [" + ", ".join(f'{{ edge = "{e}" }}' for e in origins) + "]")
     if placement:
-        sc.append(f"placement = [{placement[0]:g}, {placement[1]:g}, {placement[2]:g}]")
+        sc.append("placement = [" + ", ".join(f"{v:.10g}" for v in placement) + "]")
     sc += [f"compare_no_fleet = {str(case.compare_no_fleet).lower()}", 'build_dir = "merged"']
     timing = [f"dt_s = {case.dt_s:g}", f"max_sim_time_s = {case.max_sim_time_s:g}"]
     if case.playback != "per_step":
@@ -517,8 +552,18 @@ def _toml(case: Case, junction: str, placement: tuple[float, ...], origins: list
                       'one_lane = "inner"', "", "[scenario]", *sc, "", "[run]", "seed = 1", 'out_dir = "runs"', ""])
 
 
-def write_case(case: Case, out: Path, nets: dict[str, Path] | None = None) -> Path:
-    """Write one case's folder into `out` (replacing it); `nets` caches built networks by spec."""
+@dataclass
+class BuildCache:
+    """What cases on the same network share while a corpus is written: the networks built (by
+    their spec) and the sites chosen on them (by spec and Site: junction and placement)."""
+
+    nets: dict[str, Path] = field(default_factory=dict)
+    sites: dict[str, tuple[str, tuple[float, ...]]] = field(default_factory=dict)
+
+
+def write_case(case: Case, out: Path, cache: BuildCache | None = None) -> Path:
+    """Write one case's folder into `out` (replacing it)."""
+    cache = cache if cache is not None else BuildCache()
     folder = out / case.name
     if folder.exists():
         shutil.rmtree(folder)
@@ -529,18 +574,20 @@ def write_case(case: Case, out: Path, nets: dict[str, Path] | None = None) -> Pa
         net_path, additional = _copy_example(case.net, folder)
     else:
         key = case.net.key()
-        cached = (nets or {}).get(key)
+        cached = cache.nets.get(key)
         net_path = folder / "net.net.xml"
         if cached is not None:
             shutil.copyfile(cached, net_path)
         else:
             _build_net(case.net, folder)
-            if nets is not None:
-                nets[key] = _keep(net_path, out)
+            cache.nets[key] = _keep(net_path, out)
     routes = [_build_demand(d, net_path, folder) for d in case.demand]
-    net = read_network(net_path)
-    junction, placement = _site(case, net, net_path)
-    origins = list(case.origin_edges) or (origins_for(net, net_path, junction) if case.origins == "listed" else [])
+    net = read_net(net_path)
+    site_key = json.dumps([case.net.key(), case.site.__dict__, case.origins, case.origin_edges])
+    if site_key not in cache.sites:
+        cache.sites[site_key] = _site(case, folder, net)
+    junction, placement = cache.sites[site_key]
+    origins = list(case.origin_edges) or (origins_for(net, junction) if case.origins == "listed" else [])
     if case.gz_net and not net_path.name.endswith(".gz"):
         net_path = _gzip(net_path)
     if case.gz_routes:
@@ -552,7 +599,7 @@ def write_case(case: Case, out: Path, nets: dict[str, Path] | None = None) -> Pa
     (folder / "case.toml").write_text(_toml(case, junction, placement, origins))
     meta = {"name": case.name, "group": case.group, "about": case.about, "expect": list(case.expect),
             "refusal": case.refusal, "junction": junction, "placement": list(placement), "origins": origins,
-            "junctions": len(net.junctions), "edges": len(net.streets)}
+            "junctions": len(net.junctions), "edges": len(net.edges)}
     (folder / "case.json").write_text(json.dumps(meta, indent=2) + "\n")
     return folder
 
@@ -584,9 +631,9 @@ def write_corpus(out: Path = DEFAULT_OUT, groups: list[str] | None = None,
                  names: list[str] | None = None) -> list[Path]:
     """Write the selected cases' folders into `out`; return them in corpus order."""
     out.mkdir(parents=True, exist_ok=True)
-    nets: dict[str, Path] = {}
+    cache = BuildCache()
     try:
-        return [write_case(case, out, nets) for case in select(groups, names)]
+        return [write_case(case, out, cache) for case in select(groups, names)]
     finally:
         shutil.rmtree(out / ".nets", ignore_errors=True)
 

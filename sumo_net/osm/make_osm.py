@@ -5,8 +5,10 @@ The source is SUMO's own copy of an OpenStreetMap import of Braunschweig's centr
 (`$SUMO_HOME/tools/game/bs3d/bs.net.xml`, shipped with the eclipse-sumo package; its nodes keep
 their OpenStreetMap ids). netconvert cuts the district out of it (`--keep-edges.in-boundary`),
 keeps the streets cars may use and the largest connected part, guesses sidewalks, crossings and
-signals, and randomTrips.py makes the demand. docs/scenarios.md, "From OpenStreetMap to your
-lot", walks through it; configs/osm_district.toml attaches the lot.
+signals, gives the signal netconvert's own programs (the source's are a game's: one direction
+green for 995 s until the player switches), and randomTrips.py makes the demand.
+docs/scenarios.md, "From OpenStreetMap to your lot", walks through it; configs/osm_district.toml
+attaches the lot.
 
     python sumo_net/osm/make_osm.py [--out DIR]
 """
@@ -36,6 +38,7 @@ NETCONVERT = [
     "--sidewalks.guess", "true",               # sidewalks on streets up to 50 km/h
     "--crossings.guess", "true",               # crossings where sidewalks meet
     "--tls.guess-signals", "true",             # OpenStreetMap's signal nodes around a junction: one signal
+    "--tls.rebuild", "true",                   # netconvert's own fixed-time plans: the source's hold a green 995 s
     "--no-turnarounds.except-deadend", "true",
 ]
 CARS = ["--seed", "13", "--begin", "0", "--end", "600", "--period", "5", "--vclass", "passenger",

@@ -20,6 +20,7 @@
 
     <tls_building>
         <tls.guess-signals value="true"/>
+        <tls.rebuild value="true"/>
     </tls_building>
 
     <edge_removal>
@@ -2742,40 +2743,36 @@
     </edge>
 
     <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="0" offset="0">
-        <phase duration="4"  state="rrryyuuuuurrryyuuuuurrrrrrrr"/>
-        <phase duration="2"  state="rrrrruuuuurrrrruuuuurrrrrrrr"/>
-        <phase duration="995" state="rrrrrgGGggrrrrrgGGggGGrrGGrr"/>
+        <phase duration="37" state="rrrrrgGGggrrrrrgGGggGGrrGGrr"/>
         <phase duration="5"  state="rrrrrgGGggrrrrrgGGggrrrrrrrr"/>
         <phase duration="3"  state="rrrrryyyyyrrrrryyyyyrrrrrrrr"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrGGGGGGGG"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrrrrrrrrr"/>
-    </tlLogic>
-    <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="1" offset="0">
-        <phase duration="4"  state="rrrrryyyuurrrrryyyuurrrrrrrr"/>
-        <phase duration="2"  state="rrrrrrrrrrrrrrrrrrrrrrrrrrrr"/>
-        <phase duration="995" state="rrrrrrrrggrrrrrrrrggGGrGGGrG"/>
-        <phase duration="5"  state="rrrrrrrrggrrrrrrrrggrrrrrrrr"/>
-        <phase duration="3"  state="rrrrrrrryyrrrrrrrryyrrrrrrrr"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrGGGGGGGG"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrrrrrrrrr"/>
-    </tlLogic>
-    <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="2" offset="0">
-        <phase duration="4"  state="uuuuurrryyuuuuurrryyrrrrrrrr"/>
-        <phase duration="2"  state="uuuuurrrrruuuuurrrrrrrrrrrrr"/>
-        <phase duration="995" state="gGGggrrrrrgGGggrrrrrrrGGrrGG"/>
+        <phase duration="37" state="gGGggrrrrrgGGggrrrrrrrGGrrGG"/>
         <phase duration="5"  state="gGGggrrrrrgGGggrrrrrrrrrrrrr"/>
         <phase duration="3"  state="yyyyyrrrrryyyyyrrrrrrrrrrrrr"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrGGGGGGGG"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrrrrrrrrr"/>
+    </tlLogic>
+    <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="1" offset="0">
+        <phase duration="37" state="rrrrrgGGggrrrrrgGGggGGrrGGrr"/>
+        <phase duration="5"  state="rrrrrgGGggrrrrrgGGggrrrrrrrr"/>
+        <phase duration="3"  state="rrrrryyyyyrrrrryyyyyrrrrrrrr"/>
+        <phase duration="37" state="gGGggrrrrrgGGggrrrrrrrGGrrGG"/>
+        <phase duration="5"  state="gGGggrrrrrgGGggrrrrrrrrrrrrr"/>
+        <phase duration="3"  state="yyyyyrrrrryyyyyrrrrrrrrrrrrr"/>
+    </tlLogic>
+    <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="2" offset="0">
+        <phase duration="37" state="rrrrrgGGggrrrrrgGGggGGrrGGrr"/>
+        <phase duration="5"  state="rrrrrgGGggrrrrrgGGggrrrrrrrr"/>
+        <phase duration="3"  state="rrrrryyyyyrrrrryyyyyrrrrrrrr"/>
+        <phase duration="37" state="gGGggrrrrrgGGggrrrrrrrGGrrGG"/>
+        <phase duration="5"  state="gGGggrrrrrgGGggrrrrrrrrrrrrr"/>
+        <phase duration="3"  state="yyyyyrrrrryyyyyrrrrrrrrrrrrr"/>
     </tlLogic>
     <tlLogic id="cluster_104171179_28142770_28298581_28298587" type="static" programID="3" offset="0">
-        <phase duration="4"  state="yyyuurrrrryyyuurrrrrrrrrrrrr"/>
-        <phase duration="2"  state="rrruurrrrrrrruurrrrrrrrrrrrr"/>
-        <phase duration="995" state="rrrggrrrrrrrrggrrrrrrGGGrGGG"/>
-        <phase duration="5"  state="rrrggrrrrrrrrggrrrrrrrrrrrrr"/>
-        <phase duration="3"  state="rrryyrrrrrrrryyrrrrrrrrrrrrr"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrGGGGGGGG"/>
-        <phase duration="5"  state="rrrrrrrrrrrrrrrrrrrrrrrrrrrr"/>
+        <phase duration="37" state="rrrrrgGGggrrrrrgGGggGGrrGGrr"/>
+        <phase duration="5"  state="rrrrrgGGggrrrrrgGGggrrrrrrrr"/>
+        <phase duration="3"  state="rrrrryyyyyrrrrryyyyyrrrrrrrr"/>
+        <phase duration="37" state="gGGggrrrrrgGGggrrrrrrrGGrrGG"/>
+        <phase duration="5"  state="gGGggrrrrrgGGggrrrrrrrrrrrrr"/>
+        <phase duration="3"  state="yyyyyrrrrryyyyyrrrrrrrrrrrrr"/>
     </tlLogic>
 
     <junction id="1356130728" type="priority" x="588.42" y="622.10" incLanes="23209601#3_0 23209601#3_1 23209601#3_2" intLanes=":1356130728_0_0 :1356130728_0_1" shape="588.40,625.31 588.99,616.93 588.34,616.90 588.14,625.29">
