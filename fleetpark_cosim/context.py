@@ -12,7 +12,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .controller import Replanned, maneuver_start_s, queue_reference_offset, queue_shape
+from .agents import Replanned, queue_reference_offset
+from .controller import maneuver_start_s, queue_shape
 from .config import (ArrivalConfig, ConfigError, DeadlockConfig, DemandConfig, PolicyConfig, RunConfig,
                      ScenarioConfig)
 from .geometry import Pose2D

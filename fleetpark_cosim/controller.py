@@ -23,24 +23,27 @@ AND/OR operations per vehicle.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
 
+from .agents import (Agent, ManeuverLeg, ManeuverPlan, OutletLeg, Replanned, StandLeg, commands_of, leaving_agent,
+                     parking_legs, queue_reference_offset, set_command)
 from .allocation import AssignmentRequest, LotState, SpotPolicy
-from .commands import CommandKind, VehicleCommand
+from .commands import VehicleCommand
 from .config import ScenarioConfig
-from .deadlock import CentralOrder, plan_order, step_order
+from .deadlock import CentralOrder, next_move_clear, plan_order
+from .departures import ExitManeuvers, leaving_legs, leaving_priority
 from .frames import Event, EventKind, Mode, Rule
 from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
-from .layout import LaneId, LanePath, Lot, ParkPose, Spot, point_ahead
+from .layout import LaneId, Lot, ParkPose, Spot, point_ahead
 
 OTHER_POSE = {ParkPose.FORWARD: ParkPose.REVERSE, ParkPose.REVERSE: ParkPose.FORWARD}
 # Plain values of the hot loop (an Enum's .value is a descriptor call).
 _QUEUING, _MANEUVERING, _PARKED = Mode.QUEUING, Mode.MANEUVERING, Mode.PARKED
-_ON_LANE, _AT_POSE, _PARKED_CMD = CommandKind.ON_LANE, CommandKind.AT_POSE, CommandKind.PARKED
 _QUEUE_BODY, _QUEUE_MANEUVER = Rule.QUEUE_BODY.value, Rule.QUEUE_MANEUVER.value
 _MANEUVER_BODY, _MANEUVER_MANEUVER = Rule.MANEUVER_BODY.value, Rule.MANEUVER_MANEUVER.value
 RESOLUTIONS = ("proceed", "alternative", "replan", "central")  # the values deadlock.resolve may list
@@ -53,165 +56,8 @@ class ManeuverSource(Protocol):
     def placed(self, spot: Spot, lane: LaneId, pose: ParkPose) -> tuple[np.ndarray, ManeuverFootprints]:
         """Playback poses (M, 3), world rear axle, and their footprints for a library maneuver."""
 
-    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> "Replanned":
+    def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> Replanned:
         """A new maneuver from `start` avoiding `obstacles` (world polygons), or the reason there is none."""
-
-
-@dataclass(frozen=True)
-class Replanned:
-    """The answer of an online re-plan: playback poses and footprints, or why not."""
-
-    poses: np.ndarray | None
-    footprints: ManeuverFootprints | None
-    reason: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.poses is not None
-
-
-@dataclass(slots=True)
-class ManeuverPlan:
-    poses: np.ndarray            # (M, 3) world rear-axle poses, one per step
-    footprints: ManeuverFootprints
-    k: int = 0                   # current sample
-    # the rows as Python floats, made poses only when asked for (a run without a run folder
-    # or recording reads few of them)
-    _rows: list[list[float]] = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
-        self._rows = np.asarray(self.poses, dtype=float).tolist()
-
-    def pose(self) -> Pose2D:
-        """The rear-axle pose of the current sample."""
-        x, y, h = self._rows[self.k]
-        return Pose2D(x, y, h)
-
-    @property
-    def finished(self) -> bool:
-        return self.k >= len(self.poses) - 1
-
-
-@dataclass(frozen=True, slots=True)
-class LaneLeg:
-    """Drive along a lane path from s_from to s_to (eq. 1; arc lengths of the reference point)."""
-
-    path: LanePath
-    footprints: PathFootprints
-    s_from: float
-    s_to: float
-
-
-@dataclass(frozen=True, slots=True)
-class ManeuverLeg:
-    """Replay a library maneuver into `spot` from its lane (the agent's pose choice, which a
-    deadlock resolution may change)."""
-
-    spot: Spot
-
-
-@dataclass(frozen=True, slots=True)
-class StandLeg:
-    """Stand in `spot`: parked."""
-
-    spot: Spot
-
-
-@dataclass(frozen=True, slots=True)
-class ExitLeg:
-    """Replay the exit maneuver out of `spot` onto the lane (departures.py); the spot is free for
-    allocation from sample `free_k` on, the first at which the body is out of the spot."""
-
-    spot: Spot
-    poses: np.ndarray
-    footprints: ManeuverFootprints
-    free_k: int
-
-
-@dataclass(frozen=True, slots=True)
-class OutletLeg:
-    """Past the outlet: the vehicle leaves the lot (the simulator drives it on)."""
-
-
-Leg = LaneLeg | ManeuverLeg | StandLeg | ExitLeg | OutletLeg
-
-
-def parking_legs(lane_path: LanePath, footprints: PathFootprints, s0: float, s_start: float,
-                 spot: Spot) -> tuple[Leg, ...]:
-    """An arriving vehicle's life in the lot: along its lane to the maneuver start, the maneuver, parked."""
-    return (LaneLeg(lane_path, footprints, s0, s_start), ManeuverLeg(spot), StandLeg(spot))
-
-
-@dataclass(slots=True)
-class Agent:
-    """A vehicle in the lot (the set A(k) of the paper).
-
-    Its life is a sequence of legs (`legs`, the current one `leg_index`); the fields below them
-    hold the current leg's state for the per-step rules: on a lane leg its path, footprints, arc
-    length s and the leg's end s_start; on a maneuver leg its plan.
-    """
-
-    vehicle_id: str
-    index: int                   # arrival order (the priority, see `priority`)
-    lane: LaneId
-    pose_choice: ParkPose
-    spot: Spot
-    lane_path: LanePath
-    path: PathFootprints
-    s: float                     # arc length of the queuing reference point along the lane path
-    s_start: float               # where the maneuver starts
-    ref_offset: float            # rear axle -> queuing reference point, along the heading (m)
-    mode: Mode = Mode.QUEUING
-    plan: ManeuverPlan | None = None
-    yielding: bool = False
-    yield_rule: str = ""
-    wait_steps: int = 0
-    alternative_used: bool = False
-    replanned: bool = False
-    maneuver_start_s: float | None = None
-    priority: float = 0.0        # lower goes first: the arrival index, unless a deadlock resolution raised it
-    moved_m: float = 0.0         # how far it moved along its lane in the last step (0 while yielding)
-    legs: tuple[Leg, ...] = ()
-    leg_index: int = 0
-    cmd: VehicleCommand | None = None  # its command, set anew every step (commands.py)
-    leaving: bool = False        # on its way out of the lot (departures.py)
-    free_k: int = -1             # leaving: the exit sample from which its spot is free
-    exit_start_s: float | None = None  # leaving: when its exit maneuver first moved
-    _pose_cache: tuple[float, Pose2D] | None = None
-    # (B, D) of the queuing body at s = _cells_s: a vehicle that yields keeps its cells for many steps
-    _cells_s: float = math.nan
-    _cells: tuple[int, int] = (0, 0)
-
-    def body_bits(self) -> int:
-        if self.mode is _MANEUVERING:
-            assert self.plan is not None
-            return self.plan.footprints.body[self.plan.k]
-        return self.path.body(self.path.index(self.s))
-
-    def queue_cells(self, preview_m: float) -> tuple[int, int]:
-        """(B, D) of a queuing vehicle: its body, and its body swept over the next preview_m of its
-        lane, capped at the maneuver start (eq. 5)."""
-        s = self.s
-        if s == self._cells_s:
-            return self._cells
-        end = s + preview_m
-        cells = self.path.body_and_reach(s, end if end < self.s_start else self.s_start)
-        self._cells_s, self._cells = s, cells
-        return cells
-
-    def pose(self) -> Pose2D:
-        """The rear-axle pose (world frame)."""
-        if self.mode is _MANEUVERING or self.mode is _PARKED:
-            assert self.plan is not None
-            return self.plan.pose()
-        if self._pose_cache is not None and self._pose_cache[0] == self.s:
-            return self._pose_cache[1]
-        pose = Pose2D(*self.lane_path.pose_ahead_scalar(self.s, -self.ref_offset))
-        self._pose_cache = (self.s, pose)
-        return pose
-
-    def __post_init__(self) -> None:
-        self.cmd = VehicleCommand(self.vehicle_id, _ON_LANE, self.lane_path, self.s, -self.ref_offset)
 
 
 @dataclass(slots=True)
@@ -228,21 +74,31 @@ class StepOutcome:
     reach_bits: int = 0          # union of D / D_M of the vehicles checked this step (for the recorder)
     reserved_bits: int = 0       # union of reserved B_M
     body_bits: int = 0
+    # (vehicle, remaining poses) of each vehicle a deadlock resolution set on a maneuver this step: a new
+    # maneuver or exit, a central order's driver, a vehicle that proceeded into its maneuver (the recorder)
+    resolved_plans: tuple[tuple[str, np.ndarray], ...] = ()
 
 
 class Controller:
-    """Owns A(k) and applies allocation, the yield rules and deadlock resolution."""
+    """Owns A(k) and applies allocation, the yield rules and deadlock resolution.
+
+    Its vehicles change only here: the loop admits arrivals (`admit`) and asks departures
+    (`request_departure`), and reads the rest from each step's outcome; the central order
+    (deadlock/central.py) reads the vehicles and says whether a move is clear, and the controller moves them.
+    """
 
     def __init__(self, cfg: ScenarioConfig, lot: Lot, grid: Grid, paths: dict[LaneId, PathFootprints],
-                 maneuvers: ManeuverSource, policy: SpotPolicy, lot_state: LotState) -> None:
+                 maneuvers: ManeuverSource, policy: SpotPolicy, lot_state: LotState,
+                 exits: ExitManeuvers | None = None) -> None:
         self.cfg = cfg
         self.lot = lot
         self.grid = grid
         self.paths = paths
         self.maneuvers = maneuvers
+        self.exits = exits                      # only where vehicles leave (departures.py)
         self.policy = policy
         self.lot_state = lot_state
-        self.agents: list[Agent] = []          # active vehicles, in priority order
+        self._agents: list[Agent] = []          # active vehicles, in priority order
         self.ref_offset = queue_reference_offset(cfg)
         self.step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
         self.preview_m = cfg.grid.preview_steps * self.step_m
@@ -260,7 +116,26 @@ class Controller:
         self._order: CentralOrder | None = None  # a running "central" resolution (deadlock/central.py)
         # cells of bodies the controller does not move but its vehicles must keep clear of: vehicles
         # SUMO drives on the exit road past the outlet, inside a wider network (scenario/cosim.py); 0 alone
-        self.outside_bits = 0
+        self._outside_bits = 0
+
+    @property
+    def agents(self) -> Sequence[Agent]:
+        """The active vehicles in priority order (a copy: they change only through the controller)."""
+        return tuple(self._agents)
+
+    def set_outside_bits(self, bits: int) -> None:
+        """The grid cells of bodies the controller does not move, for the steps to come (0: none)."""
+        self._outside_bits = bits
+
+    def active_waits_s(self) -> dict[str, float]:
+        """How long each vehicle still active has yielded so far (s), by vehicle id."""
+        dt = self.cfg.timing.dt_s
+        return {a.vehicle_id: round(a.wait_steps * dt, 9) for a in self._agents}
+
+    def maneuver_poses(self, agent: Agent) -> np.ndarray:
+        """The playback poses of the library maneuver the vehicle drives into its spot (from its lane, in
+        its pose choice)."""
+        return self.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)[0]
 
     # ------------------------------------------------------------------ admission
     def admit(self, vehicle_id: str, index: int, lane: LaneId, pose: ParkPose, s0: float,
@@ -277,8 +152,8 @@ class Controller:
         agent = Agent(vehicle_id, index, lane, pose, spot, lane_path, path, s0, s_start, self.ref_offset,
                       legs=parking_legs(lane_path, path, s0, s_start, spot))
         agent.priority = float(index)
-        self.agents.append(agent)
-        self.agents.sort(key=_by_priority)
+        self._agents.append(agent)
+        self._agents.sort(key=_by_priority)
         event = Event(t_s, vehicle_id, EventKind.ASSIGNED,
                       f"spot={spot.spot_id} section={spot.section} X={spot.X} Y={spot.Y} "
                       f"lane={self.lot.lane_name(lane)} pose={pose.value}")
@@ -287,12 +162,12 @@ class Controller:
     # ------------------------------------------------------------------ one step
     def step(self, t_s: float) -> StepOutcome:
         out = StepOutcome()
-        agents = self.agents
+        agents = self._agents
         n = len(agents)
         if n == 0:
             return out
         if self._order is not None:  # the last-resort resolution moves one vehicle, the others frozen
-            if not step_order(self, self._order, t_s, out):
+            if not self._step_order(self._order, t_s, out):
                 self._order = None
                 self._end_deadlock()
             out.commands = commands_of(agents) + commands_of(out.parked)
@@ -307,7 +182,7 @@ class Controller:
                 plan = a.plan
                 bodies[i] = plan.footprints.body[plan.k]
         others = union_except(bodies)
-        outside = self.outside_bits
+        outside = self._outside_bits
         if outside:
             others = [o | outside for o in others]
         out.body_bits = others[0] | bodies[0]
@@ -368,6 +243,8 @@ class Controller:
         if not any(go):
             out.deadlock = True
             self._resolve_deadlock(t_s, out, dict(zip((a.vehicle_id for a in agents), rule)))
+            for a in out.left:  # a leaving vehicle that proceeded past the outlet
+                agents.remove(a)
             out.commands = commands_of(agents)
             return out
         if self._resolutions or self._last_resolution or self._tried or self._stalled_steps:
@@ -389,7 +266,7 @@ class Controller:
                 a.moved_m = c.moved_m = a.s - before
             else:
                 self._advance(a, t_s, out)
-                _set_command(a)
+                set_command(a)
                 if a.mode is _PARKED or (out.left and out.left[-1] is a):
                     continue  # parked: its command goes after those still active; left: SUMO's again
             commands.append(c)
@@ -436,63 +313,35 @@ class Controller:
             out.events.append(Event(round(t_s + self.cfg.timing.dt_s, 9), a.vehicle_id, EventKind.SPOT_FREED,
                                     f"spot={a.spot.spot_id}"))
 
-    def request_departure(self, agent: Agent, t_s: float) -> Event:
-        """A parked vehicle asks to leave: it enters the active set on its exit leg, which starts (by the
-        rules of eqs. 6a, 6b) once its remaining exit maneuver is clear (departures.leaving_agent)."""
-        _set_command(agent)  # active again: its command from its exit leg
-        self.agents.append(agent)
-        self.agents.sort(key=_by_priority)
-        return Event(t_s, agent.vehicle_id, EventKind.DEPARTURE_REQUESTED,
-                     f"spot={agent.spot.spot_id} lane={self.lot.lane_name(agent.lane)} pose={agent.pose_choice.value}")
-
-    def back_to_lane_leg(self, a: Agent) -> None:
-        """A maneuvering vehicle that backed out of its maneuver onto its lane (deadlock/central.py)
-        is on the lane leg before the maneuver again, at its end."""
-        a.leg_index -= 1
-        leg = a.legs[a.leg_index]
-        assert isinstance(leg, LaneLeg), leg
-        a.mode = Mode.QUEUING
-        a.lane_path, a.path, a.s, a.s_start = leg.path, leg.footprints, leg.s_to, leg.s_to
-        a.plan = None
-
-    def back_to_exit_leg(self, a: Agent) -> None:
-        """A leaving vehicle that backed from its lane into its exit maneuver (deadlock/central.py) is on
-        its exit leg again (at the sample the caller sets)."""
-        a.leg_index -= 1
-        leg = a.legs[a.leg_index]
-        assert isinstance(leg, ExitLeg), leg
-        a.mode = Mode.MANEUVERING
-        a.s = a.s_start = a.legs[a.leg_index + 1].s_from
-        a.plan = ManeuverPlan(leg.poses, leg.footprints)
+    def request_departure(self, vehicle_id: str, spot: Spot, pose: ParkPose, arrived_on: LaneId | None,
+                          order: int, t_s: float) -> tuple[Agent, Event]:
+        """A parked vehicle asks to leave (the `order`-th request): it enters the active set on its exit leg
+        (departures.leaving_legs), which starts (by the rules of eqs. 6a, 6b) once its remaining exit
+        maneuver is clear. `arrived_on`: the lane it came in on (None: parked at the start)."""
+        assert self.exits is not None, "a controller whose vehicles leave needs the exit maneuvers"
+        lane, legs = leaving_legs(self.cfg, self.lot, self.exits, self.paths, spot, pose, arrived_on)
+        agent = leaving_agent(vehicle_id, order, lane, pose, spot, legs, self.ref_offset,
+                              leaving_priority(self.cfg, order))
+        set_command(agent)  # active again: its command from its exit leg
+        self._agents.append(agent)
+        self._agents.sort(key=_by_priority)
+        return agent, Event(t_s, vehicle_id, EventKind.DEPARTURE_REQUESTED,
+                            f"spot={spot.spot_id} lane={self.lot.lane_name(lane)} pose={pose.value}")
 
     def _next_leg(self, a: Agent, t_s: float, out: StepOutcome) -> None:
         """The current leg is done at t_s: begin the next one."""
-        a.leg_index += 1
-        leg = a.legs[a.leg_index]
-        if isinstance(leg, LaneLeg):
-            a.mode = Mode.QUEUING
-            a.lane_path, a.path, a.s, a.s_start = leg.path, leg.footprints, leg.s_from, leg.s_to
-            a.plan = None
-        elif isinstance(leg, ManeuverLeg):
-            self._start_maneuver(a, t_s, out)
-        elif isinstance(leg, ExitLeg):
-            a.plan = ManeuverPlan(leg.poses, leg.footprints)
-            a.mode = Mode.MANEUVERING
+        leg = a.next_leg()
+        if isinstance(leg, ManeuverLeg):
+            poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
+            a.start_maneuver(ManeuverPlan(poses, fps), t_s)
+            out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.MANEUVER_START,
+                                    f"pose={a.pose_choice.value} samples={len(poses)}"))
         elif isinstance(leg, OutletLeg):
             out.left.append(a)
             out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.LEFT, ""))
-        else:
-            a.mode = Mode.PARKED
+        elif isinstance(leg, StandLeg):
             out.parked.append(a)
             out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.PARKED, f"spot={leg.spot.spot_id}"))
-
-    def _start_maneuver(self, a: Agent, t_s: float, out: StepOutcome) -> None:
-        poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
-        a.plan = ManeuverPlan(poses, fps)
-        a.mode = Mode.MANEUVERING
-        a.maneuver_start_s = round(t_s, 9)
-        out.events.append(Event(round(t_s, 9), a.vehicle_id, EventKind.MANEUVER_START,
-                                f"pose={a.pose_choice.value} samples={len(poses)}"))
 
     def _note_yield(self, a: Agent, go: bool, rule: str, bodies: list[int], i: int, t_s: float,
                     out: StepOutcome) -> None:
@@ -512,7 +361,7 @@ class Controller:
         """The vehicle a yield is owed to (first in priority order), for the event log."""
         mine = a.plan.footprints.remaining[a.plan.k] if a.mode is _MANEUVERING and a.plan else self._reach(a)
         against_bodies = rule == _QUEUE_BODY or rule == _MANEUVER_BODY
-        for j, b in enumerate(self.agents):
+        for j, b in enumerate(self._agents):
             if j == i:
                 continue
             if against_bodies:
@@ -535,12 +384,12 @@ class Controller:
                 self.deadlocks += 1
                 out.events.append(Event(t_s, "", EventKind.DEADLOCK, f"stuck={self._stuck_ids()}"))
                 # In the configured order of resolutions, each over the vehicles in priority order.
-                self._resolutions = [(how, a) for how in self.cfg.deadlock.resolve for a in self.agents
+                self._resolutions = [(how, a) for how in self.cfg.deadlock.resolve for a in self._agents
                                      if (how == "proceed") == (a.mode is Mode.QUEUING) and how != "central"
-                                     or how == "central" and a is self.agents[0]]  # once, for the whole lot
+                                     or how == "central" and a is self._agents[0]]  # once, for the whole lot
                 self._tried = 0
         self._stalled_steps += 1
-        for a in self.agents:
+        for a in self._agents:
             a.wait_steps += 1
             a.moved_m = 0.0
         while self._tried < len(self._resolutions):
@@ -557,6 +406,7 @@ class Controller:
                 self._last_resolution = how
                 out.events.append(Event(t_s, self._order.driver.vehicle_id, EventKind.RESOLVED,
                                         self._order.describe()))
+                _note_resolved_plan(self._order.driver, out)
                 return
             if how == "proceed":
                 done, why = self._proceed(target, rules.get(target.vehicle_id, ""), t_s, out)
@@ -565,6 +415,7 @@ class Controller:
                     self._stalled_steps = 0
                     self._last_resolution = how
                     out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
+                    _note_resolved_plan(target, out)
                     return
                 continue
             done, why = self._apply_resolution(how, target)
@@ -573,10 +424,11 @@ class Controller:
                 self._last_resolution = how
                 if self.cfg.deadlock.priority_to_resolved:
                     # Its new maneuver is deadlock-free only if the others now yield to it (eqs. 5b, 6b).
-                    target.priority = min(a.priority for a in self.agents) - 1.0
-                    self.agents.sort(key=_by_priority)
+                    target.priority = min(a.priority for a in self._agents) - 1.0
+                    self._agents.sort(key=_by_priority)
                     why += ", now first in priority"
                 out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLVED, why))
+                _note_resolved_plan(target, out)
                 return
             if why:
                 out.events.append(Event(t_s, target.vehicle_id, EventKind.RESOLUTION_FAILED, why))
@@ -610,7 +462,7 @@ class Controller:
         # In a canonical order (the priority order changes during a deadlock), so that a re-plan is a
         # function of the scene alone: the same deadlock tried again, nobody having moved, gets the
         # same answer without solving again.
-        obstacles = sorted((self._cell_box(b) for b in self.agents if b is not a), key=lambda o: o.tobytes())
+        obstacles = sorted((self._cell_box(b) for b in self._agents if b is not a), key=lambda o: o.tobytes())
         start = a.pose()
         key = (start.x, start.y, start.heading, a.spot.spot_id, a.pose_choice,
                tuple(o.tobytes() for o in obstacles))
@@ -638,7 +490,7 @@ class Controller:
         x, y, h = a.lane_path.pose_at(samples)
         swept = body_corners(*point_ahead(x, y, h, -a.ref_offset), self.cfg.vehicle.shape)
         reach_m = self.preview_m + 2.0 * self.cfg.vehicle.length_m
-        near = [pb for pb in (b.pose() for b in self.agents if b is not a)
+        near = [pb for pb in (b.pose() for b in self._agents if b is not a)
                 if math.hypot(pb.x - x[0], pb.y - y[0]) <= reach_m]
         if near:
             others = body_corners(np.array([p.x for p in near]), np.array([p.y for p in near]),
@@ -648,6 +500,30 @@ class Controller:
         self._advance(a, t_s, out)
         a.yielding, a.yield_rule = False, ""
         return True, "proceeds: its exact path is clear, the bodies only share grid cells"
+
+    def _step_order(self, order: CentralOrder, t_s: float, out: StepOutcome) -> bool:
+        """One step of a running central order: its mover backs out one state or drives one step, every
+        other vehicle frozen; False when the order ends (the driver parked, or the order was given up as
+        someone entered the mover's way)."""
+        mover = order.mover
+        for a in self._agents:
+            if a is not mover:
+                a.wait_steps += 1
+                a.moved_m = 0.0
+        if not next_move_clear(self, order):
+            return False  # someone entered the path (a vehicle taken over meanwhile): start over
+        mover.yielding, mover.yield_rule = False, ""
+        state = order.pop_back_state()
+        if state is not None:
+            mover.back_to(*state)
+        else:
+            self._advance(mover, t_s, out)
+        for a in self._agents:  # the grid's bodies, for the run folder's occupancy layers
+            out.body_bits |= a.body_bits()
+        if mover in out.parked or mover in out.left:
+            self._agents.remove(mover)
+            return False
+        return True
 
     def _cell_box(self, b: Agent) -> np.ndarray:
         """The bounding box of a vehicle's grid cells: what a re-plan must avoid to clear the grid rules."""
@@ -659,29 +535,10 @@ class Controller:
         return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
 
     def _stuck_ids(self) -> str:
-        return ";".join(a.vehicle_id for a in self.agents)
+        return ";".join(a.vehicle_id for a in self._agents)
 
     def stuck_vehicles(self) -> list[str]:
-        return [a.vehicle_id for a in self.agents]
-
-
-def commands_of(agents: list[Agent]) -> list[VehicleCommand]:
-    """Each vehicle's command for the step just done, set whole in its own command object (the
-    steps that resolve a deadlock or run the central order, where any vehicle's plan may change)."""
-    for a in agents:
-        _set_command(a)
-    return [a.cmd for a in agents]
-
-
-def _set_command(a: Agent) -> None:
-    """A vehicle's whole command from its state after the step."""
-    c = a.cmd
-    if a.mode is _QUEUING:
-        c.kind, c.path, c.s, c.moved_m = _ON_LANE, a.lane_path, a.s, a.moved_m
-    else:
-        plan = a.plan
-        c.kind = _AT_POSE if a.mode is _MANEUVERING else _PARKED_CMD
-        c.poses, c.k = plan.poses, plan.k
+        return [a.vehicle_id for a in self._agents]
 
 
 def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, ref_offset: float = 0.0) -> float:
@@ -690,11 +547,6 @@ def maneuver_start_s(lot: Lot, lane: LaneId, spot: Spot, start_offset_m: float, 
     aisle = lot.aisle(spot.section)
     start_x = spot.x_center - aisle.direction * (start_offset_m - ref_offset)
     return lot.lane(lane).s_of_x_in_aisle(aisle, start_x)
-
-
-def queue_reference_offset(cfg: ScenarioConfig) -> float:
-    """Distance from the rear axle forward to the point that follows the lane centre line (rules.queue_reference)."""
-    return cfg.vehicle.shape.center_offset_m if cfg.rules.queue_reference == "body_center" else 0.0
 
 
 def queue_shape(cfg: ScenarioConfig) -> VehicleShape:
@@ -706,3 +558,10 @@ def queue_shape(cfg: ScenarioConfig) -> VehicleShape:
 
 def _by_priority(a: Agent) -> float:
     return a.priority
+
+
+def _note_resolved_plan(a: Agent, out: StepOutcome) -> None:
+    """A resolution set `a` on a maneuver or exit, or let it go on along one: its remaining poses to the outcome."""
+    if a.mode is _MANEUVERING:
+        assert a.plan is not None
+        out.resolved_plans += ((a.vehicle_id, a.plan.poses[a.plan.k:]),)

@@ -22,14 +22,15 @@ import numpy as np
 
 from .allocation import LotState, initial_occupancy, make_policy
 from .arrivals import Arrival, run_streams
+from .agents import Agent
 from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext
 from .day import DayLog
 from .demand import arrival_stays, demand_streams, make_demand_arrivals, parked_at_start
-from .departures import DepartureSchedule, exit_lane, leaving_agent
+from .departures import DepartureSchedule, exit_lane
 from .commands import CommandKind, VehicleCommand
-from .controller import Agent, Controller, StepOutcome
+from .controller import Controller, StepOutcome
 from .frames import Event, EventKind, Mode
 from .geometry import Pose2D, rear_axle_to_center
 from .layout import LaneId
@@ -93,7 +94,8 @@ class CoSimulation:
         self.by_id = {a.vehicle_id: a for a in self.arrivals}
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
-        self.controller = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers, policy, self.lot_state)
+        self.controller = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers, policy, self.lot_state,
+                                     ctx.exits)
         records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, ctx.lot.lane_name(a.lane), a.pose.value)
                    for a in self.arrivals}
         self.log = RunLog(records, detailed)
@@ -154,8 +156,8 @@ class CoSimulation:
             if self.capture is not None:
                 self.capture.drop_unfinished_step()
                 self._hand_over_capture()
-        for agent in self.controller.agents:  # vehicles still in the lot when the run ended
-            self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+        for vid, wait_s in self.controller.active_waits_s().items():  # vehicles still in the lot when the run ended
+            self.log.records[vid].wait_s = wait_s
 
     def _log_static_spots(self) -> None:
         # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
@@ -199,11 +201,8 @@ class CoSimulation:
         outcome = self.controller.step(t)
         events.extend(outcome.events)
         if self.recorder is not None:
-            for e in outcome.events:
-                if e.kind is EventKind.RESOLVED:  # a new maneuver, or a queuing vehicle that proceeds
-                    agent = next(a for a in self.controller.agents if a.vehicle_id == e.vehicle_id)
-                    if agent.mode is Mode.MANEUVERING:
-                        self.recorder.log_plan(t, agent.vehicle_id, self._plan_xy(agent))
+            for vid, poses in outcome.resolved_plans:  # a deadlock resolution's new or resumed maneuver
+                self.recorder.log_plan(t, vid, _centres(poses, self.shape))
         self._forward_to_sumo(outcome.commands)
         for agent in outcome.parked:
             self._record_parked(agent)
@@ -334,11 +333,10 @@ class CoSimulation:
         """Parked vehicles whose time has come ask to leave."""
         for vid in self.schedule.due(t):
             spot, pose, lane = self._parked_info.pop(vid)
-            agent = leaving_agent(self.controller, self.ctx.exits, self.ctx.paths, vid, spot, pose, lane,
-                                  self._request_order)
+            agent, event = self.controller.request_departure(vid, spot, pose, lane, self._request_order, t)
             self._request_order += 1
             self._leaving.add(vid)
-            events.append(self.controller.request_departure(agent, t))
+            events.append(event)
             rec = self.log.records[vid]
             rec.request_s = t
             rec.exit_lane = self.ctx.lot.lane_name(agent.lane)

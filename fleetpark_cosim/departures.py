@@ -9,7 +9,8 @@ and follows the same grid rules as every other vehicle: standing in its spot at 
 sample, it is a maneuvering vehicle whose remaining maneuver B_M must be clear of every body (6a)
 and of earlier reservations (6b) before it moves; on its lane it queues (5a, 5b). Its spot is free
 for allocation from the first exit sample at which its exact body is out of the spot's rectangle.
-It is handed to SUMO on the exit road once its rear is past the outlet.
+It is handed to SUMO on the exit road once its rear is past the outlet. The controller builds the
+leaving vehicle from these legs (`Controller.request_departure`).
 """
 
 from __future__ import annotations
@@ -19,10 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .agents import ExitLeg, LaneLeg, Leg, OutletLeg, StandLeg, queue_reference_offset
 from .config import ConfigError, ScenarioConfig
-from .controller import (Agent, Controller, ExitLeg, LaneLeg, ManeuverPlan, OutletLeg, StandLeg,
-                         queue_reference_offset)
-from .frames import Mode
 from .geometry import any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot
@@ -113,24 +112,23 @@ def first_sample_out_of(poses: np.ndarray, spot: Spot, cfg: ScenarioConfig) -> i
     return len(poses) - 1
 
 
-def leaving_agent(ctl: Controller, exits: ExitManeuvers, paths: dict[LaneId, PathFootprints], vehicle_id: str,
-                  spot: Spot, pose: ParkPose, arrived_on: LaneId | None, order: int) -> Agent:
-    """The active vehicle of a departure request, standing at its exit's first sample."""
-    cfg = ctl.cfg
+def leaving_legs(cfg: ScenarioConfig, lot: Lot, exits: ExitManeuvers, paths: dict[LaneId, PathFootprints],
+                 spot: Spot, pose: ParkPose, arrived_on: LaneId | None) -> tuple[LaneId, tuple[Leg, ...]]:
+    """The lane a vehicle parked in `spot` in `pose` leaves on, and its legs: standing in its spot, its
+    exit, its lane from the exit's end to past the outlet, handed over. `arrived_on`: the lane it came in
+    on (None: parked at the start)."""
     lane = exit_lane(cfg, spot, arrived_on)
     poses, fps, free_k = exits.placed(spot, lane, pose)
-    s_exit = exit_end_s(cfg, ctl.lot, spot, lane)
-    s_out = max(handover_s(cfg, ctl.lot, lane), s_exit)
-    lane_path = ctl.lot.lane(lane)
-    legs = (StandLeg(spot), ExitLeg(spot, poses, fps, free_k), LaneLeg(lane_path, paths[lane], s_exit, s_out),
+    s_exit = exit_end_s(cfg, lot, spot, lane)
+    s_out = max(handover_s(cfg, lot, lane), s_exit)
+    legs = (StandLeg(spot), ExitLeg(spot, poses, fps, free_k), LaneLeg(lot.lane(lane), paths[lane], s_exit, s_out),
             OutletLeg())
-    a = Agent(vehicle_id, order, lane, pose, spot, lane_path, paths[lane], s_exit, s_exit, ctl.ref_offset,
-              legs=legs, leaving=True, free_k=free_k)
-    a.leg_index = 1
-    a.plan = ManeuverPlan(poses, fps)
-    a.mode = Mode.MANEUVERING
-    a.priority = order + (-PRIORITY_OFFSET if cfg.departures.priority == "leaving" else PRIORITY_OFFSET)
-    return a
+    return lane, legs
+
+
+def leaving_priority(cfg: ScenarioConfig, order: int) -> float:
+    """The priority of the `order`-th departure request: before every arrival, or after (departures.priority)."""
+    return order + (-PRIORITY_OFFSET if cfg.departures.priority == "leaving" else PRIORITY_OFFSET)
 
 
 @dataclass(order=True)

@@ -12,8 +12,8 @@ import pytest
 from fleetpark_cosim.allocation import AssignmentRequest, LotState
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.commands import CommandKind, VehicleCommand
-from fleetpark_cosim.controller import (Controller, LaneLeg, ManeuverLeg, Replanned, StandLeg, maneuver_start_s,
-                                        queue_shape)
+from fleetpark_cosim.agents import LaneLeg, ManeuverLeg, ManeuverPlan, Replanned, StandLeg
+from fleetpark_cosim.controller import Controller, maneuver_start_s, queue_shape
 from fleetpark_cosim.frames import EventKind, Mode
 from fleetpark_cosim.geometry import Pose2D, body_corners, polygons_overlap
 from fleetpark_cosim.grid import Grid, ManeuverFootprints, PathFootprints
@@ -161,7 +161,7 @@ def test_5a_queuing_vehicle_yields_to_body_ahead_and_goes_when_clear(world):
 def _maneuvering(ctl, vehicle_id, index, spot, lane=LaneId.LEFT, pose=ParkPose.FORWARD):
     agent, _ = ctl.admit(vehicle_id, index, lane, pose, 0.0, 0.0)
     agent.s = agent.s_start
-    ctl._start_maneuver(agent, 0.0, type("O", (), {"events": []})())
+    agent.start_maneuver(ManeuverPlan(*ctl.maneuvers.placed(agent.spot, agent.lane, agent.pose_choice)), 0.0)
     return agent
 
 
@@ -394,7 +394,7 @@ def test_every_step_commands_each_vehicle_once_by_its_mode(world):
         assert ids == [a.vehicle_id for a in ctl.agents] + [a.vehicle_id for a in out.parked]
         assert sorted(ids) == sorted(before)
         for c in out.commands:
-            agent = next(a for a in ctl.agents + out.parked if a.vehicle_id == c.vehicle_id)
+            agent = next(a for a in (*ctl.agents, *out.parked) if a.vehicle_id == c.vehicle_id)
             kind = {Mode.QUEUING: CommandKind.ON_LANE, Mode.MANEUVERING: CommandKind.AT_POSE,
                     Mode.PARKED: CommandKind.PARKED}[agent.mode]
             assert c.kind is kind

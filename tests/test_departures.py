@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fleetpark_cosim.config import load_config
-from fleetpark_cosim.controller import queue_reference_offset
+from fleetpark_cosim.agents import queue_reference_offset
 from fleetpark_cosim.departures import ExitManeuvers, exit_end_s, first_sample_out_of
 from fleetpark_cosim.geometry import any_polygons_overlap, body_corners
 from fleetpark_cosim.grid import Grid
@@ -55,29 +55,26 @@ def _controller(cfg):
     spot = ctx.lot.spot_at("far", 5, 1)
     state = LotState(ctx.lot, frozenset({spot.spot_id}))
     ctl = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers,
-                     make_policy(cfg.policy, ctx.lot, np.random.default_rng(0)), state)
+                     make_policy(cfg.policy, ctx.lot, np.random.default_rng(0)), state, ctx.exits)
     return ctx, ctl, spot
 
 
 @pytest.mark.parametrize("priority", ["leaving", "arriving"])
 def test_the_priority_setting_puts_leaving_vehicles_before_or_after_arriving_ones(cfg, priority) -> None:
-    from fleetpark_cosim.departures import leaving_agent
-
     c = cfg.with_overrides(departures={"priority": priority})
-    ctx, ctl, spot = _controller(c)
+    _, ctl, spot = _controller(c)
     ctl.admit("v000", 0, LaneId.LEFT, ParkPose.FORWARD, -5.0, 0.0)
-    ctl.request_departure(leaving_agent(ctl, ctx.exits, ctx.paths, "p001", spot, ParkPose.FORWARD, None, 0), 0.0)
+    ctl.request_departure("p001", spot, ParkPose.FORWARD, None, 0, 0.0)
     order = [a.vehicle_id for a in ctl.agents]
     assert order == (["p001", "v000"] if priority == "leaving" else ["v000", "p001"])
 
 
 def test_a_leaving_vehicle_alone_exits_frees_its_spot_and_passes_the_outlet(cfg) -> None:
-    from fleetpark_cosim.departures import handover_s, leaving_agent
+    from fleetpark_cosim.departures import handover_s
     from fleetpark_cosim.frames import EventKind, Mode
 
     ctx, ctl, spot = _controller(cfg)
-    agent = leaving_agent(ctl, ctx.exits, ctx.paths, "p001", spot, ParkPose.REVERSE, None, 0)
-    ctl.request_departure(agent, 0.0)
+    agent, _ = ctl.request_departure("p001", spot, ParkPose.REVERSE, None, 0, 0.0)
     assert ctl.lot_state.is_taken(spot.spot_id)
     modes, kinds, t = [], [], 0.0
     while ctl.agents:

@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fleetpark_cosim.agents import queue_reference_offset
 from fleetpark_cosim.config import ConfigError, load_config
 from fleetpark_cosim.context import context_for
-from fleetpark_cosim.controller import maneuver_start_s, queue_reference_offset
+from fleetpark_cosim.controller import maneuver_start_s
 from fleetpark_cosim.geometry import body_corners, polygons_overlap, wrap_angle
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.maneuvers import ManeuverCase, place_maneuver

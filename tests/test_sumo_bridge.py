@@ -8,7 +8,7 @@ import libsumo
 import pytest
 
 from fleetpark_cosim.config import ConfigError, load_config
-from fleetpark_cosim.controller import queue_reference_offset
+from fleetpark_cosim.agents import queue_reference_offset
 from fleetpark_cosim.geometry import Pose2D
 from fleetpark_cosim.layout import LaneId, build_lot
 from fleetpark_cosim.paths import DEFAULT_CONFIG

@@ -1,5 +1,5 @@
 """Deadlock resolutions beyond the controller's own (docs/model.md, "Deadlocks")."""
 
-from .central import CentralOrder, plan_order, step_order
+from .central import CentralOrder, LotView, next_move_clear, plan_order
 
-__all__ = ["CentralOrder", "plan_order", "step_order"]
+__all__ = ["CentralOrder", "LotView", "next_move_clear", "plan_order"]

@@ -17,21 +17,24 @@ bodies, so no two bodies overlap; with the others frozen, nothing can enter the 
 driver is certain to park: each order takes one vehicle out of the deadlock. Every step re-checks
 the next pose against all current bodies, so a vehicle taken over meanwhile cannot be run into
 (the order is given up instead, and the deadlock handling starts again).
+
+This module only reads: it plans an order and checks each of its moves; the controller moves the
+vehicles (controller.Controller._step_order), seen here through `LotView`.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
+from ..agents import Agent, ExitLeg
+from ..config import ScenarioConfig
 from ..frames import Mode
 from ..geometry import VehicleShape, any_polygons_overlap, body_corners
-
-if TYPE_CHECKING:  # the controller imports this module
-    from ..controller import Agent, Controller, StepOutcome
 
 LANE_DS_M = 0.1        # sampling of a queuing vehicle's remaining lane path
 SUBSAMPLES = 4         # poses checked per interval between two maneuver samples (corners cut between samples)
@@ -40,13 +43,31 @@ MAX_BACK_STEPS = 300   # at v_ref 120 m: further than any lane of the lot from t
 NEAR_M = 5.2           # centre distance beyond which two 4.7 m x 2 m bodies cannot overlap (diagonal 5.1 m)
 
 
+class LotView(Protocol):
+    """What the central order reads of the controller: its settings and vehicles, nothing it could change."""
+
+    @property
+    def cfg(self) -> ScenarioConfig: ...
+
+    @property
+    def step_m(self) -> float:
+        """How far a vehicle drives along its lane in one step (v_ref dt)."""
+
+    @property
+    def agents(self) -> Sequence[Agent]:
+        """The active vehicles in priority order."""
+
+    def maneuver_poses(self, agent: Agent) -> np.ndarray:
+        """The playback poses (M, 3) of the library maneuver the vehicle drives into its spot from its lane."""
+
+
 @dataclass(slots=True)
 class CentralOrder:
     """One application: `backer` (if any) goes back through `back` (one state per step: a maneuver
     sample k >= 0, or k = -1 and an arc length s on its lane), then `driver` drives alone to its spot."""
 
-    driver: "Agent"
-    backer: "Agent | None" = None
+    driver: Agent
+    backer: Agent | None = None
     back: list[tuple[int, float]] = field(default_factory=list)
     done: int = 0          # states of `back` reached
 
@@ -56,14 +77,33 @@ class CentralOrder:
             text += f", after {self.backer.vehicle_id} backs out {len(self.back)} steps along its own path"
         return text
 
+    @property
+    def backing(self) -> bool:
+        return self.backer is not None and self.done < len(self.back)
 
-def plan_order(ctl: "Controller") -> CentralOrder | None:
+    @property
+    def mover(self) -> Agent:
+        """The vehicle that moves in the order's next step: the backer until it is back far enough, then the driver."""
+        if self.backing:
+            assert self.backer is not None
+            return self.backer
+        return self.driver
+
+    def pop_back_state(self) -> tuple[int, float] | None:
+        """The backer's next state, counted as reached; None once it is back far enough (the driver's turn)."""
+        if not self.backing:
+            return None
+        self.done += 1
+        return self.back[self.done - 1]
+
+
+def plan_order(ctl: LotView) -> CentralOrder | None:
     """The order that frees a vehicle's whole path with the fewest steps backed out, or None."""
     agents = ctl.agents
     shape = ctl.cfg.vehicle.shape
     bodies = {id(a): _body(a, shape) for a in agents}
     paths = {id(a): remaining_path(ctl, a) for a in agents}
-    blockers: dict[int, list["Agent"]] = {}
+    blockers: dict[int, list[Agent]] = {}
     for f in agents:  # priority order: the earliest-arrived free vehicle drives first
         blockers[id(f)] = [b for b in agents if b is not f and _hits(paths[id(f)], bodies[id(b)], shape)]
         if not blockers[id(f)]:
@@ -79,39 +119,22 @@ def plan_order(ctl: "Controller") -> CentralOrder | None:
     return best[2] if best is not None else None
 
 
-def step_order(ctl: "Controller", order: CentralOrder, t_s: float, out: "StepOutcome") -> bool:
-    """One step of a running order; False when it ends (the driver parked, or it was given up)."""
+def next_move_clear(ctl: LotView, order: CentralOrder) -> bool:
+    """Whether the order's next move (its mover's next back-out state, or its next step forward), with the
+    motion to it, overlaps no other vehicle's exact body."""
     shape = ctl.cfg.vehicle.shape
-    backing = order.backer is not None and order.done < len(order.back)
-    mover = order.backer if backing else order.driver
-    assert mover is not None
-    for a in ctl.agents:
-        if a is not mover:
-            a.wait_steps += 1
-            a.moved_m = 0.0
-    if backing:
+    mover = order.mover
+    if order.backing:
         state = order.back[order.done]
-        nxt = _subsample(np.stack([_pose_row(mover), _state_pose(ctl, mover, state)]))
+        nxt = _subsample(np.stack([_pose_row(mover), _state_pose(mover, state)]))
     else:
         nxt = _next_poses(ctl, mover)
     others = [_body(a, shape) for a in ctl.agents if a is not mover]
-    if others and any_polygons_overlap(body_corners(nxt[:, 0], nxt[:, 1], nxt[:, 2], shape), np.stack(others)):
-        return False  # someone entered the path (a vehicle taken over meanwhile): start over
-    mover.yielding, mover.yield_rule = False, ""
-    if backing:
-        _set_state(ctl, mover, state)
-        order.done += 1
-    else:
-        ctl._advance(mover, t_s, out)
-    for a in ctl.agents:  # the grid's bodies, for the run folder's occupancy layers
-        out.body_bits |= a.body_bits()
-    if mover in out.parked or mover in out.left:
-        ctl.agents.remove(mover)
-        return False
-    return True
+    return not (others and any_polygons_overlap(body_corners(nxt[:, 0], nxt[:, 1], nxt[:, 2], shape),
+                                                np.stack(others)))
 
 
-def _back_out(ctl: "Controller", b: "Agent", path: np.ndarray, others: list[np.ndarray],
+def _back_out(ctl: LotView, b: Agent, path: np.ndarray, others: list[np.ndarray],
               shape: VehicleShape) -> list[tuple[int, float]] | None:
     """The fewest back-out states of `b` after which its body is clear of `path`, every pose on the
     way clear of `others`; None if it hits another body or the end of its way back first."""
@@ -119,7 +142,7 @@ def _back_out(ctl: "Controller", b: "Agent", path: np.ndarray, others: list[np.n
     states = _back_states(ctl, b)
     prev = _pose_row(b)
     for i, state in enumerate(states):
-        pose = _state_pose(ctl, b, state)
+        pose = _state_pose(b, state)
         seg = _subsample(np.stack([prev, pose]))
         if any_polygons_overlap(body_corners(seg[:, 0], seg[:, 1], seg[:, 2], shape), stack):
             return None
@@ -129,7 +152,7 @@ def _back_out(ctl: "Controller", b: "Agent", path: np.ndarray, others: list[np.n
     return None
 
 
-def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
+def _back_states(ctl: LotView, b: Agent) -> list[tuple[int, float]]:
     """Where `b` can go backwards, one state per step: back through its maneuver's samples, then (if
     its maneuver starts on its lane) back along the lane at v_ref. Behind the takeover line stand
     vehicles SUMO drives, which the controller does not see: unless a vehicle the controller drives
@@ -158,7 +181,7 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
             states.append((-1, s))
         if s > s_from + 1e-9:
             states.append((-1, s_from))
-        exit_poses = b.legs[1].poses
+        exit_poses = _exit_leg(b).poses
         return states + [(j, s_from) for j in range(len(exit_poses) - 2, -1, -1)]
     s_min = max(s_min, ctl.cfg.grid.footprint_s_min_m)  # the lane's footprint table starts there
     while s - ctl.step_m >= s_min and len(states) < MAX_BACK_STEPS:
@@ -167,42 +190,34 @@ def _back_states(ctl: "Controller", b: "Agent") -> list[tuple[int, float]]:
     return states
 
 
-def _state_pose(ctl: "Controller", b: "Agent", state: tuple[int, float]) -> np.ndarray:
+def _state_pose(b: Agent, state: tuple[int, float]) -> np.ndarray:
+    """The rear-axle pose of `b` in a back-out state (Agent.back_to puts it there)."""
     k, s = state
     if k >= 0:
         if b.leaving:  # its exit's samples, also while it is on its lane leg after the exit
-            return np.asarray(b.legs[1].poses[k], dtype=float)
+            return np.asarray(_exit_leg(b).poses[k], dtype=float)
         assert b.plan is not None
         return np.asarray(b.plan.poses[k], dtype=float)
     return _lane_pose(b, s)
 
 
-def _set_state(ctl: "Controller", b: "Agent", state: tuple[int, float]) -> None:
-    """Put `b` in a back-out state; leaving its maneuver backwards it queues again on its lane leg
-    (its library maneuver starts anew when it reaches the maneuver start)."""
-    k, s = state
-    if k >= 0:
-        if b.leaving and b.mode is Mode.QUEUING:
-            ctl.back_to_exit_leg(b)
-        assert b.plan is not None
-        b.plan.k = k
-        return
-    if b.mode is Mode.MANEUVERING:
-        ctl.back_to_lane_leg(b)
-    b.s = s
-    b.moved_m = 0.0
+def _exit_leg(b: Agent) -> ExitLeg:
+    """A leaving vehicle's exit leg (the leg after its stand in its spot)."""
+    leg = b.legs[1]
+    assert isinstance(leg, ExitLeg), leg
+    return leg
 
 
-def _lane_pose(a: "Agent", s: float) -> np.ndarray:
+def _lane_pose(a: Agent, s: float) -> np.ndarray:
     return np.array(a.lane_path.pose_ahead_scalar(s, -a.ref_offset))
 
 
-def _pose_row(a: "Agent") -> np.ndarray:
+def _pose_row(a: Agent) -> np.ndarray:
     p = a.pose()
     return np.array([p.x, p.y, p.heading])
 
 
-def remaining_path(ctl: "Controller", a: "Agent") -> np.ndarray:
+def remaining_path(ctl: LotView, a: Agent) -> np.ndarray:
     """Rear-axle poses (P, 3) the vehicle goes through until parked, motion between samples included."""
     if a.mode is Mode.MANEUVERING:
         assert a.plan is not None
@@ -214,11 +229,10 @@ def remaining_path(ctl: "Controller", a: "Agent") -> np.ndarray:
     lane = np.stack(a.lane_path.pose_ahead(s, -a.ref_offset), axis=1)
     if a.leaving:  # on its lane to the outlet: nothing after
         return lane
-    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)
-    return np.concatenate([lane, _subsample(np.asarray(poses, dtype=float))])
+    return np.concatenate([lane, _subsample(np.asarray(ctl.maneuver_poses(a), dtype=float))])
 
 
-def _next_poses(ctl: "Controller", a: "Agent") -> np.ndarray:
+def _next_poses(ctl: LotView, a: Agent) -> np.ndarray:
     """The poses of the vehicle's next step forward (the motion to its next pose, sub-sampled)."""
     if a.mode is Mode.MANEUVERING:
         assert a.plan is not None
@@ -228,17 +242,17 @@ def _next_poses(ctl: "Controller", a: "Agent") -> np.ndarray:
     lane = np.stack([_lane_pose(a, s) for s in np.linspace(a.s, end, SUBSAMPLES + 1)])
     if end < a.s_start - 1e-9 or a.leaving:
         return lane
-    poses, _ = ctl.maneuvers.placed(a.spot, a.lane, a.pose_choice)  # it starts its maneuver this step
+    poses = ctl.maneuver_poses(a)  # it starts its maneuver this step
     return np.concatenate([lane, np.asarray(poses[:1], dtype=float)])
 
 
-def _leaving_end(a: "Agent") -> float:
+def _leaving_end(a: Agent) -> float:
     """The arc length at which a leaving vehicle on its exit leg hands over past the outlet."""
     leg = a.legs[a.leg_index + 1]
     return leg.s_to
 
 
-def _lane_poses(a: "Agent", s0: float, s1: float) -> np.ndarray:
+def _lane_poses(a: Agent, s0: float, s1: float) -> np.ndarray:
     """Rear-axle poses along the vehicle's lane from s0 to s1 (the lane of its next leg)."""
     leg = a.legs[a.leg_index + 1]
     s = np.append(np.arange(s0, s1, LANE_DS_M), s1)
@@ -255,7 +269,7 @@ def _hits(path: np.ndarray, body: np.ndarray, shape: VehicleShape) -> bool:
     return any_polygons_overlap(body_corners(p[:, 0], p[:, 1], p[:, 2], shape), body[None])
 
 
-def _body(a: "Agent", shape: VehicleShape) -> np.ndarray:
+def _body(a: Agent, shape: VehicleShape) -> np.ndarray:
     p = a.pose()
     return body_corners(p.x, p.y, p.heading, shape)
 
@@ -270,4 +284,4 @@ def _subsample(poses: np.ndarray) -> np.ndarray:
     return np.stack([np.interp(t, i, poses[:, 0]), np.interp(t, i, poses[:, 1]), np.interp(t, i, h)], axis=1)
 
 
-__all__ = ["CentralOrder", "plan_order", "step_order", "remaining_path"]
+__all__ = ["CentralOrder", "LotView", "next_move_clear", "plan_order", "remaining_path"]

@@ -26,7 +26,7 @@ from ..arrivals import STREAMS, Arrival
 from ..capture import EXPLICIT
 from ..config import ScenarioConfig
 from ..context import LotContext
-from ..controller import Agent
+from ..agents import Agent
 from ..cosim import CoSimulation, RunStatus
 from ..frames import Event, EventKind, Mode
 from ..geometry import Pose2D
@@ -209,8 +209,8 @@ class StreetCoSimulation(CoSimulation):
             self._send_background()
         if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
             self.status = RunStatus.TIMEOUT
-        for agent in self.controller.agents:
-            self.log.records[agent.vehicle_id].wait_s = round(agent.wait_steps * self.cfg.timing.dt_s, 9)
+        for vid, wait_s in self.controller.active_waits_s().items():
+            self.log.records[vid].wait_s = wait_s
 
     def read_background(self, fleet: set[str]) -> None:
         """The background's trips from SUMO's tripinfo (every lot's fleet left out)."""
@@ -253,7 +253,7 @@ class StreetCoSimulation(CoSimulation):
         if self._on_exit_road or self._on_egress:
             self._past_exit_road()
         if self.day is not None:
-            self.controller.outside_bits = self._exit_road_bits()
+            self.controller.set_outside_bits(self._exit_road_bits())
         if round(t / self.cfg.timing.dt_s) % self._sample_every == 0:
             self._sample_queue(t)
         if self.recorder is not None:
