@@ -58,6 +58,7 @@ class Replanned:
     poses: np.ndarray | None
     footprints: ManeuverFootprints | None
     reason: str = ""
+    free_k: int = -1             # an exit's: the first sample at which the body is out of its spot
 
     @property
     def ok(self) -> bool:
@@ -208,6 +209,19 @@ class Agent:
         self.plan = plan
         self.mode = _MANEUVERING
         self.maneuver_start_s = round(t_s, 9)
+
+    def take_exit(self, replanned: Replanned) -> None:
+        """A deadlock resolution re-planned its exit from where it stands: the rest of its exit leg is the
+        new one, and its spot, unless freed already, is free from the new exit's first sample out of it."""
+        assert replanned.poses is not None and replanned.footprints is not None
+        leg = self.legs[self.leg_index]
+        assert isinstance(leg, ExitLeg), leg
+        new = ExitLeg(leg.spot, replanned.poses, replanned.footprints, replanned.free_k)
+        self.legs = self.legs[:self.leg_index] + (new,) + self.legs[self.leg_index + 1:]
+        self.plan = ManeuverPlan(new.poses, new.footprints)
+        if self.free_k >= 0:
+            self.free_k = new.free_k
+        self.replanned = True
 
     def back_to(self, k: int, s: float) -> None:
         """Put it in a state it has been in (a central order's back-out, deadlock/central.py): maneuver

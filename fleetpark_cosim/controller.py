@@ -448,30 +448,40 @@ class Controller:
     def _apply_resolution(self, how: str, a: Agent) -> tuple[bool, str]:
         """Try one resolution on one vehicle: (applied, what happened)."""
         assert a.plan is not None
-        if a.leaving:
-            return False, ""  # an exit has no alternative and is not re-planned: "central" moves it
         if how == "alternative":
             # The library's alternative starts where this one did: only possible before the vehicle moved.
-            if a.alternative_used or a.plan.k != 0:
+            # An exit has none: a parked car's exit leads from its one parked pose.
+            if a.leaving or a.alternative_used or a.plan.k != 0:
                 return False, ""
             a.alternative_used = True
             a.pose_choice = OTHER_POSE[a.pose_choice]
             poses, fps = self.maneuvers.placed(a.spot, a.lane, a.pose_choice)
             a.plan = ManeuverPlan(poses, fps)
             return True, f"alternative maneuver ({a.pose_choice.value})"
+        if a.leaving and self.exits is None:
+            return False, ""
         # In a canonical order (the priority order changes during a deadlock), so that a re-plan is a
         # function of the scene alone: the same deadlock tried again, nobody having moved, gets the
         # same answer without solving again.
         obstacles = sorted((self._cell_box(b) for b in self._agents if b is not a), key=lambda o: o.tobytes())
         start = a.pose()
-        key = (start.x, start.y, start.heading, a.spot.spot_id, a.pose_choice,
-               tuple(o.tobytes() for o in obstacles))
+        # a leaving vehicle's exit is re-planned to its end on its lane, a parking one's maneuver into its spot
+        goal = a.lane if a.leaving else a.pose_choice
+        key = (start.x, start.y, start.heading, a.spot.spot_id, goal, tuple(o.tobytes() for o in obstacles))
         result = self._replans.get(key)
         if result is None:
-            result = self._replans[key] = self.maneuvers.replan(start, a.spot, a.pose_choice, obstacles)
+            if a.leaving:
+                assert self.exits is not None
+                result = self.exits.replan(start, a.spot, a.lane, obstacles)
+            else:
+                result = self.maneuvers.replan(start, a.spot, a.pose_choice, obstacles)
+            self._replans[key] = result
         if not result.ok:
             return False, f"re-plan failed: {result.reason}"
         assert result.poses is not None and result.footprints is not None
+        if a.leaving:
+            a.take_exit(result)
+            return True, f"re-planned exit ({len(result.poses)} samples)"
         a.plan = ManeuverPlan(result.poses, result.footprints)
         a.replanned = True
         return True, f"re-planned maneuver ({len(result.poses)} samples)"

@@ -1,4 +1,4 @@
-"""Leaving the lot: exit maneuvers placed at spots, the leaving vehicle's legs, and when it asks.
+"""Leaving the lot: exit maneuvers placed at spots (and re-planned), the leaving vehicle's legs, and when it asks.
 
 A parked vehicle asks to leave at its departure time (its arrival's parked time plus its stay, or a
 vehicle parked at the start at its drawn time). It becomes an active vehicle again with the legs
@@ -20,12 +20,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .agents import ExitLeg, LaneLeg, Leg, OutletLeg, StandLeg, queue_reference_offset
+from .agents import ExitLeg, LaneLeg, Leg, OutletLeg, Replanned, StandLeg, queue_reference_offset
 from .config import ConfigError, ScenarioConfig
-from .geometry import any_polygons_overlap, body_corners
+from .geometry import Pose2D, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot
-from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver
+from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan_exit
 from .playback import playback_poses
 
 # Priorities of leaving vehicles: below (leaving first) or above (arriving first) every arrival index.
@@ -81,7 +81,8 @@ def check_exitable_spots(cfg: ScenarioConfig, lot: Lot) -> None:
 
 @dataclass
 class ExitManeuvers:
-    """Exit maneuvers of the library placed at spots, with their footprints and the sample that frees the spot."""
+    """Exit maneuvers of the library placed at spots, with their footprints and the sample that frees the
+    spot; and online re-plans of an exit for deadlock resolution."""
 
     cfg: ScenarioConfig
     lot: Lot
@@ -102,6 +103,17 @@ class ExitManeuvers:
         return hit
 
 
+    def replan(self, start: Pose2D, spot: Spot, lane: LaneId, obstacles: list[np.ndarray]) -> Replanned:
+        """A new exit out of `spot` from `start` to the exit's end on `lane` (the library exits'), avoiding
+        `obstacles` (world polygons); its spot is free from the sample on which its body stays out of it."""
+        result = replan_exit(self.cfg, self.lot, start, spot, lane, obstacles, self.cfg.maneuvers.replan_max_iter)
+        if not result.ok or result.poses is None or result.t_s is None:
+            return Replanned(None, None, result.reason)
+        poses = playback_poses(result.poses, result.t_s, self.cfg.timing.playback, self.cfg.timing.dt_s)
+        return Replanned(poses, ManeuverFootprints(self.grid, poses, self.cfg.vehicle.shape),
+                         free_k=first_sample_out_for_good(poses, spot, self.cfg))
+
+
 def first_sample_out_of(poses: np.ndarray, spot: Spot, cfg: ScenarioConfig) -> int:
     """The first sample at which the exact body no longer overlaps the spot's rectangle."""
     rect = spot.rect.corners()[None]
@@ -110,6 +122,17 @@ def first_sample_out_of(poses: np.ndarray, spot: Spot, cfg: ScenarioConfig) -> i
         if not any_polygons_overlap(bodies[k:k + 1], rect):
             return k
     return len(poses) - 1
+
+
+def first_sample_out_for_good(poses: np.ndarray, spot: Spot, cfg: ScenarioConfig) -> int:
+    """The first sample from which the exact body no longer overlaps the spot's rectangle (a re-planned exit
+    may turn back towards its spot after leaving it)."""
+    rect = spot.rect.corners()[None]
+    bodies = body_corners(poses[:, 0], poses[:, 1], poses[:, 2], cfg.vehicle.shape)
+    for k in range(len(poses) - 1, -1, -1):
+        if any_polygons_overlap(bodies[k:k + 1], rect):
+            return min(k + 1, len(poses) - 1)
+    return 0
 
 
 def leaving_legs(cfg: ScenarioConfig, lot: Lot, exits: ExitManeuvers, paths: dict[LaneId, PathFootprints],

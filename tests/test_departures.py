@@ -1,5 +1,5 @@
 """Leaving vehicles without SUMO: a placed exit frees its spot when the body is out, ends where its lane
-leg starts; the leaving vehicle's legs and priority."""
+leg starts; a re-planned exit ends there too; the leaving vehicle's legs and priority."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.agents import queue_reference_offset
 from fleetpark_cosim.departures import ExitManeuvers, exit_end_s, first_sample_out_of
-from fleetpark_cosim.geometry import any_polygons_overlap, body_corners
+from fleetpark_cosim.geometry import Pose2D, any_polygons_overlap, body_corners
 from fleetpark_cosim.grid import Grid
 from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.maneuvers.exits import load_exits
@@ -45,6 +45,25 @@ def test_a_placed_exit_frees_its_spot_when_the_body_is_out_and_ends_where_its_la
     assert abs(math.remainder(poses[-1, 2] - lane_pose[2], 2 * math.pi)) < 1e-4
     assert len(fps) == len(poses)
 
+
+
+def test_a_re_planned_exit_ends_where_the_library_exit_does_and_frees_its_spot_once_out_for_good(cfg, exits):
+    """From the parked pose of a reverse-parked car, with nothing in the way, the exit re-plan (the
+    deadlock resolution's) ends on the lane where the library's exit and the lane leg begin."""
+    lot = build_lot(cfg.lot)
+    placed = ExitManeuvers(cfg, lot, Grid.for_lot(lot, cfg.grid.cell_m), exits)
+    spot = lot.spot_at("far", 5, 1)
+    library, _, _ = placed.placed(spot, LaneId.RIGHT, ParkPose.REVERSE)
+    new = placed.replan(Pose2D(*library[0]), spot, LaneId.RIGHT, [])
+    assert new.ok and new.poses is not None and new.footprints is not None
+    assert np.allclose(new.poses[0], library[0], atol=1e-6)
+    assert np.allclose(new.poses[-1, :2], library[-1, :2], atol=1e-3)
+    assert math.isclose(math.remainder(new.poses[-1, 2] - library[-1, 2], 2 * math.pi), 0.0, abs_tol=1e-3)
+    rect = spot.rect.corners()[None]
+    bodies = body_corners(new.poses[:, 0], new.poses[:, 1], new.poses[:, 2], cfg.vehicle.shape)
+    k = new.free_k
+    assert 0 < k and any_polygons_overlap(bodies[k - 1:k], rect)
+    assert not any(any_polygons_overlap(bodies[j:j + 1], rect) for j in range(k, len(new.poses)))
 
 def _controller(cfg):
     from fleetpark_cosim.allocation import LotState, make_policy

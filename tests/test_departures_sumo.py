@@ -118,3 +118,32 @@ def test_a_leaving_vehicle_backs_into_its_exit_for_the_central_order(tmp_path: P
     backers = {d.split("after ")[1].split(" ")[0] for d in orders["detail"] if "backs out" in d}
     assert backers & leaving
     assert overlaps_in_run(out)[0] == []
+
+
+def test_a_leaving_vehicle_in_a_deadlock_gets_a_re_planned_exit(tmp_path: Path) -> None:
+    """IS under 2L at 300 arrivals per hour and five-minute stays, seed 3: a leaving vehicle standing in its
+    spot is in a deadlock of thirteen vehicles; its exit is re-planned from where it stands (as a parking
+    vehicle's maneuver is), it drives the new exit out of its spot onto its lane and leaves, and the run
+    completes without overlaps."""
+    cfg = _busy_day().with_overrides(demand={"rates_per_h": [300.0], "stay_mean_s": 300.0},
+                                     policy={"name": "is", "lanes": 2}, run={"seed": 3})
+    out = tmp_path / "run"
+    r = run_scenario(cfg, out)["results"]
+    assert r["status"] == "completed" and r["deadlocks_unresolved"] == 0
+    assert r["n_left"] == r["n_departure_requests"] and r["deadlocks_replan"] >= 1
+    events = pd.read_csv(out / "events.csv").fillna("")
+    replanned = events[(events["kind"] == "resolved") & events["leaving"]
+                       & events["detail"].str.startswith("re-planned exit")]
+    assert len(replanned) >= 1
+    vid, t = replanned["vehicle_id"].iloc[0], float(replanned["t_s"].iloc[0])
+    mine = events[events["vehicle_id"] == vid]
+    after = list(mine.loc[mine["t_s"] > t, "kind"])
+    assert after.index("exit_start") < after.index("spot_freed") < after.index("left")
+    # the new exit ends where its lane leg begins: no jump from one step to the next
+    traj = pd.read_parquet(out / "trajectories.parquet")
+    path = traj[(traj["vehicle_id"] == vid) & (traj["t_s"] >= t)
+                & traj["mode"].isin(["exiting", "leaving"])].sort_values("t_s")
+    step_m = cfg.timing.v_ref_mps * cfg.timing.dt_s
+    assert set(path["mode"]) == {"exiting", "leaving"}
+    assert np.hypot(np.diff(path["x"]), np.diff(path["y"])).max() <= step_m + 0.05
+    assert overlaps_in_run(out)[0] == []

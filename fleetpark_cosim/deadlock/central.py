@@ -160,7 +160,7 @@ def _back_states(ctl: LotView, b: Agent) -> list[tuple[int, float]]:
     against it bounds the way back), b's rear stays SUMO_MARGIN_M ahead of the takeover line."""
     states: list[tuple[int, float]] = []
     s = b.s
-    if b.leaving and b.mode is Mode.MANEUVERING:  # back into its spot, where it came from
+    if b.leaving and b.mode is Mode.MANEUVERING:  # back through its exit: to its spot, or where the exit was re-planned
         assert b.plan is not None
         return [(j, b.s_start) for j in range(b.plan.k - 1, -1, -1)]
     if b.mode is Mode.MANEUVERING:

@@ -1,4 +1,5 @@
-"""Parking maneuvers: optimized offline (CasADi + IPOPT, OBCA), stored as data, placed in the lot.
+"""Parking and exit maneuvers: optimized offline (CasADi + IPOPT, OBCA), stored as data, placed in the lot;
+re-planned online for deadlock resolution.
 
 See docs/maneuvers.md for the maneuver frame, the optimization problem, the checks and the file format.
 """
@@ -8,10 +9,10 @@ from .checks import CheckReport, CheckTolerances, run_checks
 from .library import (LibraryError, Maneuver, ManeuverInfo, ManeuverLibrary, build_case, check_maneuver,
                       library_geometry_hash)
 from .placement import place_maneuver
-from .replan import ReplanResult, replan
+from .replan import ReplanResult, replan, replan_exit
 
 __all__ = [
     "ALL_CASES", "CheckReport", "CheckTolerances", "FrameGeometry", "LibraryError", "Maneuver",
     "ManeuverCase", "ManeuverError", "ManeuverInfo", "ManeuverLibrary", "ReplanResult", "build_case",
-    "check_maneuver", "library_geometry_hash", "place_maneuver", "replan", "run_checks",
+    "check_maneuver", "library_geometry_hash", "place_maneuver", "replan", "replan_exit", "run_checks",
 ]

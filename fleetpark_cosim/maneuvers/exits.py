@@ -19,7 +19,7 @@ from pathlib import Path
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D
-from ..layout import geometry_hash
+from ..layout import LaneId, geometry_hash
 from .cases import FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
 from .library import (AUTO, LibraryError, Maneuver, ManeuverLibrary, _geometry_payload, _metadata,
@@ -36,7 +36,12 @@ def exit_start_pose(geo: FrameGeometry, case: ManeuverCase) -> Pose2D:
 
 def exit_end_pose(geo: FrameGeometry, case: ManeuverCase, exit_offset_m: float) -> Pose2D:
     """Where an exit ends: on the lane centre line, exit_offset_m past the spot centre, at the lane heading."""
-    return Pose2D(exit_offset_m, geo.lane_y(case.lane), 0.0)
+    return exit_end_pose_on(geo, case.lane, exit_offset_m)
+
+
+def exit_end_pose_on(geo: FrameGeometry, lane: LaneId, exit_offset_m: float) -> Pose2D:
+    """Where every exit onto `lane` ends, whatever the row and pose it leaves from."""
+    return Pose2D(exit_offset_m, geo.lane_y(lane), 0.0)
 
 
 def exit_geometry_hash(cfg: ScenarioConfig) -> str:
@@ -97,5 +102,5 @@ def load_exits(cfg: ScenarioConfig, build: bool = True) -> ManeuverLibrary:
     return lib
 
 
-__all__ = ["build_exit_case", "build_exits", "check_exit", "exit_end_pose", "exit_geometry_hash",
-           "exit_library_path", "exit_start_pose", "load_exits"]
+__all__ = ["build_exit_case", "build_exits", "check_exit", "exit_end_pose", "exit_end_pose_on",
+           "exit_geometry_hash", "exit_library_path", "exit_start_pose", "load_exits"]

@@ -1,14 +1,15 @@
 """Online re-plan for deadlock resolution: the library's optimizer from a vehicle's current pose.
 
 The problem is the library's (same model, bounds, free space and checks) in the maneuver frame of
-the target spot, with other vehicles' bodies as extra OBCA obstacles. The vehicle is assumed to
-stand (v = 0) at its start pose, as it does in a deadlock. The work is bounded by counts, not by
-wall time (the search's expansions, IPOPT's iterations, the refinement re-solves), so a re-plan
-gives the same answer under any load; on another processor its poses differ in their last bits
-(docs/results.md, "Reproducibility"). `maneuvers.replan_max_hessian_perturbation`
-caps IPOPT's inertia-correction regularization: an iteration that needs more goes to the
-restoration phase; `maneuvers.replan_max_multiplier` and `maneuvers.replan_max_resto_iter` end a
-solve that diverges or stays in the restoration phase (both fail fast).
+the target spot, with other vehicles' bodies as extra OBCA obstacles: into the spot (`replan`), or
+for a leaving vehicle out of it to its exit's end on the lane (`replan_exit`, the end of exits.py).
+The vehicle is assumed to stand (v = 0) at its start pose, as it does in a deadlock. The work is
+bounded by counts, not by wall time (the search's expansions, IPOPT's iterations, the refinement
+re-solves), so a re-plan gives the same answer under any load; on another processor its poses
+differ in their last bits (docs/results.md, "Reproducibility"). `maneuvers.replan_max_hessian_perturbation`
+caps IPOPT's inertia-correction regularization: an iteration that needs more goes to the restoration
+phase; `maneuvers.replan_max_multiplier` and `maneuvers.replan_max_resto_iter` end a solve that
+diverges or stays in the restoration phase (both fail fast).
 """
 
 from __future__ import annotations
@@ -20,8 +21,9 @@ import numpy as np
 
 from ..config import ScenarioConfig
 from ..geometry import Pose2D, wrap_angle
-from ..layout import Lot, ParkPose, Spot
+from ..layout import LaneId, Lot, ParkPose, Spot
 from .cases import FrameGeometry, ManeuverError, row_sign_of_spot_y
+from .exits import exit_end_pose_on
 from .problem import SolverOptions
 from .placement import points_to_maneuver_frame, pose_to_maneuver_frame, to_world
 from .scene import optimization_scene
@@ -90,17 +92,33 @@ def replan(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, pose: ParkP
     is found within max_iter IPOPT iterations (and the search's expansion limit); raises
     ManeuverError only for malformed input.
     """
+    geo = FrameGeometry.from_config(cfg)
+    return _replan_to(cfg, lot, geo, start, spot, geo.end_pose(row_sign_of_spot_y(spot.Y), pose), obstacles,
+                      max_iter)
+
+
+def replan_exit(cfg: ScenarioConfig, lot: Lot, start: Pose2D, spot: Spot, lane: LaneId,
+                obstacles: list[np.ndarray], max_iter: int) -> ReplanResult:
+    """A new exit from world pose `start` (a leaving vehicle on its way out of `spot`) to where the
+    library's exits onto `lane` end (on its centre line, departures.exit_offset_m past the spot centre,
+    at the lane's heading), avoiding `obstacles`; otherwise as `replan`."""
+    geo = FrameGeometry.from_config(cfg)
+    return _replan_to(cfg, lot, geo, start, spot, exit_end_pose_on(geo, lane, cfg.departures.exit_offset_m),
+                      obstacles, max_iter)
+
+
+def _replan_to(cfg: ScenarioConfig, lot: Lot, geo: FrameGeometry, start: Pose2D, spot: Spot, goal: Pose2D,
+               obstacles: list[np.ndarray], max_iter: int) -> ReplanResult:
+    """A checked maneuver from world pose `start` to `goal` (the maneuver frame of `spot`)."""
     t0 = time.perf_counter()
     if max_iter < 1:
         raise ManeuverError(f"replan max_iter: must be at least 1, got {max_iter}")
     polys_world = [_convex_ccw(p, i) for i, p in enumerate(obstacles)]
-    geo = FrameGeometry.from_config(cfg)
     row_sign = row_sign_of_spot_y(spot.Y)
     local_start = pose_to_maneuver_frame(lot, spot, start)
     local_start = Pose2D(local_start.x, local_start.y, float(wrap_angle(local_start.heading)))
     polys = reachable_obstacles(geo, row_sign, [points_to_maneuver_frame(lot, spot, p) for p in polys_world])
     scene = optimization_scene(geo, row_sign).with_polygons(polys)
-    goal = geo.end_pose(row_sign, pose)
 
     def fail(reason: str) -> ReplanResult:
         return ReplanResult(False, None, None, reason, time.perf_counter() - t0)
