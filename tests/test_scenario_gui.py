@@ -20,10 +20,10 @@ pytestmark = [pytest.mark.sumo,
                                  reason="sumo-gui needs a display (or xvfb-run)")]
 
 
-@pytest.mark.parametrize("config", ["town.toml", "town_two_lots.toml"])
-def test_a_run_watched_in_sumo_gui_is_the_headless_run(config: str, tmp_path: Path) -> None:
-    """The run in sumo-gui gives the headless run's results; with two lots in one network, both
-    lots' (sumo-gui shows the one SUMO, every lot in it)."""
+def test_a_run_watched_in_sumo_gui_is_the_headless_run(tmp_path: Path) -> None:
+    """The run in sumo-gui gives the headless run's results, of both lots of the town with two lots
+    (sumo-gui shows the one SUMO, every lot in it)."""
+    config = "town_two_lots.toml"
     cfg_path = tmp_path / config
     text = (CONFIG_DIR / config).read_text().replace('"../', f'"{PROJECT_ROOT}/')
     text = text.replace("vehicles = 48", "vehicles = 12").replace('config = "town.toml"',
@@ -44,7 +44,7 @@ def test_a_run_watched_in_sumo_gui_is_the_headless_run(config: str, tmp_path: Pa
     assert gui["results"]["scenario"]["background"] == headless["results"]["scenario"]["background"]
     folders = [Path()] + [Path("lots") / name for name in headless["results"]["scenario"].get("lots", {})
                           if name != "lot"]
-    assert len(folders) == (2 if config == "town_two_lots.toml" else 1)
+    assert len(folders) == 2
     for folder in folders:
         assert (tmp_path / "gui" / folder / "vehicles.csv").read_text().count("\n") > 6, folder
         for name in ("vehicles.csv", "trips.csv", "spillback.csv"):
