@@ -100,7 +100,7 @@ def _extent(ctx: LotContext, more) -> tuple[float, float, float, float]:
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def lot_placements(prepared, n: int) -> list[tuple[float, float, float]]:
+def _lot_placements(prepared, n: int) -> list[tuple[float, float, float]]:
     """Where each of the n lots of a merged network lies in the first lot's frame: (x, y, rotation)."""
     first = prepared.merged.site(0)[1]
     out = []
@@ -143,7 +143,7 @@ def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: b
     names = lot_names(cfg)
     detailed = out_dir is not None
     contexts = [context_for(c) for c in prepared.configs]
-    placements = lot_placements(prepared, len(contexts))
+    placements = _lot_placements(prepared, len(contexts))
     more = [(c, k, pl, name) for c, k, pl, name in zip(prepared.configs[1:], contexts[1:], placements[1:], names[1:])]
     with _recorder(cfg, contexts[0], record, out_dir, more) as recorders:
         sims = [StreetCoSimulation(c, contexts[k], prepared, detailed, recorders[k], gui and k == 0, site=k)
