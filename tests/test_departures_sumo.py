@@ -125,8 +125,7 @@ def test_a_leaving_vehicle_in_a_deadlock_gets_a_re_planned_exit(tmp_path: Path) 
     spot is in a deadlock of thirteen vehicles; its exit is re-planned from where it stands (as a parking
     vehicle's maneuver is), it drives the new exit out of its spot onto its lane and leaves, and the run
     completes without overlaps."""
-    cfg = _busy_day().with_overrides(demand={"rates_per_h": [300.0], "stay_mean_s": 300.0},
-                                     policy={"name": "is", "lanes": 2}, run={"seed": 3})
+    cfg = load_config(CONFIG_DIR / "day_busy.toml")
     out = tmp_path / "run"
     r = run_scenario(cfg, out)["results"]
     assert r["status"] == "completed" and r["deadlocks_unresolved"] == 0
