@@ -27,6 +27,7 @@ from .capture import EXPLICIT, StepCapture
 from .config import ScenarioConfig, to_dict
 from .context import LotContext
 from .day import DayLog
+from .fleet import ASKED_TO_LEAVE, FleetVehicle, Phase
 from .demand import arrival_stays, demand_streams, make_demand_arrivals, parked_at_start
 from .departures import DepartureSchedule, exit_lane
 from .commands import CommandKind, VehicleCommand
@@ -43,6 +44,7 @@ from .sumo.network import EXIT_EDGE, sumo_lane_index, unreachable_past_gate_m
 _OUTSIDE, _QUEUING, _MANEUVERING = Mode.OUTSIDE, Mode.QUEUING, Mode.MANEUVERING  # plain values for the loops
 _EXITING, _LEAVING = Mode.EXITING, Mode.LEAVING
 _ON_LANE, _PARKED = CommandKind.ON_LANE, CommandKind.PARKED
+_HELD, _IN_LOT, _PARKED_PHASE = Phase.HELD, Phase.IN_LOT, Phase.PARKED
 CAPTURE_BATCH_STEPS = 1000  # steps captured before they go to the run folder's buffers and the recorder
 EXIT_ROUTE_ID = "fleet_exit"  # SUMO route of a vehicle that left the lot: the exit road alone
 
@@ -57,9 +59,9 @@ class RunStatus(str, Enum):
 
 @dataclass
 class RunLog:
-    """What a run collects; the trajectory, event and grid buffers only when a run folder is written."""
+    """What a run collects besides the vehicles' rows (FleetVehicle.row); the trajectory, event and grid
+    buffers only when a run folder is written."""
 
-    records: dict[str, VehicleRecord]
     detailed: bool
     events: list[Event] = field(default_factory=list)
     trajectories: TrajectoryBuffer = field(default_factory=TrajectoryBuffer)
@@ -95,19 +97,20 @@ class CoSimulation:
             self.arrivals = [replace(a, t_s=round(a.t_s + begin_s, 9)) for a in self.arrivals]
         if vehicle_prefix:
             self.arrivals = [replace(a, vehicle_id=vehicle_prefix + a.vehicle_id) for a in self.arrivals]
-        self.by_id = {a.vehicle_id: a for a in self.arrivals}
+        # every fleet vehicle of this lot, by its SUMO id: arrivals, then those parked at the start
+        self.vehicles: dict[str, FleetVehicle] = {
+            a.vehicle_id: FleetVehicle(a.vehicle_id, VehicleRecord(a.vehicle_id, a.t_s, ctx.lot.lane_name(a.lane),
+                                                                   a.pose.value), vehicle_prefix, arrival=a)
+            for a in self.arrivals}
         self.lot_state = LotState(ctx.lot, self.occupied)
         policy = make_policy(cfg.policy, ctx.lot, streams["policy"])
         self.controller = Controller(cfg, ctx.lot, ctx.grid, ctx.paths, ctx.maneuvers, policy, self.lot_state,
                                      ctx.exits)
-        records = {a.vehicle_id: VehicleRecord(a.vehicle_id, a.t_s, ctx.lot.lane_name(a.lane), a.pose.value)
-                   for a in self.arrivals}
-        self.log = RunLog(records, detailed)
+        self.log = RunLog(detailed)
         # Vehicles that leave (docs/model.md, "A day in the lot"); None in the paper's scenarios.
         self.day: DayLog | None = None
         self.schedule: DepartureSchedule | None = None
-        self._leaving: set[str] = set()        # vehicles that asked to leave (SUMO does not see them in the lot)
-        self._held: list[tuple[str, Pose2D]] = []  # at the takeover line, waiting for a free spot
+        self._held: list[FleetVehicle] = []  # HELD, in arrival order (admitted as spots become free)
         self._first_capture = True
         # more arrivals than free spots are possible: an arrival then waits at the takeover line
         self._may_fill = cfg.has_departures or cfg.demand.profile != "constant"
@@ -123,12 +126,13 @@ class CoSimulation:
                         if detailed or recorder is not None else None)
         if self.capture is not None:
             index = self.capture.lane_index
-            self._capture_lane = {a.vehicle_id: index[a.lane] for a in self.arrivals}
+            for a in self.arrivals:
+                self.vehicles[a.vehicle_id].capture_lane = index[a.lane]
         self.shape = cfg.vehicle.shape
         self.takeover_m = cfg.lot.takeover_before_gate_m
         self.entrance_aisle = ctx.lot.aisles[0]  # vehicles are taken over on its lanes' approach
-        self.entered: set[str] = set()
         self.n_arrived = 0
+        self.n_entered = 0  # admitted to the lot
         self.n_parked = 0
         self.status = RunStatus.COMPLETED
         self.bridge: SumoAdapter | None = None
@@ -136,11 +140,9 @@ class CoSimulation:
         # one SUMO: the first one's does, scenario/cosim.run_together)
         self.road = 0
         self.steps_sumo = True
-        self._placements: dict[str, tuple] = {}  # vehicle -> (its plan's poses, their SUMO placements)
         self._maneuver_centres: dict[tuple, np.ndarray] = {}  # the recorder's plan points per maneuver
         # sumo.mirror_lot = false: controlled vehicles out of SUMO's reach leave it (docs/sumo.md)
         self._mirror_lot = cfg.sumo.mirror_lot
-        self._released: set[str] = set()
         # a queuing vehicle's reference point beyond this arc length has its rear out of reach
         self._release_s = unreachable_past_gate_m(cfg) + self.controller.ref_offset + cfg.vehicle.shape.rear_m
         self.sim_time_s = 0.0
@@ -161,7 +163,7 @@ class CoSimulation:
                 self.capture.drop_unfinished_step()
                 self._hand_over_capture()
         for vid, wait_s in self.controller.active_waits_s().items():  # vehicles still in the lot when the run ended
-            self.log.records[vid].wait_s = wait_s
+            self.vehicles[vid].row.wait_s = wait_s
 
     def _log_static_spots(self) -> None:
         # vehicles parked at the start that may leave are drawn as vehicles (their rows), not as static cars
@@ -222,34 +224,33 @@ class CoSimulation:
         its plan's sample (the plan converted to SUMO's placements once), a parked one removed."""
         bridge = self.bridge
         keeps_cruising = bridge.keeps_cruising
-        placements = self._placements
-        released = self._released
+        vehicles = self.vehicles
         mirror = self._mirror_lot
-        leaving = self._leaving
         for cmd in commands:
             vid, kind = cmd.vehicle_id, cmd.kind
-            if leaving and vid in leaving:
+            fv = vehicles[vid]
+            if fv.phase in ASKED_TO_LEAVE:
                 continue  # in the lot SUMO does not see it; it enters SUMO at the outlet (_departure_step)
             if kind is _PARKED:
-                placements.pop(vid, None)
-                if vid in released:
-                    released.discard(vid)
+                fv.placements = None
+                if fv.released:
+                    fv.released = False
                 else:
                     bridge.remove(vid)
                 continue
-            if not mirror and (vid in released or self._release(cmd)):
+            if not mirror and (fv.released or self._release(cmd, fv)):
                 continue
             if kind is _ON_LANE:
                 if not keeps_cruising(vid, cmd.moved_m):
                     bridge.place(vid, cmd.pose(), on_lane=True)
                 continue
             poses = cmd.poses
-            cached = placements.get(vid)
+            cached = fv.placements
             if cached is None or cached[0] is not poses:  # a new maneuver: its SUMO placements at once
-                cached = placements[vid] = (poses, bridge.exact_placements(poses))
+                cached = fv.placements = (poses, bridge.exact_placements(poses))
             bridge.place_exact(vid, cached[1][cmd.k])
 
-    def _release(self, cmd: VehicleCommand) -> bool:
+    def _release(self, cmd: VehicleCommand, fv: FleetVehicle) -> bool:
         """sumo.mirror_lot = false: take a vehicle out of SUMO if no vehicle SUMO drives can meet it
         any more, and say so. A maneuvering vehicle goes once SUMO has it off the road (from the
         step after its first placement: until then it may still be a leader on its lane); a
@@ -259,10 +260,10 @@ class CoSimulation:
         if cmd.kind is _ON_LANE:
             if cmd.s <= self._release_s:
                 return False
-        elif vid not in self._placements or not self.bridge.is_off_road(vid):
+        elif fv.placements is None or not self.bridge.is_off_road(vid):
             return False
-        self._released.add(vid)
-        self._placements.pop(vid, None)
+        fv.released = True
+        fv.placements = None
         self.bridge.remove(vid)
         return True
 
@@ -270,27 +271,32 @@ class CoSimulation:
         """Allocation mode for vehicles at the takeover line."""
         line_m = self.takeover_m + 1e-9
         for av in self.bridge.due_for_takeover(line_m, self.road):
-            self._before_takeover(av.vehicle_id)
-            self.bridge.take_over(av.vehicle_id)
+            vid = av.vehicle_id
+            self._before_takeover(vid)
+            self.bridge.take_over(vid)
             if self._may_fill and (self._held or not self.lot_state.has_free_spot()):
-                self._held.append((av.vehicle_id, av.pose))  # the lot is full: it waits at the line
-                self.bridge.place(av.vehicle_id, av.pose, on_lane=True)
+                fv = self.vehicles[vid]  # the lot is full: it waits at the line
+                fv.phase, fv.standing = _HELD, av.pose
+                self._held.append(fv)
+                self.bridge.place(vid, av.pose, on_lane=True)
                 continue
-            self._admit(av.vehicle_id, av.pose, t, events)
-        self.log.max_queue = max(self.log.max_queue, self.n_arrived - len(self.entered))
+            self._admit(vid, av.pose, t, events)
+        self.log.max_queue = max(self.log.max_queue, self.n_arrived - self.n_entered)
 
     def _before_takeover(self, vehicle_id: str) -> None:
         """What a vehicle's arrival learns just before it is taken over (a lot alone: nothing)."""
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """Allocation mode for one vehicle at the takeover line, rear axle at `pose`."""
-        arrival = self.by_id[vehicle_id]
+        fv = self.vehicles[vehicle_id]
+        arrival = fv.arrival
         lane_path = self.ctx.lot.lane(arrival.lane)
         s0 = lane_path.s_of_x_in_aisle(self.entrance_aisle, pose.x + self.controller.ref_offset)
         agent, event = self.controller.admit(arrival.vehicle_id, arrival.index, arrival.lane, arrival.pose,
                                              s0, t)
-        self.entered.add(vehicle_id)
-        rec = self.log.records[vehicle_id]
+        fv.phase, fv.spot, fv.standing = _IN_LOT, agent.spot, None
+        self.n_entered += 1
+        rec = fv.row
         rec.enter_lot_s = t
         rec.section, rec.X, rec.Y, rec.spot_id = (agent.spot.section, agent.spot.X, agent.spot.Y,
                                                   agent.spot.spot_id)
@@ -303,6 +309,7 @@ class CoSimulation:
         while self.n_arrived < len(self.arrivals) and self.arrivals[self.n_arrived].t_s <= t + 1e-9:
             a = self.arrivals[self.n_arrived]
             events.append(Event(a.t_s, a.vehicle_id, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
+            self.vehicles[a.vehicle_id].phase = Phase.OUTSIDE
             self.n_arrived += 1
 
     # ------------------------------------------------------------------ departures (docs/model.md)
@@ -311,21 +318,22 @@ class CoSimulation:
         cfg = self.cfg
         until = cfg.departures.requests_until_s or cfg.timing.max_sim_time_s
         self.schedule = DepartureSchedule(self.begin_s + until)
-        self.stays = arrival_stays(cfg, self.arrivals, dstreams)
+        stays = arrival_stays(cfg, self.arrivals, dstreams)
         initial = [replace(p, vehicle_id=self.vehicle_prefix + p.vehicle_id)
                    for p in parked_at_start(cfg, self.ctx.lot, self.occupied, dstreams)]
         self.day = DayLog(initial, cfg.timing.dt_s, self.begin_s)
-        self._parked_info: dict[str, tuple] = {}   # parked vehicle -> (spot, pose, lane it arrived on)
         lot = self.ctx.lot
         for p in initial:
             spot = lot.spots[p.spot_id]
             rec = VehicleRecord(p.vehicle_id, None, "", p.pose.value, section=spot.section, X=spot.X, Y=spot.Y,
                                 spot_id=spot.spot_id, parked_at_start=True, stay_s=p.departure_s)
-            self.log.records[p.vehicle_id] = rec
-            self._parked_info[p.vehicle_id] = (spot, p.pose, None)
+            self.vehicles[p.vehicle_id] = FleetVehicle(p.vehicle_id, rec, self.vehicle_prefix, _PARKED_PHASE,
+                                                       spot=spot, parked_pose=p.pose)
             self.schedule.schedule(p.vehicle_id, self.begin_s + p.departure_s)
-        for vid, stay in self.stays.items():
-            self.log.records[vid].stay_s = round(stay, 6)
+        for vid, stay in stays.items():
+            fv = self.vehicles[vid]
+            fv.stay_s = stay
+            fv.row.stay_s = round(stay, 6)
         self._request_order = 0
 
     def _start_pose(self, p) -> Pose2D:
@@ -337,12 +345,13 @@ class CoSimulation:
     def _request_departures(self, t: float, events: list[Event]) -> None:
         """Parked vehicles whose time has come ask to leave."""
         for vid in self.schedule.due(t):
-            spot, pose, lane = self._parked_info.pop(vid)
-            agent, event = self.controller.request_departure(vid, spot, pose, lane, self._request_order, t)
+            fv = self.vehicles[vid]
+            agent, event = self.controller.request_departure(vid, fv.spot, fv.parked_pose, fv.lane,
+                                                             self._request_order, t)
             self._request_order += 1
-            self._leaving.add(vid)
+            fv.phase = Phase.LEAVING
             events.append(event)
-            rec = self.log.records[vid]
+            rec = fv.row
             rec.request_s = t
             rec.exit_lane = self.ctx.lot.lane_name(agent.lane)
             if self.recorder is not None:
@@ -351,27 +360,28 @@ class CoSimulation:
     def _admit_held(self, t: float, events: list[Event]) -> None:
         """Vehicles waiting at the takeover line enter, in arrival order, as spots become free."""
         while self._held and self.lot_state.has_free_spot():
-            vid, pose = self._held.pop(0)
-            self._admit(vid, pose, t, events)
-        for vid, pose in self._held:
-            self.bridge.place(vid, pose, on_lane=True)
+            fv = self._held.pop(0)
+            self._admit(fv.id, fv.standing, t, events)
+        for fv in self._held:
+            self.bridge.place(fv.id, fv.standing, on_lane=True)
 
     def _departure_step(self, t: float, outcome: StepOutcome, events: list[Event]) -> None:
         """After the controller's step: vehicles that parked get their departure time, those past the
         outlet enter SUMO on the exit road, and the day's counts are sampled."""
         dt = self.cfg.timing.dt_s
+        vehicles = self.vehicles
         for agent in outcome.parked:
-            vid = agent.vehicle_id
-            self._parked_info[vid] = (agent.spot, agent.pose_choice, agent.lane)
-            stay = self.stays.get(vid)
-            if stay is not None:
-                step = math.ceil((self.log.records[vid].parked_s + stay) / dt - 1e-9)
-                self.schedule.schedule(vid, round(step * dt, 9))
+            fv = vehicles[agent.vehicle_id]
+            if fv.stay_s is not None:
+                step = math.ceil((fv.row.parked_s + fv.stay_s) / dt - 1e-9)
+                self.schedule.schedule(fv.id, round(step * dt, 9))
         for e in outcome.events:
             if e.kind is EventKind.SPOT_FREED:
-                self.log.records[e.vehicle_id].spot_freed_s = e.t_s
+                vehicles[e.vehicle_id].row.spot_freed_s = e.t_s
         for agent in outcome.left:
-            rec = self.log.records[agent.vehicle_id]
+            fv = vehicles[agent.vehicle_id]
+            fv.phase = Phase.HANDED_BACK
+            rec = fv.row
             rec.outlet_s = round(t + dt, 9)
             rec.exit_start_s = agent.exit_start_s
             rec.time_to_leave_s = round(rec.outlet_s - rec.request_s, 9)
@@ -410,13 +420,13 @@ class CoSimulation:
         """The vehicles SUMO drives (by their distance to the gate on the straight approach)."""
         cap = self.capture
         rows = cap.rows
-        lane_of = self._capture_lane
+        vehicles = self.vehicles
         # the approach lane's arc length of the reference point: the gate is at s = 0
         back_m = self.shape.front_m - self.controller.ref_offset
         outside = self.bridge.outside_distances(self.road)
         for vid, to_gate in outside:
             if to_gate >= 0.0:
-                rows.append((t, vid, _OUTSIDE, None, lane_of[vid], -to_gate - back_m))
+                rows.append((t, vid, _OUTSIDE, None, vehicles[vid].capture_lane, -to_gate - back_m))
             else:  # past the gate and still driven by SUMO
                 rows.append((t, vid, _OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
         cap.yielding.extend([False] * len(outside))
@@ -426,26 +436,28 @@ class CoSimulation:
         in priority order."""
         cap = self.capture
         rows = cap.rows
-        lane_of = self._capture_lane
+        vehicles = self.vehicles
         if self._first_capture and self.day is not None:  # the vehicles parked at the start, once
             self._first_capture = False
             for p in self.day.parked_at_start:
                 rows.append((t, p.vehicle_id, Mode.PARKED, self._start_pose(p), EXPLICIT, 0.0))
                 cap.yielding.append(False)
-        for vid, pose in self._held:  # standing at the takeover line
-            rows.append((t, vid, _OUTSIDE, pose, EXPLICIT, 0.0))
+        for fv in self._held:  # standing at the takeover line
+            rows.append((t, fv.id, _OUTSIDE, fv.standing, EXPLICIT, 0.0))
             cap.yielding.append(False)
         for a in self.controller.agents:
             if a.leaving:
                 rows.append((t, a.vehicle_id, _EXITING if a.mode is _MANEUVERING else _LEAVING, a.pose(),
                              EXPLICIT, 0.0))
             elif a.mode is _QUEUING:
-                rows.append((t, a.vehicle_id, _QUEUING, None, lane_of[a.vehicle_id], a.s))
+                rows.append((t, a.vehicle_id, _QUEUING, None, vehicles[a.vehicle_id].capture_lane, a.s))
             else:
                 rows.append((t, a.vehicle_id, a.mode, a.pose(), EXPLICIT, 0.0))
 
     def _record_parked(self, agent: Agent) -> None:
-        rec = self.log.records[agent.vehicle_id]
+        fv = self.vehicles[agent.vehicle_id]
+        fv.phase, fv.parked_pose = _PARKED_PHASE, agent.pose_choice
+        rec = fv.row
         rec.parked_s = round(self.bridge.time_s + self.cfg.timing.dt_s, 9)
         rec.maneuver_start_s = agent.maneuver_start_s
         rec.pose = agent.pose_choice.value
@@ -459,11 +471,11 @@ class CoSimulation:
         assert cap is not None
         self.log.events.extend(events)
         if self.day is not None:
-            self.day.event_leaving.extend(e.vehicle_id in self._leaving for e in events)
+            self.day.event_leaving.extend(self._asked_to_leave(e.vehicle_id) for e in events)
         rows = cap.rows
         cap.yielding.extend([a.yielding for a in in_lot])
         bits = (outcome.body_bits, outcome.reach_bits, outcome.reserved_bits)
-        queue, n_in_lot = self.n_arrived - len(self.entered), len(self.controller.agents)
+        queue, n_in_lot = self.n_arrived - self.n_entered, len(self.controller.agents)
         cap.step(t, bits, queue, n_in_lot, self.n_parked, events)
         if outcome.parked:
             t_next = round(t + self.cfg.timing.dt_s, 9)
@@ -473,6 +485,11 @@ class CoSimulation:
             cap.step(t_next, bits, queue, n_in_lot, self.n_parked, loop_step=False)
         if len(cap) >= CAPTURE_BATCH_STEPS:
             self._hand_over_capture()
+
+    def _asked_to_leave(self, vehicle_id: str) -> bool:
+        """Whether an event's vehicle asked to leave (a run-wide event has no vehicle: "")."""
+        fv = self.vehicles.get(vehicle_id)
+        return fv is not None and fv.phase in ASKED_TO_LEAVE
 
     def _hand_over_capture(self) -> None:
         """The captured steps as one batch to the run folder's buffers and the recorder."""
@@ -488,7 +505,8 @@ class CoSimulation:
     # ------------------------------------------------------------------ results
     def summary(self, wall_time_s: float) -> dict:
         cfg = self.cfg
-        parked = [r for r in self.log.records.values() if r.parked_s is not None]
+        rows = [fv.row for fv in self.vehicles.values()]
+        parked = [r for r in rows if r.parked_s is not None]
         mtt = float(np.mean([r.parked_s - r.arrival_s for r in parked])) if parked else math.nan
         settings = {
             "policy": cfg.policy.name, "dp": cfg.policy.dp, "lanes": cfg.policy.lanes,
@@ -511,7 +529,7 @@ class CoSimulation:
         }
         if self.day is not None:
             settings["demand"] = to_dict(cfg.demand)
-            results.update(self.day.results(self.log.records, self.sim_time_s, self.schedule))
+            results.update(self.day.results(rows, self.sim_time_s, self.schedule))
         return {"settings": settings, "results": results}
 
 

@@ -42,11 +42,11 @@ class DayLog:
             self.occupancy.append(len(lot_state.lot.spots) - len(lot_state.free_spot_ids()) - always_occupied)
             self._next_sample_s += OCCUPANCY_SAMPLE_S
 
-    def results(self, records: dict, sim_time_s: float, schedule) -> dict:
-        """The summary's departure results."""
-        leave = np.array([r.time_to_leave_s for r in records.values() if r.time_to_leave_s is not None], dtype=float)
-        entered = np.array([r.enter_lot_s for r in records.values() if r.enter_lot_s is not None], dtype=float)
-        out = np.array([r.outlet_s for r in records.values() if r.outlet_s is not None], dtype=float)
+    def results(self, rows: list, sim_time_s: float, schedule) -> dict:
+        """The summary's departure results, from the run's vehicles.csv rows."""
+        leave = np.array([r.time_to_leave_s for r in rows if r.time_to_leave_s is not None], dtype=float)
+        entered = np.array([r.enter_lot_s for r in rows if r.enter_lot_s is not None], dtype=float)
+        out = np.array([r.outlet_s for r in rows if r.outlet_s is not None], dtype=float)
         hours = max(1, math.ceil(sim_time_s / HOUR_S - 1e-9))
         bins = self.begin_s + np.arange(hours + 1) * HOUR_S
         return {

@@ -116,10 +116,10 @@ def write_lot_folder(folder: Path, sim: CoSimulation, summary: dict) -> None:
     from .scenario.cosim import StreetCoSimulation
 
     folder.mkdir(parents=True, exist_ok=True)
-    log, day = sim.log, sim.day
-    records = [log.records[a.vehicle_id] for a in sim.arrivals]
+    log, day, vehicles = sim.log, sim.day, sim.vehicles
+    records = [vehicles[a.vehicle_id].row for a in sim.arrivals]
     if day is not None:
-        records += [log.records[p.vehicle_id] for p in day.parked_at_start]
+        records += [vehicles[p.vehicle_id].row for p in day.parked_at_start]
     if isinstance(sim, StreetCoSimulation):
         frames = {"trips.csv": sim.trips_frame(), "spillback.csv": sim.spillback.frame(),
                   "background.csv": sim.background}

@@ -29,6 +29,7 @@ from ..config import ScenarioConfig
 from ..context import LotContext
 from ..agents import Agent
 from ..cosim import CoSimulation, RunStatus
+from ..fleet import ASKED_TO_LEAVE, FleetVehicle, Phase
 from ..frames import Event, EventKind, Mode
 from ..geometry import Pose2D
 from ..layout import LaneId, ParkPose
@@ -102,7 +103,7 @@ class StreetCoSimulation(CoSimulation):
                                   draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed,
                                                cfg.demand.profile == "piecewise")))
         self.n_own = len(self.arrivals)        # the fleet of [arrivals] / [demand], before any joined it
-        self.fleet = set(self.by_id)
+        self.fleet = set(self.vehicles)
         # vehicles that leave (docs/scenarios.md): where each drives to, and its trip there
         self.destination_of: dict[str, str] = {}
         self.trips_out = TripsOut()
@@ -117,8 +118,8 @@ class StreetCoSimulation(CoSimulation):
         self._on_egress: set[str] = set()      # past it, not yet in the streets
         self._handed_pose: dict[str, Pose2D] = {}  # where each was handed over (until SUMO inserts it there)
         self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
-        for rec in self.log.records.values():
-            rec.arrival_s = None               # set when it reaches the approach
+        for fv in self.vehicles.values():
+            fv.row.arrival_s = None            # set when it reaches the approach
         self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
         self._sample_every = max(1, round(sc.queue_sample_s / cfg.timing.dt_s))
         # vehicles of scenario.fleet_vtypes join the config's own lot, whatever their stops
@@ -202,7 +203,7 @@ class StreetCoSimulation(CoSimulation):
         if self.status is RunStatus.COMPLETED and self.n_parked < len(self.arrivals):
             self.status = RunStatus.TIMEOUT
         for vid, wait_s in self.controller.active_waits_s().items():
-            self.log.records[vid].wait_s = wait_s
+            self.vehicles[vid].row.wait_s = wait_s
 
     def note_trips(self, background: pd.DataFrame, persons: dict, fleet: set[str], tripinfo: Path) -> None:
         """After the run: the background's trips and persons (every lot's fleet left out), and this
@@ -234,9 +235,10 @@ class StreetCoSimulation(CoSimulation):
         for vid in streets.on_edge(self._approach):
             if vid in self.fleet and vid not in self.at_lot:
                 self.at_lot[vid] = len(self.at_lot)
-                a = self.by_id[vid]
-                self.log.records[vid].arrival_s = t
-                events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(a.lane)}"))
+                fv = self.vehicles[vid]
+                fv.phase = Phase.OUTSIDE
+                fv.row.arrival_s = t
+                events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(fv.lane)}"))
                 self.n_arrived += 1
         if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
             self.trips_out.note(t, streets.departed(), streets.arrived())
@@ -277,28 +279,29 @@ class StreetCoSimulation(CoSimulation):
         pose = ParkPose.FORWARD if draw[1] < arr.forward_probability else ParkPose.REVERSE
         a = Arrival(vid, i, t, lane, pose)
         self.arrivals.append(a)
-        self.by_id[vid] = a
+        fv = self.vehicles[vid] = FleetVehicle(vid, VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value),
+                                               self.prefix, arrival=a)
         self.fleet.add(vid)
         self.origin_of[vid] = here
-        self.log.records[vid] = VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value)
         if self.capture is not None:
-            self._capture_lane[vid] = self.capture.lane_index[lane]
+            fv.capture_lane = self.capture.lane_index[lane]
 
     def _before_takeover(self, vehicle_id: str) -> None:
         """Its lane is the one SUMO has it in, its priority its order of arrival at the approach."""
         streets = self.streets
         vid = vehicle_id
+        fv = self.vehicles[vid]
         lane = lane_from_sumo_index(streets.lane_index(vid), self.prepared.lefthand) if streets.road(vid) in (
-            self._approach, self._first_aisle) else self.by_id[vid].lane
-        self.by_id[vid] = replace(self.by_id[vid], lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
+            self._approach, self._first_aisle) else fv.lane
+        fv.arrival = replace(fv.arrival, lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
         super()._admit(vehicle_id, pose, t, events)
-        lane = self.by_id[vehicle_id].lane
-        self.log.records[vehicle_id].lane = self.ctx.lot.lane_name(lane)
+        fv = self.vehicles[vehicle_id]
+        fv.row.lane = self.ctx.lot.lane_name(fv.lane)
         if self.capture is not None:
-            self._capture_lane[vehicle_id] = self.capture.lane_index[lane]
+            fv.capture_lane = self.capture.lane_index[fv.lane]
 
     def _hand_to_sumo(self, agent: Agent, front_m: float, speed_mps: float, t_s: float) -> None:
         """A vehicle past the outlet enters the exit road on its route to its destination; SUMO drives
@@ -366,10 +369,11 @@ class StreetCoSimulation(CoSimulation):
         vehicles that left the lot while they are on its exit road (or wait to be inserted there)."""
         cap = self.capture
         rows = cap.rows
-        leaving, exit_edge, road = self._leaving, self.prefix + EXIT_EDGE, self.streets.road
+        vehicles, exit_edge, road = self.vehicles, self.prefix + EXIT_EDGE, self.streets.road
         n = 0
         for vid, _ in self.bridge.outside_distances(self.road):
-            if (vid in self.at_lot and vid not in leaving) or (vid in leaving and road(vid) == exit_edge):
+            left = vehicles[vid].phase in ASKED_TO_LEAVE
+            if (vid in self.at_lot and not left) or (left and road(vid) == exit_edge):
                 rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
                 n += 1
         trips = self.trips_out.trips
@@ -385,7 +389,7 @@ class StreetCoSimulation(CoSimulation):
         vehicles leave, each row goes on with the trip out (TRIP_OUT_COLUMNS)."""
         rows = []
         for a in self.arrivals:
-            r = self.log.records[a.vehicle_id]
+            r = self.vehicles[a.vehicle_id].row
             street = None if r.arrival_s is None else round(r.arrival_s - a.t_s, 9)
             trip = None if r.parked_s is None else round(r.parked_s - a.t_s, 9)
             rows.append((a.vehicle_id, self.origin_of[a.vehicle_id], a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
@@ -395,7 +399,7 @@ class StreetCoSimulation(CoSimulation):
         rows += [(p.vehicle_id, None, None, None, None, None, None, None) for p in self.day.parked_at_start]
         for i, row in enumerate(rows):
             vid = row[0]
-            r, out = self.log.records[vid], self.trips_out.trips.get(vid)
+            r, out = self.vehicles[vid].row, self.trips_out.trips.get(vid)
             arrived = out.arrived_s if out is not None else None
             trip_out = None if arrived is None else round(arrived - out.handed_s, 9)
             edge, loss = self.trips_out.sumo.get(vid, (None, None))
