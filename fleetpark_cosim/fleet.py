@@ -58,7 +58,8 @@ class FleetVehicle:
     capture_lane: int = -1           # its lane's index in the step capture
     origin: str | None = None        # a scenario's: the edge it departs from
     destination: str | None = None   # ... and the one it leaves to
-    keeps_lane: bool = False         # on the driveway SUMO keeps it in its lane
+    keeps_lane: bool = False         # seen on the driveway: SUMO keeps it in its lane
+    on_exit_road: bool = False       # handed to SUMO and not past the exit road yet (it keeps its lane)
 
     @property
     def lane(self) -> LaneId | None:

@@ -105,10 +105,17 @@ def test_destinations_leave_every_other_draw_of_the_run_as_it_was() -> None:
         ctx = context_for(cfg)
         sims.append(StreetCoSimulation(cfg, ctx, prepare_scenario(cfg, ctx.lot), detailed=False))
     first = sims[0]
+
+    def origins(sim: StreetCoSimulation) -> list[str | None]:
+        return [sim.vehicles[a.vehicle_id].origin for a in sim.arrivals]
+
+    def destinations(sim: StreetCoSimulation) -> set[str]:
+        return {fv.destination for fv in sim.vehicles.values() if fv.destination is not None}
+
     for other in sims[1:]:
-        assert other.arrivals == first.arrivals and other.origin_of == first.origin_of
+        assert other.arrivals == first.arrivals and origins(other) == origins(first)
         assert other.occupied == first.occupied
-    assert set(sims[1].destination_of.values()) == {"B3C3"} and sims[2].destination_of == {}
+    assert destinations(sims[1]) == {"B3C3"} and destinations(sims[2]) == set()
 
 
 def test_a_full_lot_holds_arrivals_at_the_line_until_a_vehicle_leaves(tmp_path) -> None:

@@ -76,7 +76,7 @@ def test_a_background_vehicle_past_the_lots_junction_is_never_taken_over(tmp_pat
     def watched_step() -> bool:
         stalled = step()
         for edge in into_b1:
-            seen_at_junction.update(v for v in sim.streets.on_edge(edge) if v not in sim.fleet)
+            seen_at_junction.update(v for v in sim.streets.on_edge(edge) if v not in sim.vehicles)
         return stalled
 
     sim.step = watched_step
@@ -90,7 +90,7 @@ def test_a_background_vehicle_past_the_lots_junction_is_never_taken_over(tmp_pat
     sim.attach = watched_attach
     run_together([sim])
     assert len(seen_at_junction) > 50          # background traffic drove through the lot's junction ...
-    assert sorted(taken) == sorted(sim.fleet)  # ... and only the fleet was taken over, each vehicle once
+    assert sorted(taken) == sorted(sim.vehicles)  # ... and only the fleet was taken over, each vehicle once
 
 
 def test_heavy_demand_spills_the_queue_into_the_town_and_slows_its_traffic(heavy_run) -> None:

@@ -47,6 +47,7 @@ from .driveway import access_edge, access_edges, driveway_edges, egress_edge, ex
 from .merge import DRIVEWAY_TYPE, STREET_TYPE
 from .prepare import PreparedScenario, scenario_command, statistics_path
 
+_EXPECTED, _HANDED_BACK = Phase.EXPECTED, Phase.HANDED_BACK
 TRIP_COLUMNS = ["vehicle_id", "origin", "depart_s", "arrival_s", "enter_lot_s", "parked_s", "street_s", "trip_s"]
 # where vehicles leave, each trip goes on: the request to leave, the outlet, SUMO's insertion on the
 # exit road and its arrival at the destination (docs/scenarios.md, "Vehicles that leave")
@@ -99,25 +100,25 @@ class StreetCoSimulation(CoSimulation):
         assert sc is not None
         self.prepared = prepared
         self.junction = sc.junction if site == 0 else prepared.configs[0].scenario.more_lots[site - 1].junction
-        self.origin_of = dict(zip((a.vehicle_id for a in self.arrivals),
-                                  draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed,
-                                               cfg.demand.profile == "piecewise")))
+        vehicles = self.vehicles   # the fleet: arrivals, those parked at the start, and those that join it
+        origins = draw_origins(prepared.lot_origins[site], len(self.arrivals), cfg.run.seed,
+                               cfg.demand.profile == "piecewise")
+        for a, origin in zip(self.arrivals, origins):
+            vehicles[a.vehicle_id].origin = origin
         self.n_own = len(self.arrivals)        # the fleet of [arrivals] / [demand], before any joined it
-        self.fleet = set(self.vehicles)
         # vehicles that leave (docs/scenarios.md): where each drives to, and its trip there
-        self.destination_of: dict[str, str] = {}
         self.trips_out = TripsOut()
         if self.day is not None:
             start = [p.vehicle_id for p in self.day.parked_at_start]
-            self.fleet.update(start)
-            self.destination_of = assign_destinations(self.origin_of, start, prepared.destinations,
-                                                      prepared.lot_origins[site], cfg.run.seed)
+            destinations = assign_destinations({a.vehicle_id: vehicles[a.vehicle_id].origin for a in self.arrivals},
+                                               start, prepared.destinations, prepared.lot_origins[site], cfg.run.seed)
+            for vid, dest in destinations.items():
+                vehicles[vid].destination = dest
         # (destination, lane on the exit road) -> the route from the exit road there
         self._exit_routes: dict[tuple[str, LaneId], list[str]] = {}
-        self._on_exit_road: set[str] = set()   # handed to SUMO, not yet past the exit road: it keeps its lane
-        self._on_egress: set[str] = set()      # past it, not yet in the streets
-        self._handed_pose: dict[str, Pose2D] = {}  # where each was handed over (until SUMO inserts it there)
-        self.at_lot: dict[str, int] = {}       # vehicle -> its order of arrival at the approach
+        # handed to SUMO and not yet in the streets (on the exit road, then the egress road): SUMO keeps
+        # their lanes
+        self._handed: dict[str, FleetVehicle] = {}
         for fv in self.vehicles.values():
             fv.row.arrival_s = None            # set when it reaches the approach
         self.spillback = SpillbackLog(sc.queue_gap_m, cfg.vehicle.length_m, cfg.lot.takeover_before_gate_m)
@@ -129,7 +130,6 @@ class StreetCoSimulation(CoSimulation):
         self._lot_areas: set[str] = set()
         self._lot_edges = {self.prefix + e.edge_id for e in lot_edges(ctx.lot)}
         self._driveway = driveway_edges(ctx.lot, self.prefix)
-        self._on_driveway: set[str] = set()    # fleet vehicles seen on the access road (they keep their lanes)
         self._approach = self.prefix + APPROACH_EDGE
         self._accesses = access_edges(self.prefix)
         self._first_aisle = self.prefix + aisle_edge(self.entrance_aisle.section)
@@ -141,7 +141,8 @@ class StreetCoSimulation(CoSimulation):
         self.background = pd.DataFrame()
         self.streets: Streets | None = None
         self.records_streets = True
-        self.other_fleets: tuple[set[str], ...] = ()   # the other lots' fleets in the same SUMO (run_together)
+        self.other_fleets: tuple[dict[str, FleetVehicle], ...] = ()  # the other lots' fleets in the same SUMO
+        #                                                              (run_together)
         self._background_t: list[float] = []        # the recording's background steps not sent yet
         self._background_xy: list[np.ndarray] = []
 
@@ -164,15 +165,16 @@ class StreetCoSimulation(CoSimulation):
         # a vehicle's lane is its route's branch of the driveway (driveway.py); under 1L every
         # arrival's lane is the open one
         lot = self.ctx.lot
-        for origin, lane in sorted({(self.origin_of[a.vehicle_id], a.lane) for a in self.arrivals}):
+        vehicles = self.vehicles
+        for origin, lane in sorted({(vehicles[a.vehicle_id].origin, a.lane) for a in self.arrivals}):
             edges = streets.route_edges(origin, p + access_edge(lane), p + STREET_TYPE)
             if not edges:
                 raise ScenarioError(f"scenario.origins: no route from {origin!r} to the lot")
             streets.add_route(p + route_id(origin, lane), edges + lot_route(lot, p, lane)[1:])
         for a in sorted(self.arrivals, key=lambda a: a.t_s):
-            adapter.insert_on_route(a.vehicle_id, p + route_id(self.origin_of[a.vehicle_id], a.lane), a.t_s,
+            adapter.insert_on_route(a.vehicle_id, p + route_id(vehicles[a.vehicle_id].origin, a.lane), a.t_s,
                                     road=road)
-        for dest in sorted(set(self.destination_of.values())):
+        for dest in sorted({fv.destination for fv in vehicles.values() if fv.destination is not None}):
             for lane in LaneId:
                 edges = streets.route_edges(p + egress_edge(lane), dest, p + STREET_TYPE)
                 if not edges:
@@ -218,10 +220,11 @@ class StreetCoSimulation(CoSimulation):
         vehicle arrives at the lot when it is first seen on the approach."""
         streets = self.streets
         assert streets is not None
+        vehicles = self.vehicles
         self.loaded.note(streets.loaded(), streets.vehicle_class)
         if self._lot_vtypes or self._lot_areas:
             for vid in streets.departed():
-                if vid in self.fleet:
+                if vid in vehicles:
                     continue
                 vtype = streets.type_of(vid)
                 if vtype in self._lot_vtypes or (vtype not in self._vtypes_elsewhere
@@ -229,20 +232,26 @@ class StreetCoSimulation(CoSimulation):
                     self._join_fleet(vid, t)
         for access in self._accesses:
             for vid in streets.on_edge(access):
-                if vid in self.fleet and vid not in self._on_driveway:
-                    self._on_driveway.add(vid)
+                fv = vehicles.get(vid)
+                if fv is not None and not fv.keeps_lane:
+                    fv.keeps_lane = True
                     self.bridge.keep_lane(vid, self.prefix + DRIVEWAY_TYPE)   # no lane changes (driveway.py)
         for vid in streets.on_edge(self._approach):
-            if vid in self.fleet and vid not in self.at_lot:
-                self.at_lot[vid] = len(self.at_lot)
-                fv = self.vehicles[vid]
+            fv = vehicles.get(vid)
+            if fv is not None and fv.phase is _EXPECTED:   # it arrives: its priority its order of arrival here
                 fv.phase = Phase.OUTSIDE
+                fv.arrival = replace(fv.arrival, index=self.n_arrived)
                 fv.row.arrival_s = t
                 events.append(Event(t, vid, EventKind.ARRIVED, f"lane={self.ctx.lot.lane_name(fv.lane)}"))
                 self.n_arrived += 1
         if self.trips_out.driving:  # vehicles that left the lot, on their way to their destinations
-            self.trips_out.note(t, streets.departed(), streets.arrived())
-        if self._on_exit_road or self._on_egress:
+            arrived = streets.arrived()
+            self.trips_out.note(t, streets.departed(), arrived)
+            for vid in arrived:
+                fv = vehicles.get(vid)
+                if fv is not None and fv.phase is _HANDED_BACK:
+                    fv.phase = Phase.GONE
+        if self._handed:
             self._past_exit_road()
         if self.day is not None:
             self.controller.set_outside_bits(self._exit_road_bits())
@@ -250,7 +259,7 @@ class StreetCoSimulation(CoSimulation):
             self._sample_queue(t)
         if self.recorder is not None and self.records_streets:
             frame = self.frame
-            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(self.fleet.union(*self.other_fleets))]
+            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(set(vehicles).union(*self.other_fleets))]
             self._background_t.append(t)
             self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
             if len(self._background_t) >= BACKGROUND_BATCH_STEPS:
@@ -280,20 +289,20 @@ class StreetCoSimulation(CoSimulation):
         a = Arrival(vid, i, t, lane, pose)
         self.arrivals.append(a)
         fv = self.vehicles[vid] = FleetVehicle(vid, VehicleRecord(vid, None, self.ctx.lot.lane_name(lane), pose.value),
-                                               self.prefix, arrival=a)
-        self.fleet.add(vid)
-        self.origin_of[vid] = here
+                                               self.prefix, arrival=a, origin=here)
         if self.capture is not None:
             fv.capture_lane = self.capture.lane_index[lane]
 
     def _before_takeover(self, vehicle_id: str) -> None:
-        """Its lane is the one SUMO has it in, its priority its order of arrival at the approach."""
+        """Its lane is the one SUMO has it in, its priority its order of arrival at the approach (set
+        there; one taken over before it was seen there comes after those that were)."""
         streets = self.streets
         vid = vehicle_id
         fv = self.vehicles[vid]
         lane = lane_from_sumo_index(streets.lane_index(vid), self.prepared.lefthand) if streets.road(vid) in (
             self._approach, self._first_aisle) else fv.lane
-        fv.arrival = replace(fv.arrival, lane=lane, index=self.at_lot.get(vid, len(self.at_lot)))
+        index = self.n_arrived if fv.phase is _EXPECTED else fv.arrival.index
+        fv.arrival = replace(fv.arrival, lane=lane, index=index)
 
     def _admit(self, vehicle_id: str, pose: Pose2D, t: float, events: list[Event]) -> None:
         """As the lot's, in the lane SUMO had the vehicle in (its record and capture lane follow)."""
@@ -307,21 +316,23 @@ class StreetCoSimulation(CoSimulation):
         """A vehicle past the outlet enters the exit road on its route to its destination; SUMO drives
         it there (on the exit road in its lane, then as it drives its own: `_past_exit_road`)."""
         vid = agent.vehicle_id
-        dest = self.destination_of[vid]
+        fv = self.vehicles[vid]
+        dest = fv.destination
         self.bridge.reenter(vid, exit_route_id(dest, self.prefix, agent.lane), self._exit_routes[(dest, agent.lane)],
                             sumo_lane_index(agent.lane, self.prepared.lefthand), front_m, speed_mps,
                             type_id=self.prefix + DRIVEWAY_TYPE, road=self.road)
         self.trips_out.handed(vid, dest, t_s)
-        self._on_exit_road.add(vid)
-        self._handed_pose[vid] = agent.pose()
+        fv.on_exit_road, fv.standing = True, agent.pose()
+        self._handed[vid] = fv
 
     def _exit_road_bits(self) -> int:
         """The grid cells of the vehicles SUMO has (or is about to insert) on the exit road: the lot's
         leaving vehicles keep clear of them (the exit road may be full back to the outlet)."""
         trips, poses = self.trips_out.trips, []
-        for vid in self._on_exit_road:
-            inserted = trips[vid].sumo_depart_s is not None
-            poses.append(self.bridge.pose_of(vid) if inserted else self._handed_pose[vid])
+        for fv in self._handed.values():
+            if fv.on_exit_road:
+                inserted = trips[fv.id].sumo_depart_s is not None
+                poses.append(self.bridge.pose_of(fv.id) if inserted else fv.standing)
         if not poses:
             return 0
         out = 0
@@ -333,19 +344,20 @@ class StreetCoSimulation(CoSimulation):
         """A vehicle that left the lot keeps its lane on the exit road, where the lot's leaving vehicles
         behind it (which SUMO does not see) may be on the other lane, and on the egress road; in the
         streets SUMO changes its lanes as it does its own, and it teleports as they do."""
-        exit_edge, road, trips = self.prefix + EXIT_EDGE, self.streets.road, self.trips_out.trips
-        for vid in [v for v in self._on_exit_road if trips[v].sumo_depart_s is not None]:
-            if trips[vid].arrived_s is not None or road(vid) != exit_edge:
-                self._on_exit_road.discard(vid)
-                if trips[vid].arrived_s is None:
-                    self._on_egress.add(vid)
-        for vid in list(self._on_egress):
-            if trips[vid].arrived_s is not None:
-                self._on_egress.discard(vid)
+        exit_edge, road, trips, handed = self.prefix + EXIT_EDGE, self.streets.road, self.trips_out.trips, self._handed
+        for fv in list(handed.values()):
+            vid = fv.id
+            trip = trips[vid]
+            if fv.on_exit_road:
+                if trip.sumo_depart_s is None or (trip.arrived_s is None and road(vid) == exit_edge):
+                    continue   # not inserted yet, or still on the exit road
+                fv.on_exit_road = False
+            if trip.arrived_s is not None:
+                del handed[vid]
                 continue
             here = road(vid)
             if here not in self._driveway and not here.startswith(":"):   # a street (not a junction's lane)
-                self._on_egress.discard(vid)
+                del handed[vid]
                 self.bridge.drive_as_sumo(vid, self.prefix + STREET_TYPE)
 
     def _send_background(self) -> None:
@@ -372,14 +384,15 @@ class StreetCoSimulation(CoSimulation):
         vehicles, exit_edge, road = self.vehicles, self.prefix + EXIT_EDGE, self.streets.road
         n = 0
         for vid, _ in self.bridge.outside_distances(self.road):
-            left = vehicles[vid].phase in ASKED_TO_LEAVE
-            if (vid in self.at_lot and not left) or (left and road(vid) == exit_edge):
+            phase = vehicles[vid].phase
+            left = phase in ASKED_TO_LEAVE
+            if (phase is not _EXPECTED and not left) or (left and road(vid) == exit_edge):
                 rows.append((t, vid, Mode.OUTSIDE, self.bridge.pose_of(vid), EXPLICIT, 0.0))
                 n += 1
         trips = self.trips_out.trips
-        for vid in self._on_exit_road:  # handed over, waiting for SUMO to insert it where it stands
-            if trips[vid].sumo_depart_s is None:
-                rows.append((t, vid, Mode.OUTSIDE, self._handed_pose[vid], EXPLICIT, 0.0))
+        for fv in self._handed.values():  # handed over, waiting for SUMO to insert it where it stands
+            if fv.on_exit_road and trips[fv.id].sumo_depart_s is None:
+                rows.append((t, fv.id, Mode.OUTSIDE, fv.standing, EXPLICIT, 0.0))
                 n += 1
         cap.yielding.extend([False] * n)
 
@@ -392,18 +405,19 @@ class StreetCoSimulation(CoSimulation):
             r = self.vehicles[a.vehicle_id].row
             street = None if r.arrival_s is None else round(r.arrival_s - a.t_s, 9)
             trip = None if r.parked_s is None else round(r.parked_s - a.t_s, 9)
-            rows.append((a.vehicle_id, self.origin_of[a.vehicle_id], a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
+            rows.append((a.vehicle_id, self.vehicles[a.vehicle_id].origin, a.t_s, r.arrival_s, r.enter_lot_s, r.parked_s,
                          street, trip))
         if self.day is None:
             return pd.DataFrame(rows, columns=TRIP_COLUMNS)
         rows += [(p.vehicle_id, None, None, None, None, None, None, None) for p in self.day.parked_at_start]
         for i, row in enumerate(rows):
             vid = row[0]
-            r, out = self.vehicles[vid].row, self.trips_out.trips.get(vid)
+            fv, out = self.vehicles[vid], self.trips_out.trips.get(vid)
+            r = fv.row
             arrived = out.arrived_s if out is not None else None
             trip_out = None if arrived is None else round(arrived - out.handed_s, 9)
             edge, loss = self.trips_out.sumo.get(vid, (None, None))
-            rows[i] = row + (self.destination_of.get(vid), r.request_s, r.outlet_s, r.time_to_leave_s,
+            rows[i] = row + (fv.destination, r.request_s, r.outlet_s, r.time_to_leave_s,
                              out.sumo_depart_s if out is not None else None, arrived, trip_out, edge, loss)
         return pd.DataFrame(rows, columns=TRIP_COLUMNS + TRIP_OUT_COLUMNS)
 
@@ -455,7 +469,7 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
     the others' (their controllers)."""
     lead = sims[0]
     for s in sims:
-        s.other_fleets = tuple(o.fleet for o in sims if o is not s)
+        s.other_fleets = tuple(o.vehicles for o in sims if o is not s)
     adapter = open_sumo(sims)
     try:
         while any(s._busy() for s in sims):
@@ -476,7 +490,7 @@ def run_together(sims: list[StreetCoSimulation]) -> None:
         adapter.close()
         for s in sims:
             s.end()
-    fleet = set().union(*(s.fleet for s in sims))
+    fleet = set().union(*(s.vehicles for s in sims))
     # the one SUMO's tripinfo (the first lot's command line named it)
     background = read_tripinfo(lead.tripinfo, fleet)
     persons = read_statistics(statistics_path(lead.tripinfo))
