@@ -235,3 +235,28 @@ def test_a_gzipped_file_that_is_not_xml(tmp_path, capsys) -> None:
     broken.write_bytes(gzip.compress(b"<routes><vehicle id='a'"))
     line = _refused(tmp_path, f'net = "{TOWN_NET}"\nroutes = ["{broken}"]\njunction = "B1"', capsys)
     assert "scenario.routes" in line and "broken.rou.xml.gz is not valid XML" in line
+
+
+def test_without_origins_the_fringe_edges_that_reach_the_lot_are_the_origins(tmp_path) -> None:
+    """No origins given: the fringe edges from which the fleet reaches the lot, not a refusal for
+    one that cannot (a dead end from the network's edge that leads nowhere near the lot)."""
+    from fleetpark_cosim.config import load_config
+    from fleetpark_cosim.context import context_for
+    from fleetpark_cosim.scenario.netfile import read_net
+    from fleetpark_cosim.scenario.prepare import prepare_scenario
+
+    # a junction n1 with a street in from the west (e01) and out to the east and south; from the
+    # north edge a dead end (e45) that reaches no other street
+    (tmp_path / "n.nod.xml").write_text(
+        '<nodes><node id="n0" x="0" y="200"/><node id="n1" x="200" y="200"/><node id="n2" x="400" y="200"/>'
+        '<node id="n3" x="200" y="0"/><node id="n4" x="200" y="400"/><node id="n5" x="60" y="330"/></nodes>')
+    (tmp_path / "n.edg.xml").write_text(
+        '<edges><edge id="e01" from="n0" to="n1" numLanes="1"/><edge id="e12" from="n1" to="n2" numLanes="1"/>'
+        '<edge id="e13" from="n1" to="n3" numLanes="1"/><edge id="e45" from="n4" to="n5" numLanes="1"/></edges>')
+    subprocess.run([str(sumo_binary("netconvert")), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    net = tmp_path / "n.net.xml"
+    assert read_net(net).fringe_edges("passenger") == ["e01", "e45"]
+    cfg = load_config(_config(tmp_path, f'net = "{net}"\njunction = "n1"'))
+    prepared = prepare_scenario(cfg, context_for(cfg).lot)
+    assert [edge for edge, _ in prepared.lot_origins[0]] == ["e01"]

@@ -390,11 +390,19 @@ def check_origins(cfg: ScenarioConfig, merged: NetInfo, user_net: NetInfo,
     fed = set().union(*merged._successors_of(vclass).values()) if merged.connections else set()
     if not all(a in merged.edges and a in fed for a in accesses):
         raise ScenarioError(f"scenario.junction: no street into junction {sc.junction!r} connects to the lot")
-    origins = [(o.edge, o.weight) for o in sc.origins] or [(e, 1.0) for e in user_net.fringe_edges(STREET_VCLASS)]
-    if not origins:
-        raise ScenarioError("scenario.origins: the network has no fringe edge a car may use; list the origins")
+    if not sc.origins:
+        # no origins given: every fringe edge from which the fleet reaches the lot (a fringe edge of a
+        # one-way street leading out of the network, or of a part cut off from the lot, is none)
+        fringe = user_net.fringe_edges(STREET_VCLASS)
+        origins = [(e, 1.0) for e in fringe if merged.edges[e].lanes_allowing(vclass)
+                   and all(merged.reaches(e, a, vclass) for a in accesses)]
+        if not origins:
+            raise ScenarioError(f"scenario.origins: none of the network's {len(fringe)} fringe edges a car may use "
+                                f"has a route to the lot at junction {sc.junction!r}; list the origins")
+        return origins
+    origins = [(o.edge, o.weight) for o in sc.origins]
     for i, (edge, _) in enumerate(origins):
-        key = f"scenario.origins[{i}].edge" if sc.origins else "scenario.origins (fringe)"
+        key = f"scenario.origins[{i}].edge"
         if edge not in user_net.edges:
             raise ScenarioError(f"{key}: {edge!r} is not an edge of the network")
         if not merged.edges[edge].lanes_allowing(vclass):

@@ -488,13 +488,13 @@ def _place(case: Case, folder: Path, net: NetInfo, junction: str) -> tuple[float
 
 def _site(case: Case, folder: Path, net: NetInfo) -> tuple[str, tuple[float, ...]]:
     """(junction, placement to write; () for "auto"). Given, or of freespace.junctions (where) that
-    a fringe edge for cars leads to (where the case lists origins found here), the index-th where
+    a fringe edge for cars leads to (unless the case names its origin edges), the index-th where
     the lot fits (_place) among the first MAX_SEARCHES. If fewer of them have room for it, the
     index-th of them all with placement "auto": its run then shows the package's refusal."""
     if case.site.junction:
         return case.site.junction, case.site.placement
     candidates = junctions(net, case.site.where)
-    if case.origins == "listed" and not case.origin_edges:
+    if not case.origin_edges:  # listed origins, or the fringe's: junctions some fringe edge for cars leads to
         candidates = [j for j in candidates if origins_for(net, j)]
     if len(candidates) <= case.site.index:
         raise RuntimeError(f"{case.name}: its network has {len(candidates)} {case.site.where} junction(s) "
