@@ -9,6 +9,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from paper_config import paper_config
 
 from fleetpark_cosim import run as run_module
 from fleetpark_cosim.cli import main
@@ -151,15 +152,6 @@ def test_sweep_scheduler_with_no_scheduler_there_writes_nothing(address: str, me
     assert not out.exists()
 
 
-def _paper_config(tmp_path: Path, old: str, new: str) -> Path:
-    """configs/paper.toml with one setting replaced (paths made absolute), in tmp_path."""
-    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
-    assert old in text
-    path = tmp_path / "paper.toml"
-    path.write_text(text.replace(old, new))
-    return path
-
-
 def _sweep_file(folder: Path, base: Path, axes: str = "") -> Path:
     """A sweep of four short runs (IS and SUMO's parking) of `base`, in folder."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -171,7 +163,7 @@ def _sweep_file(folder: Path, base: Path, axes: str = "") -> Path:
 
 def test_a_sweep_refuses_the_base_scenario_a_run_refuses_with_the_same_line(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    base = _paper_config(tmp_path, ("sigma = 0.0", "sigma = 5"))
+    base = paper_config(tmp_path, ("sigma = 0.0", "sigma = 5"))
     run_line = _error_line(["run", "--config", str(base), "--out", str(tmp_path / "run")], capsys)
     assert run_line == "fleetpark: error: sumo.sigma: must be in [0, 1], got 5.0"
     line = _error_line(["sweep", "--config", str(_sweep_file(tmp_path, base)), "--out", str(tmp_path / "s")],
@@ -297,17 +289,6 @@ def test_bench_refuses_a_day(capsys: pytest.CaptureFixture[str]) -> None:
 
 # --------------------------------------------------------------------------- caught before anything is written
 
-def _paper_config(tmp_path: Path, *changes: tuple[str, str]) -> Path:
-    """configs/paper.toml with settings replaced (paths made absolute), in tmp_path."""
-    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
-    for old, new in changes:
-        assert old in text, old
-        text = text.replace(old, new, 1)
-    path = tmp_path / "paper.toml"
-    path.write_text(text)
-    return path
-
-
 def _refused(argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> str:
     """The one line of a run refused with code 2 that left nothing in its --out folder's place."""
     out = tmp_path / "out"
@@ -346,7 +327,7 @@ LIBRARY = f'library = "{PROJECT_ROOT}/maneuver_library/paper.json"'
 ])
 def test_a_bad_setting_is_refused_before_the_run_folder(tmp_path: Path, old: str, new: str, message: str,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
-    line = _refused(["run", "--config", str(_paper_config(tmp_path, (old, new)))], tmp_path, capsys)
+    line = _refused(["run", "--config", str(paper_config(tmp_path, (old, new)))], tmp_path, capsys)
     assert message in line
 
 
@@ -368,15 +349,15 @@ def test_every_library_problem_is_refused_before_the_run_folder(tmp_path: Path, 
         lib.write_bytes(content)
     elif content is not None:
         lib.write_text(content)
-    config = _paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
+    config = paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
     assert message.format(lib=lib) in _refused(["run", "--config", str(config)], tmp_path, capsys)
 
 
 def test_a_net_dir_that_is_a_file(tmp_path: Path, a_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    config = _paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}"'))
+    config = paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}"'))
     line = _refused(["run", "--config", str(config)], tmp_path, capsys)
     assert f"sumo.net_dir: {a_file} is a file, not a folder" in line
-    config = _paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}/net"'))
+    config = paper_config(tmp_path, (f'net_dir = "{PROJECT_ROOT}/sumo_net"', f'net_dir = "{a_file}/net"'))
     line = _refused(["run", "--config", str(config)], tmp_path, capsys)
     assert f"sumo.net_dir: {a_file}/net is below the file {a_file}, not a folder" in line
 
@@ -406,7 +387,7 @@ def test_a_base_config_that_is_a_folder(tmp_path: Path, capsys: pytest.CaptureFi
 def test_unreadable_config_stays_and_library(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     lib = tmp_path / "lib.json"
     lib.write_bytes((PROJECT_ROOT / "maneuver_library" / "paper.json").read_bytes())
-    config = _paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
+    config = paper_config(tmp_path, (LIBRARY, f'library = "{lib}"'))
     for path, needle in ((lib, f"cannot read {lib} (Permission denied)"),
                          (config, f"cannot read {config} (Permission denied)")):
         path.chmod(0)

@@ -13,10 +13,10 @@ import time
 from pathlib import Path
 
 import pytest
+from paper_config import paper_config
 
 from fleetpark_cosim.cli import EXIT_STALLED, EXIT_TIMEOUT, main, run_exit_code
 from fleetpark_cosim.guard import EXIT_CRASHED
-from fleetpark_cosim.paths import DEFAULT_CONFIG, PROJECT_ROOT
 
 pytestmark = pytest.mark.sumo
 
@@ -25,13 +25,7 @@ RUN_FILES = {"summary.json", "vehicles.csv", "spots.csv", "trajectories.parquet"
 
 
 def _config(tmp_path: Path, *changes: tuple[str, str]) -> Path:
-    text = DEFAULT_CONFIG.read_text().replace('"../', f'"{PROJECT_ROOT}/')
-    for old, new in changes:
-        assert old in text, old
-        text = text.replace(old, new, 1)
-    path = tmp_path / "config.toml"
-    path.write_text(text)
-    return path
+    return paper_config(tmp_path, *changes, name="config.toml")
 
 
 def _held_run(tmp_path: Path, out: Path) -> tuple[subprocess.Popen, Path]:
