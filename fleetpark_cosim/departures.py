@@ -25,7 +25,7 @@ from .config import ConfigError, ScenarioConfig
 from .geometry import Pose2D, any_polygons_overlap, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot
-from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan_exit
+from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver
 from .playback import playback_poses
 
 # Priorities of leaving vehicles: below (leaving first) or above (arriving first) every arrival index.
@@ -106,6 +106,8 @@ class ExitManeuvers:
     def replan(self, start: Pose2D, spot: Spot, lane: LaneId, obstacles: list[np.ndarray]) -> Replanned:
         """A new exit out of `spot` from `start` to the exit's end on `lane` (the library exits'), avoiding
         `obstacles` (world polygons); its spot is free from the sample on which its body stays out of it."""
+        from .maneuvers.replan import replan_exit  # CasADi: only when a re-plan runs
+
         result = replan_exit(self.cfg, self.lot, start, spot, lane, obstacles, self.cfg.maneuvers.replan_max_iter)
         if not result.ok or result.poses is None or result.t_s is None:
             return Replanned(None, None, result.reason)

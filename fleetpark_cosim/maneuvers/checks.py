@@ -9,15 +9,17 @@ sample, because the optimizer's constraints hold only at the samples.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..geometry import Pose2D, body_corners, wrap_angle
 from .cases import FrameGeometry
 from .collision import half_plane_margin, signed_distance
-from .model import dynamics_residual, resimulate
-from .problem import Limits
 from .scene import truth_half_planes, truth_obstacles
+
+if TYPE_CHECKING:
+    from .problem import Limits
 
 
 @dataclass(frozen=True)
@@ -104,6 +106,8 @@ def run_checks(states: np.ndarray, controls: np.ndarray, h: float, start: Pose2D
                extra_polygons: list[np.ndarray] | None = None,
                tol: CheckTolerances = CheckTolerances()) -> CheckReport:
     """All checks on one maneuver (maneuver frame). extra_polygons: other vehicles' bodies (re-plan)."""
+    from .model import dynamics_residual, resimulate  # CasADi: only when a maneuver is checked
+
     res = dynamics_residual(states, controls, h, lim.wheelbase)
     e0, e1 = pose_error(states[0], start), pose_error(states[-1], goal)
     bv = bound_violation(states, controls, h, lim)

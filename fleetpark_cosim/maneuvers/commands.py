@@ -11,7 +11,6 @@ from typing import Callable
 from ..config import load_config
 from ..outdir import ensure_writable_dir
 from ..paths import DEFAULT_CONFIG
-from .export import export_csv
 from .checks import CheckReport
 from .library import LibraryError, Maneuver, ManeuverLibrary, check_maneuver, library_path
 
@@ -83,6 +82,8 @@ def check_exits_handler(args: argparse.Namespace) -> int:
 
 def export_handler(args: argparse.Namespace) -> int:
     """Write one CSV per maneuver (maneuver frame) into OUT_DIR."""
+    from .export import export_csv  # pandas: only when a library is exported
+
     out_dir = ensure_writable_dir(Path(args.out_dir).expanduser().resolve(), "OUT_DIR")
     cfg = load_config(args.config)
     lib = ManeuverLibrary.load(cfg)

@@ -24,7 +24,6 @@ from .cases import FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
 from .library import (AUTO, LibraryError, Maneuver, ManeuverLibrary, _geometry_payload, _metadata,
                       build_all_cases, build_if_missing, check_built, solve_case)
-from .problem import Limits
 
 EXIT_KIND = "exit"
 
@@ -59,6 +58,8 @@ def build_exit_case(cfg: ScenarioConfig, case: ManeuverCase) -> Maneuver:
 
 def check_exit(cfg: ScenarioConfig, m: Maneuver) -> CheckReport:
     """Re-run every check on a stored exit maneuver's samples."""
+    from .problem import Limits  # CasADi: only when a maneuver is checked
+
     geo = FrameGeometry.from_config(cfg)
     return run_checks(m.states, m.controls, m.sample_time_s, exit_start_pose(geo, m.case),
                       exit_end_pose(geo, m.case, cfg.departures.exit_offset_m), m.case.row_sign, geo,

@@ -16,13 +16,10 @@ import os
 import re
 import subprocess
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
-from multiprocessing import get_context
 from pathlib import Path
 from typing import Callable, Iterator
 
-import casadi as ca
 import numpy as np
 
 from ..config import ScenarioConfig
@@ -31,10 +28,9 @@ from ..config.files import read_text
 from ..layout import LaneId, ParkPose, RowSide, geometry_hash
 from .cases import ALL_CASES, FrameGeometry, ManeuverCase
 from .checks import CheckReport, run_checks
-from .problem import Limits, SolverOptions
-from .scene import optimization_scene
-from .solve import SearchFailed, solve_from
-from .warmstart import SearchSettings
+
+# CasADi and the optimization (problem, solve, warmstart) are imported by the functions that build
+# or check a maneuver: a run only loads a library and places its maneuvers.
 
 FORMAT = "fleetpark-maneuver-library"
 FORMAT_VERSION = 1
@@ -147,6 +143,9 @@ def solve_case(cfg: ScenarioConfig, geo: FrameGeometry, case: ManeuverCase, star
                what: str) -> Maneuver:
     """The maneuver of `case` from start to goal (maneuver frame), solved and checked; `what` names
     it in the error (a parking or an exit maneuver). Raises LibraryError."""
+    from .scene import optimization_scene
+    from .solve import SearchFailed, solve_from
+
     try:
         sol = solve_from(cfg, geo, start, goal, case.row_sign, optimization_scene(geo, case.row_sign))
     except SearchFailed as exc:
@@ -165,6 +164,8 @@ def solve_case(cfg: ScenarioConfig, geo: FrameGeometry, case: ManeuverCase, star
 
 def check_maneuver(cfg: ScenarioConfig, m: Maneuver) -> CheckReport:
     """Re-run every check on a maneuver's stored samples (nothing taken from its stored report)."""
+    from .problem import Limits
+
     geo = FrameGeometry.from_config(cfg)
     return run_checks(m.states, m.controls, m.sample_time_s, geo.start_pose(m.case), geo.end_pose_of_case(m.case),
                       m.case.row_sign, geo, Limits.from_vehicle(cfg.vehicle), m.info.solver_success)
@@ -185,6 +186,9 @@ def build_all_cases(cfg: ScenarioConfig, worker: Callable[[tuple[ScenarioConfig,
     jobs = [(cfg, c.name) for c in ALL_CASES]
     if n == 1:
         return [worker(j) for j in jobs]
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
     # fork: the workers need no re-import and no __main__ guard in the caller's script
     with ProcessPoolExecutor(max_workers=n, mp_context=get_context("fork")) as pool:
         return list(pool.map(worker, jobs))
@@ -353,6 +357,11 @@ def ipopt_version() -> str:
 
 
 def _metadata(cfg: ScenarioConfig) -> dict:
+    import casadi as ca
+
+    from .problem import SolverOptions
+    from .warmstart import SearchSettings
+
     return {
         "geometry": _geometry_payload(cfg),
         "frame": "maneuver frame: origin at the target spot centre projected onto the aisle centre line, "

@@ -6,15 +6,16 @@ constant over a sample interval. The optimizer's discretisation is the explicit 
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
 
 def rhs(state: Any, control: Any, wheelbase: float) -> Any:
     """ds/dt; works on numpy arrays (..., 4) / (..., 2) and on CasADi column vectors."""
-    if isinstance(state, (ca.SX, ca.MX, ca.DM)):
+    ca = sys.modules.get("casadi")  # a CasADi value exists only once CasADi is imported (by a problem)
+    if ca is not None and isinstance(state, (ca.SX, ca.MX, ca.DM)):
         th, v = state[2], state[3]
         d, a = control[0], control[1]
         return ca.vertcat(v * ca.cos(th), v * ca.sin(th), v * ca.tan(d) / wheelbase, a)

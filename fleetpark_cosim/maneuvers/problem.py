@@ -19,14 +19,17 @@ import functools
 import os
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import casadi as ca
 import numpy as np
 
 from ..config import VehicleConfig
 from ..geometry import Pose2D, VehicleShape
 from .model import midpoint_step
 from .scene import Scene
+
+if TYPE_CHECKING:  # CasADi is imported by the functions that build and solve a problem
+    import casadi as ca
 
 # IPOPT's linear algebra (MUMPS) runs on CasADi's bundled OpenBLAS, and its results depend on the
 # number of threads OpenBLAS uses: a hard re-plan's iterates differ between 1 and 2 threads after
@@ -130,49 +133,57 @@ class _Structure:
     max_multiplier: float = float("inf")  # stop a solve whose constraint multipliers pass this (diverging)
 
 
-class _DivergenceStop(ca.Callback):
-    """IPOPT iteration callback: stop (status User_Requested_Stop) once the largest constraint
-    multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
-    same iteration under any load. In the diverging re-plans of docs/maneuvers.md the multipliers
-    climb past 1e10 within a few iterations, right before IPOPT's inertia correction spends seconds
-    in one iteration; no successful re-plan measured passed 4.5e7."""
+@functools.cache
+def _divergence_stop_class() -> type:
+    """The IPOPT iteration callback's class: a CasADi Callback, so it is defined when the first
+    problem is built (CasADi imported then), not when this module is imported."""
+    import casadi as ca
 
-    def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
-        ca.Callback.__init__(self)
-        self.nx, self.ng, self.n_params, self.limit = nx, ng, n_params, limit
-        self.stopped = False
-        self.construct("divergence_stop", {})
+    class _DivergenceStop(ca.Callback):
+        """IPOPT iteration callback: stop (status User_Requested_Stop) once the largest constraint
+        multiplier passes `limit`. A count of the iterate, not of time, so the same solve stops at the
+        same iteration under any load. In the diverging re-plans of docs/maneuvers.md the multipliers
+        climb past 1e10 within a few iterations, right before IPOPT's inertia correction spends seconds
+        in one iteration; no successful re-plan measured passed 4.5e7."""
 
-    def get_n_in(self) -> int:
-        return ca.nlpsol_n_out()
+        def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
+            ca.Callback.__init__(self)
+            self.nx, self.ng, self.n_params, self.limit = nx, ng, n_params, limit
+            self.stopped = False
+            self.construct("divergence_stop", {})
 
-    def get_n_out(self) -> int:
-        return 1
+        def get_n_in(self) -> int:
+            return ca.nlpsol_n_out()
 
-    def get_name_in(self, i: int) -> str:
-        return ca.nlpsol_out(i)
+        def get_n_out(self) -> int:
+            return 1
 
-    def get_name_out(self, i: int) -> str:
-        return "stop"
+        def get_name_in(self, i: int) -> str:
+            return ca.nlpsol_out(i)
 
-    def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        name = ca.nlpsol_out(i)
-        if name == "f":
-            return ca.Sparsity.scalar()
-        if name in ("x", "lam_x"):
-            return ca.Sparsity.dense(self.nx)
-        if name in ("g", "lam_g"):
-            return ca.Sparsity.dense(self.ng)
-        if name == "lam_p":
-            return ca.Sparsity.dense(self.n_params)
-        return ca.Sparsity(0, 0)
+        def get_name_out(self, i: int) -> str:
+            return "stop"
 
-    def eval(self, arg: list) -> list:
-        lam_g = np.asarray(arg[ca.nlpsol_out().index("lam_g")])
-        if lam_g.size and float(np.abs(lam_g).max()) > self.limit:
-            self.stopped = True
-            return [1]
-        return [0]
+        def get_sparsity_in(self, i: int) -> ca.Sparsity:
+            name = ca.nlpsol_out(i)
+            if name == "f":
+                return ca.Sparsity.scalar()
+            if name in ("x", "lam_x"):
+                return ca.Sparsity.dense(self.nx)
+            if name in ("g", "lam_g"):
+                return ca.Sparsity.dense(self.ng)
+            if name == "lam_p":
+                return ca.Sparsity.dense(self.n_params)
+            return ca.Sparsity(0, 0)
+
+        def eval(self, arg: list) -> list:
+            lam_g = np.asarray(arg[ca.nlpsol_out().index("lam_g")])
+            if lam_g.size and float(np.abs(lam_g).max()) > self.limit:
+                self.stopped = True
+                return [1]
+            return [0]
+
+    return _DivergenceStop
 
 
 @dataclass(frozen=True)
@@ -181,7 +192,7 @@ class _Compiled:
     lbg: np.ndarray
     ubg: np.ndarray
     n_params: int
-    stop: _DivergenceStop | None = None
+    stop: ca.Callback | None = None   # _divergence_stop_class()'s
 
 
 @functools.lru_cache(maxsize=32)
@@ -191,6 +202,8 @@ def _compile(st: _Structure) -> _Compiled:
     A pure function of its frozen argument, memoised: a re-plan with the same number of samples and
     obstacles reuses the solver; starts, goals and obstacles enter as bounds and parameters.
     """
+    import casadi as ca
+
     N, lim, shape = st.n, st.limits, st.shape
     X = ca.SX.sym("X", 4, N + 1)
     U = ca.SX.sym("U", 2, N)
@@ -250,7 +263,7 @@ def _compile(st: _Structure) -> _Compiled:
     opts = st.options.ipopt()
     stop = None
     if np.isfinite(st.max_multiplier):
-        stop = _DivergenceStop(int(Wv.numel()), int(G.numel()), int(P.numel()), st.max_multiplier)
+        stop = _divergence_stop_class()(int(Wv.numel()), int(G.numel()), int(P.numel()), st.max_multiplier)
         opts["iteration_callback"] = stop
     solver = ca.nlpsol("maneuver", "ipopt", nlp, opts)
     return _Compiled(solver, np.concatenate(lbg), np.concatenate(ubg), int(P.numel()), stop)

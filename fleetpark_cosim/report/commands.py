@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from .stats import BootstrapSettings
+from .bootstrap import BootstrapSettings
 
 
 def register(subparsers: Any) -> None:

@@ -7,25 +7,18 @@ has no complete MTT. Failures, stalls and deadlocks are counted separately per s
 from __future__ import annotations
 
 import zlib
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from ..controller import RESOLUTIONS
+from .bootstrap import BootstrapSettings
 
 SETTING_COLUMNS = ["policy", "dp", "lanes", "mean_headway_s", "playback"]
 GROUP_COLUMNS = ["lanes", "mean_headway_s", "playback"]   # what RS and IS/FS are compared within
 METRICS = ("mtt_s", "mql")
 METRIC_LABELS = {"mtt_s": "MTT (s)", "mql": "MQL (vehicles)"}
 POLICY_ORDER = ["rs", "is", "fs", "sumo"]
-
-
-@dataclass(frozen=True)
-class BootstrapSettings:
-    resamples: int = 2000      # bootstrap resamples per confidence interval
-    confidence: float = 0.95   # two-sided, percentile interval
-    seed: int = 0              # root of every resampling (recorded in report.md)
 
 
 def normalise(df: pd.DataFrame) -> pd.DataFrame:

@@ -6,9 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..config import ScenarioConfig
-from ..context import context_for
 from ..outdir import ensure_writable_dir
-from .prepare import prepare_scenario
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,6 +33,9 @@ def _scenario_config(path: Path) -> ScenarioConfig:
 
 
 def _cmd_build(args: argparse.Namespace) -> int:
+    from ..context import context_for  # the lot's context and the merge: only when a scenario is built
+    from .prepare import prepare_scenario
+
     cfg = _scenario_config(args.config)
     prepared = prepare_scenario(cfg, context_for(cfg).lot)
     m = prepared.merged
@@ -62,8 +63,10 @@ def _run_summary(run: Path) -> dict:
 
 
 def _cmd_picture(args: argparse.Namespace) -> int:
+    from ..context import context_for
     from ..errors import UsageError
     from .picture import draw_scenario
+    from .prepare import prepare_scenario
 
     if args.out.is_dir() or args.out.suffix.lower() != ".png":
         raise UsageError(f"--out: {args.out} is {'a folder' if args.out.is_dir() else 'not a .png file'}; "

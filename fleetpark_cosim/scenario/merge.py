@@ -23,11 +23,11 @@ import subprocess
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 from ..config import ScenarioConfig, to_dict
 from ..layout import Lot, geometry_hash
 from ..sumo.binaries import sumo_binary
+from ..sumo.xmlattr import quoteattr
 from ..sumo.network import (APPROACH_EDGE, EDGE_SPEED_MPS, EXIT_EDGE, PLACED_DECEL_MPS2, PLACED_MAX_SPEED_MPS,
                             PRECISION, VehicleTypeId, _fmt, _locked, _lock_path, _stamp_hash, _write, connections_xml,
                             input_hash, lot_edges, node_positions, parking_area_id, parking_xml,

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 from typing import Iterator
-from xml.sax.saxutils import quoteattr
+from .xmlattr import quoteattr
 
 from ..config import ScenarioConfig
 from ..layout import LaneId, Lot, Spot, geometry_hash

@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from ..paths import CONFIG_DIR
-from .driver import run_sweep
 from .errors import EXIT_CLUSTER, ClusterError, SweepError
 from .grid import parse_float_list, parse_int_list, parse_playbacks, parse_policies
 from .sweepfile import load_sweep_config
@@ -59,6 +58,8 @@ def grid_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(args: argparse.Namespace) -> int:
+    from .driver import run_sweep  # the runner and pandas: only when a sweep runs
+
     config = load_sweep_config(args.config).with_grid(**grid_overrides(args))
     results = Path(args.out) / "results"
     try:
