@@ -13,13 +13,17 @@ import math
 import os
 from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from .capture import LAYERS, StepBatch, VehicleRows
 from .frames import Event
 from .layout import Lot
+from .tables import Table
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 VEHICLE_COLUMNS = ["vehicle_id", "arrival_s", "enter_lot_s", "maneuver_start_s", "parked_s", "lane",
                    "section", "X", "Y", "spot_id", "pose", "wait_s"]
@@ -70,11 +74,13 @@ class TrajectoryBuffer:
         self.parts.append(rows)
 
     def to_frame(self) -> pd.DataFrame:
+        return self.to_table().to_frame()
+
+    def to_table(self) -> Table:
         rows = VehicleRows.concat(self.parts)
-        return pd.DataFrame({"t_s": np.round(rows.t_s, 9), "vehicle_id": rows.vehicle_id.astype(str),
-                             "x": rows.x, "y": rows.y, "heading": rows.heading,
-                             "mode": [m.value for m in rows.mode], "yielding": rows.yielding},
-                            columns=TRAJECTORY_COLUMNS)
+        return Table({"t_s": np.round(rows.t_s, 9), "vehicle_id": rows.vehicle_id.astype(str),
+                      "x": rows.x, "y": rows.y, "heading": rows.heading,
+                      "mode": [m.value for m in rows.mode], "yielding": rows.yielding})
 
 
 class OccupancyBuffer:
@@ -108,35 +114,52 @@ class OccupancyBuffer:
                             **{name: packed[:, i] for i, name in enumerate(LAYERS)})
 
 
+# The frames below are pandas DataFrames (the recorder and SUMO's baseline use them); a run writes
+# its files from the tables (tables.py), the same bytes without pandas.
+
 def spots_frame(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[int, str]) -> pd.DataFrame:
+    return spots_table(lot, initially_occupied, assigned_to).to_frame()
+
+
+def spots_table(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[int, str]) -> Table:
     rows = [{"spot_id": s.spot_id, "section": s.section, "X": s.X, "Y": s.Y, "x_center": s.x_center,
              "y_center": s.y_center, "width": s.width, "depth": s.depth,
              "initially_occupied": s.spot_id in initially_occupied, "assigned_to": assigned_to.get(s.spot_id, "")}
             for s in lot.spots]
-    return pd.DataFrame(rows, columns=SPOT_COLUMNS)
+    return Table.from_records(rows, SPOT_COLUMNS)
 
 
 def vehicles_frame(records: list[VehicleRecord], departures: bool = False) -> pd.DataFrame:
+    return vehicles_table(records, departures).to_frame()
+
+
+def vehicles_table(records: list[VehicleRecord], departures: bool = False) -> Table:
     columns = VEHICLE_COLUMNS + (DEPARTURE_VEHICLE_COLUMNS if departures else [])
-    df = pd.DataFrame([{f.name: getattr(r, f.name) for f in fields(r)} for r in records], columns=columns)
-    for col in ("X", "Y", "spot_id"):
-        df[col] = df[col].astype("Int64")
-    return df
+    rows: list[dict[str, Any]] = [{f.name: getattr(r, f.name) for f in fields(r)} for r in records]
+    return Table.from_records(rows, columns, nullable_int=("X", "Y", "spot_id"))
 
 
 def events_frame(events: list[Event], leaving: list[bool] | None = None) -> pd.DataFrame:
     """events.csv; with `leaving` (one flag per event, scenarios where vehicles leave) its column too."""
-    df = pd.DataFrame([{"t_s": e.t_s, "vehicle_id": e.vehicle_id, "kind": e.kind.value, "detail": e.detail,
-                        "other_vehicle_id": e.other_vehicle_id, "rule": e.rule} for e in events],
-                      columns=EVENT_COLUMNS)
+    return events_table(events, leaving).to_frame()
+
+
+def events_table(events: list[Event], leaving: list[bool] | None = None) -> Table:
+    """events.csv's table; `leaving` as in events_frame."""
+    rows = [{"t_s": e.t_s, "vehicle_id": e.vehicle_id, "kind": e.kind.value, "detail": e.detail,
+             "other_vehicle_id": e.other_vehicle_id, "rule": e.rule} for e in events]
+    table = Table.from_records(rows, EVENT_COLUMNS)
     if leaving is not None:
-        df["leaving"] = pd.Series(leaving, dtype=bool)
-    return df
+        if len(leaving) != len(events):
+            raise ValueError(f"events: {len(leaving)} leaving flags for {len(events)} events")
+        table.columns["leaving"] = np.asarray(leaving, dtype=bool)
+    return table
 
 
-def write_run_folder(out_dir: Path, summary: dict, vehicles: pd.DataFrame, spots: pd.DataFrame,
-                     trajectories: pd.DataFrame, events: pd.DataFrame, occupancy: OccupancyBuffer | None) -> None:
-    """Write every file of a run folder; each file appears complete or not at all."""
+def write_run_folder(out_dir: Path, summary: dict, vehicles: pd.DataFrame | Table, spots: pd.DataFrame | Table,
+                     trajectories: pd.DataFrame | Table, events: pd.DataFrame | Table,
+                     occupancy: OccupancyBuffer | None) -> None:
+    """Write every file of a run folder (from DataFrames or Tables); each file appears complete or not at all."""
     out_dir.mkdir(parents=True, exist_ok=True)
     _atomic(out_dir / "vehicles.csv", lambda p: vehicles.to_csv(p, index=False, float_format=FLOAT_FORMAT))
     _atomic(out_dir / "spots.csv", lambda p: spots.to_csv(p, index=False, float_format=FLOAT_FORMAT))

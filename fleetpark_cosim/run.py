@@ -20,7 +20,7 @@ from pathlib import Path
 from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .cosim import CoSimulation
-from .outputs import (FLOAT_FORMAT, _atomic, events_frame, spots_frame, vehicles_frame, write_run_folder)
+from .outputs import FLOAT_FORMAT, _atomic, events_table, spots_table, vehicles_table, write_run_folder
 from .sumo.network import ensure_network
 
 
@@ -111,24 +111,23 @@ def _lot_placements(prepared, n: int) -> list[tuple[float, float, float]]:
     return out
 
 
-def write_lot_folder(folder: Path, sim: CoSimulation, summary: dict) -> None:
-    """A lot's run folder: the lot's files, and inside a scenario the streets' too."""
-    from .scenario.cosim import StreetCoSimulation
-
+def write_lot_folder(folder: Path, sim: CoSimulation, summary: dict, streets: bool = False) -> None:
+    """A lot's run folder: the lot's files, and with `streets` (sim a scenario.cosim.StreetCoSimulation)
+    the streets' too."""
     folder.mkdir(parents=True, exist_ok=True)
     log, day, vehicles = sim.log, sim.day, sim.vehicles
     records = [vehicles[a.vehicle_id].row for a in sim.arrivals]
     if day is not None:
         records += [vehicles[p.vehicle_id].row for p in day.parked_at_start]
-    if isinstance(sim, StreetCoSimulation):
+    if streets:
         frames = {"trips.csv": sim.trips_frame(), "spillback.csv": sim.spillback.frame(),
                   "background.csv": sim.background}
         for name, frame in frames.items():
             _atomic(folder / name, lambda p, f=frame: f.to_csv(p, index=False, float_format=FLOAT_FORMAT))
-    write_run_folder(folder, summary, vehicles_frame(records, departures=day is not None),
-                     spots_frame(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
-                     log.trajectories.to_frame(),
-                     events_frame(log.events, day.event_leaving if day is not None else None), log.occupancy)
+    write_run_folder(folder, summary, vehicles_table(records, departures=day is not None),
+                     spots_table(sim.ctx.lot, sim.occupied, sim.lot_state.assigned_to),
+                     log.trajectories.to_table(),
+                     events_table(log.events, day.event_leaving if day is not None else None), log.occupancy)
 
 
 def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: bool, start: float) -> dict:
@@ -170,7 +169,8 @@ def _streets(cfg: ScenarioConfig, prepared, out_dir: Path | None, record, gui: b
             for k, summ in enumerate(summaries)}
     if out_dir is not None:
         for k, (sim, summ) in enumerate(zip(sims, summaries)):
-            write_lot_folder(Path(out_dir) if k == 0 else Path(out_dir) / "lots" / names[k], sim, summ)
+            write_lot_folder(Path(out_dir) if k == 0 else Path(out_dir) / "lots" / names[k], sim, summ,
+                             streets=True)
     return top
 
 
