@@ -17,9 +17,10 @@ from .controller import maneuver_start_s, queue_shape
 from .config import (ArrivalConfig, ConfigError, DeadlockConfig, DemandConfig, PolicyConfig, RunConfig,
                      ScenarioConfig)
 from .geometry import Pose2D
+from .footprint_cache import cache_key, cached
 from .grid import Grid, ManeuverFootprints, PathFootprints
 from .layout import LaneId, Lot, ParkPose, Spot, build_lot
-from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
+from .maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver
 from .playback import PER_STEP, PER_STEP_S, playback_poses
 from .departures import ExitManeuvers, check_exitable_spots, leaving_tail_m
 from .maneuvers.exits import load_exits
@@ -46,6 +47,8 @@ class LibraryManeuvers:
         return hit
 
     def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> Replanned:
+        from .maneuvers.replan import replan  # CasADi: only when a re-plan runs
+
         result = replan(self.cfg, self.lot, start, spot, pose, obstacles,
                         self.cfg.maneuvers.replan_max_iter)
         if not result.ok or result.poses is None or result.t_s is None:
@@ -73,11 +76,14 @@ class LotContext:
 
 def context_for(cfg: ScenarioConfig) -> LotContext:
     """The shared context of cfg's lot, built on first use in this process."""
-    # Only the lot-level settings key the cache: runs differing in policy, arrivals or seed share it.
-    key = replace(cfg, run=RunConfig(), arrivals=ArrivalConfig(), policy=PolicyConfig(),
-                  deadlock=DeadlockConfig(),
-                  demand=DemandConfig(stay="fixed") if cfg.has_departures else DemandConfig())
-    return _cached_context(key)
+    return _cached_context(lot_settings(cfg))
+
+
+def lot_settings(cfg: ScenarioConfig) -> ScenarioConfig:
+    """cfg with only its lot-level settings: runs differing in policy, arrivals or seed share a context."""
+    return replace(cfg, run=RunConfig(), arrivals=ArrivalConfig(), policy=PolicyConfig(),
+                   deadlock=DeadlockConfig(),
+                   demand=DemandConfig(stay="fixed") if cfg.has_departures else DemandConfig())
 
 
 @functools.lru_cache(maxsize=4)
@@ -96,13 +102,21 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
     # leaving vehicles drive on past the outlet until their rear has left the lot
     tail = leaving_tail_m(cfg) if cfg.has_departures else 0.0
     check_table_size(cfg, lot, grid, tail)
-    paths = {lane: PathFootprints(grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m,
-                                  lot.lane(lane).length + tail, cfg.grid.footprint_ds_m)
-             for lane in LaneId}
+    cache_dir = cfg.resolve_path(cfg.maneuvers.cache_dir)
+    lot_key = repr(lot_settings(cfg))
+    path_args = {lane: (grid, lot.lane(lane), shape, cfg.grid.footprint_s_min_m, lot.lane(lane).length + tail,
+                        cfg.grid.footprint_ds_m) for lane in LaneId}
+    bodies = cached(cache_dir, "lanes", cache_key(lot_key),
+                    lambda: {lane: PathFootprints(*args)._bodies for lane, args in path_args.items()})
+    paths = {lane: PathFootprints(*args, bodies=bodies[lane]) for lane, args in path_args.items()}
     check_reachable_spots(cfg, lot)
     library = ManeuverLibrary.load(cfg)
     check_step_against_samples(cfg, library, "maneuver library")
     maneuvers = LibraryManeuvers(cfg, lot, grid, library)
+    placed = cached(cache_dir, "maneuvers", cache_key(lot_key, library.geometry_hash, library.library_id),
+                    lambda: _every_placed(lot, maneuvers))
+    for key, (poses, body) in placed.items():
+        maneuvers._cache[key] = (poses, ManeuverFootprints.from_bodies(body))
     check_takeover_line(cfg, lot, grid, maneuvers)
     exits = None
     if cfg.has_departures:
@@ -111,6 +125,18 @@ def build_context(cfg: ScenarioConfig) -> LotContext:
         check_step_against_samples(cfg, exit_library, "exit library")
         exits = ExitManeuvers(cfg, lot, grid, exit_library)
     return LotContext(lot, grid, paths, maneuvers, exits)
+
+
+def _every_placed(lot: Lot, maneuvers: LibraryManeuvers) -> dict[tuple[int, LaneId, ParkPose],
+                                                                 tuple[np.ndarray, list[int]]]:
+    """Every spot's maneuvers from both lanes in both poses, placed: their poses and per-sample bodies."""
+    out = {}
+    for spot in lot.spots:
+        for lane in LaneId:
+            for pose in ParkPose:
+                poses, fps = maneuvers.placed(spot, lane, pose)
+                out[(spot.spot_id, lane, pose)] = (poses, fps.body)
+    return out
 
 
 # The lane footprint tables hold one bitset over the grid's cells per entry (both lanes) and level of

@@ -303,7 +303,8 @@ class PathFootprints:
     """
 
     def __init__(self, grid: Grid, path: LanePath, shape: VehicleShape, s_min: float, s_max: float,
-                 ds: float) -> None:
+                 ds: float, bodies: list[int] | None = None) -> None:
+        """bodies: the table's bodies computed before for these arguments (footprint_cache.py)."""
         for name, v in (("s_min", s_min), ("s_max", s_max), ("ds", ds)):
             if not (isinstance(v, (int, float)) and math.isfinite(v)):
                 raise GridError(f"footprint table {name} = {v!r} must be a finite number")
@@ -319,7 +320,11 @@ class PathFootprints:
         self.n = int(math.ceil((s_max - s_min) / ds - 1e-9)) + 1
         self.s = self.s_min + self.ds * np.arange(self.n)   # table positions (m)
         self._inv_ds = 1.0 / self.ds
-        self._bodies = _swept_bodies(grid, path, shape, self.s - self.ds / 2, self.s + self.ds / 2)
+        if bodies is None:
+            bodies = _swept_bodies(grid, path, shape, self.s - self.ds / 2, self.s + self.ds / 2)
+        elif len(bodies) != self.n:
+            raise GridError(f"footprint table: {len(bodies)} bodies given for {self.n} entries")
+        self._bodies = bodies
         self._levels = _sparse_table(self._bodies)
         self._direct_span = 1 << len(self._levels)  # spans below this are two lookups
         # per span below _direct_span: the level whose two entries cover it, and the second's offset
@@ -483,6 +488,16 @@ class ManeuverFootprints:
             raise GridError("a maneuver needs at least one pose, got 0")
         self.body: list[int] = grid.bits_of_bodies(poses, shape)
         self.remaining: list[int] = union_suffix(self.body)
+
+    @classmethod
+    def from_bodies(cls, body: list[int]) -> "ManeuverFootprints":
+        """The footprints of a maneuver whose per-sample bodies were computed before (footprint_cache.py)."""
+        if not body:
+            raise GridError("a maneuver needs at least one pose, got 0")
+        fps = cls.__new__(cls)
+        fps.body = body
+        fps.remaining = union_suffix(body)
+        return fps
 
     def __len__(self) -> int:
         return len(self.body)
