@@ -6,7 +6,8 @@ libraries' cache (maneuvers.cache_dir/footprints), one file per table and key; t
 of everything they are computed from: the lot-level settings (context.context_for's key), the
 maneuver library's content, this package's source code, and the numpy and Python that computed
 them. A file is written to a temporary name and renamed into place, so two processes that write
-it at once each leave a whole file; one that cannot be read or written is computed again.
+it at once each leave a whole file; one that cannot be read or written is computed again. The
+KEEP files of each table used last are kept, the others removed when a new one is written.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from .paths import PACKAGE_DIR
 
 T = TypeVar("T")
 FOLDER = "footprints"
+KEEP = 16   # files kept per table name, the most recently used: an edit of the code makes new ones
 
 
 @functools.cache
@@ -52,12 +54,25 @@ def cached(folder: Path, name: str, key: str, build: Callable[[], T]) -> T:
     path = folder / FOLDER / f"{name}-{key}.pickle"
     try:
         with open(path, "rb") as f:
-            return pickle.load(f)
+            value = pickle.load(f)
+        os.utime(path)  # used: the last to be pruned
+        return value
     except Exception:  # none yet, or one left unreadable (a full disk): computed again
         pass
     value = build()
     _store(path, value)
+    _prune(path.parent, name)
     return value
+
+
+def _prune(folder: Path, name: str) -> None:
+    """Remove all but the KEEP most recently used files of `name` (another process may remove them too)."""
+    try:
+        files = sorted(folder.glob(f"{name}-*.pickle"), key=lambda p: p.stat().st_mtime, reverse=True)
+        for old in files[KEEP:]:
+            old.unlink(missing_ok=True)
+    except OSError:
+        return
 
 
 def _store(path: Path, value: object) -> None:

@@ -48,3 +48,17 @@ def test_a_context_from_the_cache_has_the_tables_of_one_computed(tmp_path):
         other_poses, other = loaded.maneuvers._cache[key]
         assert (other_poses == poses).all() and other_poses.dtype == poses.dtype
         assert other.body == fps.body and other.remaining == fps.remaining
+
+
+def test_only_the_files_used_last_are_kept(tmp_path, monkeypatch):
+    import os
+
+    import fleetpark_cosim.footprint_cache as fc
+
+    for i, key in enumerate("abc"):
+        cached(tmp_path, "t", key, lambda: key)
+        os.utime(tmp_path / FOLDER / f"t-{key}.pickle", (i, i))   # a, b, c: used in this order
+    monkeypatch.setattr(fc, "KEEP", 2)
+    assert cached(tmp_path, "t", "a", lambda: "not read") == "a"     # a read again: now the newest
+    cached(tmp_path, "t", "d", lambda: "d")                           # a fourth: b and c the oldest
+    assert sorted(p.name for p in (tmp_path / FOLDER).iterdir()) == ["t-a.pickle", "t-d.pickle"]
