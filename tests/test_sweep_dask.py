@@ -23,7 +23,7 @@ import pytest
 from fleetpark_cosim.cli import main
 from fleetpark_cosim.paths import CONFIG_DIR
 from fleetpark_cosim.sweep import Policy, RunSpec, SweepConfig, SweepGrid, SweepOptions, read_results, run_sweep
-from fleetpark_cosim.sweep import commands
+from fleetpark_cosim.sweep import driver
 from fleetpark_cosim.sweep.errors import EXIT_CLUSTER, ClusterError
 from fleetpark_cosim.sweep.runner import execute, run_one
 
@@ -244,9 +244,9 @@ def test_a_worker_killed_mid_run_costs_that_run_one_more_try(tmp_path: Path, clu
     assert not rows.loc[HELD_KEY, "worker"].endswith(f":{killed[0]}")
 
 
-SWEEP_CLI = ("import functools, sys, test_sweep_run as t, fleetpark_cosim.sweep.commands as c; "
+SWEEP_CLI = ("import functools, sys, test_sweep_run as t, fleetpark_cosim.sweep.driver as d; "
              "from fleetpark_cosim.cli import main; "
-             "c.run_sweep = functools.partial(c.run_sweep, execute_fn=t.slow_execute); "
+             "d.run_sweep = functools.partial(d.run_sweep, execute_fn=t.slow_execute); "
              "sys.exit(main(sys.argv[1:]))")
 
 
@@ -292,7 +292,7 @@ def test_a_lost_scheduler_ends_the_sweep_in_one_line_and_the_same_command_resume
 
     fresh = clusters()
     # the same command in this process (saves starting another one), against the fresh scheduler
-    monkeypatch.setattr(commands, "run_sweep", functools.partial(run_sweep, execute_fn=local.slow_execute))
+    monkeypatch.setattr(driver, "run_sweep", functools.partial(run_sweep, execute_fn=local.slow_execute))
     assert main(sweep_command(tmp_path, fresh.address)[3:]) == 0
     assert f"{16 - len(before)} runs done (0 failed, 0 stalled), {len(before)} already done" in capsys.readouterr().out
     after = read_results(tmp_path / "sweep")

@@ -58,12 +58,12 @@ def grid_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(args: argparse.Namespace) -> int:
-    from .driver import run_sweep  # the runner and pandas: only when a sweep runs
+    from . import driver  # the runner and pandas: only when a sweep runs
 
     config = load_sweep_config(args.config).with_grid(**grid_overrides(args))
     results = Path(args.out) / "results"
     try:
-        outcome = run_sweep(config, args.out, workers=args.workers, scheduler=args.scheduler,
+        outcome = driver.run_sweep(config, args.out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.no_progress, command=sys.argv)
     except KeyboardInterrupt:
         print(f"sweep interrupted; finished runs are in {results}; "
