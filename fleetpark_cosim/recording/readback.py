@@ -13,9 +13,6 @@ from rerun.chunk import RrdReader
 from . import style
 from .target import RecordingError
 
-_VEHICLE_ENTITIES = (f"/{style.VEHICLES_ACTIVE}", f"/{style.VEHICLES_PARKED}")
-
-
 def _vehicle_entities(paths: style.EntityPaths) -> tuple[str, str]:
     return f"/{paths.vehicles_active}", f"/{paths.vehicles_parked}"
 _TIME_TOL_S = 1e-6
@@ -90,7 +87,7 @@ def vehicle_colors(path: Path) -> pd.DataFrame:
 def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
     """Every logged vehicle body outline per vehicle id: the points (k, 2) of each strip, in log order."""
     out: dict[str, list[np.ndarray]] = {}
-    for entity in _VEHICLE_ENTITIES:
+    for entity in _vehicle_entities(style.MAIN_LOT):
         for labels, strips in _entity_rows(path, entity, ("LineStrips2D:labels", "LineStrips2D:strips"))[1]:
             for vid, strip in zip(labels, strips):
                 out.setdefault(vid, []).append(np.asarray(strip, dtype=float))
@@ -99,7 +96,7 @@ def vehicle_outlines(path: Path) -> dict[str, list[np.ndarray]]:
 
 def vehicle_row_counts(path: Path) -> dict[str, int]:
     """Rows logged per vehicle entity path."""
-    return {e: len(_entity_rows(path, e, ("Arrows2D:origins",))[0]) for e in _VEHICLE_ENTITIES}
+    return {e: len(_entity_rows(path, e, ("Arrows2D:origins",))[0]) for e in _vehicle_entities(style.MAIN_LOT)}
 
 
 def plans_at(path: Path, t_s: float) -> list[np.ndarray]:

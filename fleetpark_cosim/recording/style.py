@@ -15,93 +15,65 @@ TIMELINE = "sim_time"  # simulation time, a duration in seconds
 
 # Entity paths. Everything drawn in the lot view lives under LOT (world frame, metres).
 LOT = "lot"
-SPOTS = f"{LOT}/spots"
-PARKED_CARS = f"{LOT}/parked_cars"  # the cars standing in initially occupied spots
-LANES = f"{LOT}/lanes"
-WALLS = f"{LOT}/walls"
-GATES = f"{LOT}/gates"
-GRID = f"{LOT}/grid"
-VEHICLES = f"{LOT}/vehicles"
-VEHICLES_ACTIVE = f"{VEHICLES}/active"  # the vehicles with a row at that time (recording/vehicles.py)
-VEHICLES_PARKED = f"{VEHICLES}/parked"  # the vehicles seen before without one, as last seen
-PLANS = f"{LOT}/plans"                  # every vehicle's current plan
 STREETS = f"{LOT}/streets"              # a lot inside a wider network: its streets' lanes (static) ...
 BACKGROUND = f"{LOT}/background"        # ... and the vehicles SUMO drives that are not the fleet's
+LOTS = f"{LOT}/lots"                    # several lots in one network: each further lot under LOTS/<name>
 EVENTS = "events"
 STATS = "stats"
-STAT_OUTSIDE = f"{STATS}/counts/outside_queue"
-STAT_IN_LOT = f"{STATS}/counts/in_lot"
-STAT_PARKED = f"{STATS}/counts/parked"
-STAT_MTT = f"{STATS}/mtt/running_mtt_s"
-LOTS = f"{LOT}/lots"                    # several lots in one network: each further lot under LOTS/<name>
 
 
 @dataclass(frozen=True)
 class EntityPaths:
-    """One lot's entity paths. The main lot's are the module's constants; a further lot's lie under
-    LOTS/<name> (placed in the main lot's frame by a transform there), its series and events under
-    <name> below the main lot's, so the default views show every lot."""
+    """One lot's entity paths. The main lot's lie under LOT (the module's constants below); a further
+    lot's under LOTS/<name> (placed in the main lot's frame by a transform there), its series and
+    events under <name> below the main lot's, so the default views show every lot."""
 
-    lot: str = LOT
-    stat_outside: str = STAT_OUTSIDE
-    stat_in_lot: str = STAT_IN_LOT
-    stat_parked: str = STAT_PARKED
-    stat_mtt: str = STAT_MTT
-    events: str = EVENTS
-    name: str = ""                      # the further lot's name ("" for the main lot)
+    name: str                # the further lot's name ("" for the main lot)
+    lot: str
+    spots: str
+    parked_cars: str         # the cars standing in initially occupied spots
+    lanes: str
+    walls: str
+    gates: str
+    grid: str
+    vehicles_active: str     # the vehicles with a row at that time (recording/vehicles.py)
+    vehicles_parked: str     # the vehicles seen before without one, as last seen
+    plans: str               # every vehicle's current plan
+    stat_outside: str
+    stat_in_lot: str
+    stat_parked: str
+    stat_mtt: str
+    events: str
+
+    @staticmethod
+    def under(lot: str, name: str = "") -> "EntityPaths":
+        """The paths of a lot whose entities lie under `lot`; `name` files its series and events."""
+        sub = f"/{name}" if name else ""
+        return EntityPaths(name=name, lot=lot, spots=f"{lot}/spots", parked_cars=f"{lot}/parked_cars",
+                           lanes=f"{lot}/lanes", walls=f"{lot}/walls", gates=f"{lot}/gates", grid=f"{lot}/grid",
+                           vehicles_active=f"{lot}/vehicles/active", vehicles_parked=f"{lot}/vehicles/parked",
+                           plans=f"{lot}/plans", stat_outside=f"{STATS}/counts{sub}/outside_queue",
+                           stat_in_lot=f"{STATS}/counts{sub}/in_lot", stat_parked=f"{STATS}/counts{sub}/parked",
+                           stat_mtt=f"{STATS}/mtt{sub}/running_mtt_s", events=f"{EVENTS}{sub}")
 
     @staticmethod
     def of_lot(name: str) -> "EntityPaths":
-        return EntityPaths(f"{LOTS}/{name}", f"{STATS}/counts/{name}/outside_queue", f"{STATS}/counts/{name}/in_lot",
-                           f"{STATS}/counts/{name}/parked", f"{STATS}/mtt/{name}/running_mtt_s", f"{EVENTS}/{name}",
-                           name)
+        return EntityPaths.under(f"{LOTS}/{name}", name)
 
     @property
     def is_main(self) -> bool:
         return self.lot == LOT
 
     @property
-    def spots(self) -> str:
-        return f"{self.lot}/spots"
-
-    @property
-    def parked_cars(self) -> str:
-        return f"{self.lot}/parked_cars"
-
-    @property
-    def lanes(self) -> str:
-        return f"{self.lot}/lanes"
-
-    @property
-    def walls(self) -> str:
-        return f"{self.lot}/walls"
-
-    @property
-    def gates(self) -> str:
-        return f"{self.lot}/gates"
-
-    @property
-    def grid(self) -> str:
-        return f"{self.lot}/grid"
-
-    @property
-    def vehicles_active(self) -> str:
-        return f"{self.lot}/vehicles/active"
-
-    @property
-    def vehicles_parked(self) -> str:
-        return f"{self.lot}/vehicles/parked"
-
-    @property
-    def plans(self) -> str:
-        return f"{self.lot}/plans"
-
-    @property
     def stats(self) -> tuple[str, str, str, str]:
         return self.stat_outside, self.stat_in_lot, self.stat_parked, self.stat_mtt
 
 
-MAIN_LOT = EntityPaths()
+MAIN_LOT = EntityPaths.under(LOT)
+SPOTS, PARKED_CARS, LANES, WALLS, GATES, GRID = (MAIN_LOT.spots, MAIN_LOT.parked_cars, MAIN_LOT.lanes, MAIN_LOT.walls,
+                                                 MAIN_LOT.gates, MAIN_LOT.grid)
+VEHICLES_ACTIVE, VEHICLES_PARKED, PLANS = MAIN_LOT.vehicles_active, MAIN_LOT.vehicles_parked, MAIN_LOT.plans
+STAT_OUTSIDE, STAT_IN_LOT, STAT_PARKED, STAT_MTT = MAIN_LOT.stats
 
 
 class VehicleLook(str, Enum):
