@@ -140,11 +140,15 @@ class StreetCoSimulation(CoSimulation):
         self.all_fleet: set[str] = set()   # every lot's fleet (set when the run ends)
         self.background = pd.DataFrame()
         self.streets: Streets | None = None
-        self.records_streets = True
         self.other_fleets: tuple[dict[str, FleetVehicle], ...] = ()  # the other lots' fleets in the same SUMO
         #                                                              (run_together)
         self._background_t: list[float] = []        # the recording's background steps not sent yet
         self._background_xy: list[np.ndarray] = []
+
+    @property
+    def records_streets(self) -> bool:
+        """The first lot's recording draws the streets and the background (once for every lot)."""
+        return self.road == 0
 
     # ------------------------------------------------------------------ SUMO
     def road_settings(self) -> RoadSettings:
@@ -158,7 +162,6 @@ class StreetCoSimulation(CoSimulation):
         """This lot on the run's SUMO, as the adapter's road `road`: its routes and its fleet given to SUMO.
         Road 0's loop steps SUMO; the other lots' loops step after it on the same step."""
         self.bridge, self.road, self.steps_sumo = adapter, road, road == 0
-        self.records_streets = road == 0   # the first lot's recording draws the streets and the background
         p = self.prefix
         self.streets = streets = Streets(adapter.api)
         self.loaded.note(streets.loaded(), streets.vehicle_class)   # those SUMO loaded as it started
@@ -259,7 +262,7 @@ class StreetCoSimulation(CoSimulation):
             self._sample_queue(t)
         if self.recorder is not None and self.records_streets:
             frame = self.frame
-            xy = [frame.point_to_lot(x, y) for x, y in streets.positions(set(vehicles).union(*self.other_fleets))]
+            xy = [frame.point_to_lot(x, y) for x, y in streets.positions((vehicles, *self.other_fleets))]
             self._background_t.append(t)
             self._background_xy.append(np.array(xy, dtype=float).reshape(-1, 2))
             if len(self._background_t) >= BACKGROUND_BATCH_STEPS:

@@ -4,6 +4,7 @@ that goes through the adapter's verbs and their state checks."""
 
 from __future__ import annotations
 
+from collections.abc import Container, Sequence
 from types import ModuleType
 
 
@@ -47,10 +48,11 @@ class Streets:
         """The stopping places (parkingArea ids among them) of a vehicle's remaining stops."""
         return [s.stoppingPlaceID for s in self._api.vehicle.getStops(vehicle_id)]
 
-    def positions(self, skip: set[str]) -> list[tuple[float, float]]:
-        """Positions (front bumper, the network's coordinates) of every vehicle on the road but `skip`."""
+    def positions(self, skip: Sequence[Container[str]]) -> list[tuple[float, float]]:
+        """Positions (front bumper, the network's coordinates) of every vehicle on the road but those
+        in any of `skip` (each lot's fleet, as it is: nothing is copied per step)."""
         pos = self._api.vehicle.getPosition
-        return [pos(v) for v in self._api.vehicle.getIDList() if v not in skip]
+        return [pos(v) for v in self._api.vehicle.getIDList() if not any(v in s for s in skip)]
 
     def loaded(self) -> tuple[str, ...]:
         """Vehicles SUMO loaded in the last step (from route files, flows as their vehicles are made)."""
