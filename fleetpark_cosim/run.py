@@ -13,7 +13,6 @@ each further lot's files in lots/<name>/).
 from __future__ import annotations
 
 import json
-import math
 import time
 from pathlib import Path
 
@@ -21,6 +20,7 @@ from .config import ScenarioConfig, to_dict
 from .context import LotContext, context_for
 from .cosim import CoSimulation
 from .outputs import FLOAT_FORMAT, _atomic, events_table, spots_table, vehicles_table, write_run_folder
+from .sumo.frame import LotFrame
 from .sumo.network import ensure_network
 
 
@@ -62,7 +62,6 @@ class _recorder:
 
     def __init__(self, cfg: ScenarioConfig, ctx: LotContext, record, out_dir: Path | None,
                  more: list[tuple[ScenarioConfig, LotContext, tuple[float, float, float], str]] | None = None) -> None:
-        self.recorder = None
         self.recorders: list = [None] * (1 + len(more or ()))
         if record is not None:
             from .recording import RunRecorder
@@ -72,10 +71,9 @@ class _recorder:
             g = ctx.grid
             name = record.name or (Path(out_dir).name if out_dir is not None else f"seed{cfg.run.seed}")
             extent = _extent(ctx, more) if more else None
-            self.recorder = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name,
-                                        extent=extent)
-            self.recorders = [self.recorder] + [
-                self.recorder.for_lot(c, k.lot, k.grid.origin_x, k.grid.origin_y, k.grid.cell_m, k.grid.nx, k.grid.ny,
+            first = RunRecorder(cfg, ctx.lot, g.origin_x, g.origin_y, g.cell_m, g.nx, g.ny, record, name, extent=extent)
+            self.recorders = [first] + [
+                first.for_lot(c, k.lot, k.grid.origin_x, k.grid.origin_y, k.grid.cell_m, k.grid.nx, k.grid.ny,
                                       lot_name, placement) for c, k, placement, lot_name in more or ()]
 
     def __enter__(self) -> list:
@@ -91,12 +89,12 @@ def _extent(ctx: LotContext, more) -> tuple[float, float, float, float]:
     """(x_min, x_max, y_min, y_max) in the first lot's frame covering every lot's bounds."""
     b = ctx.lot.bounds
     xs, ys = [b.x_min, b.x_max], [b.y_min, b.y_max]
-    for _, k, (x, y, rotation_deg), _ in more:
-        c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
-        kb = k.lot.bounds
+    for _, k, placement, _ in more:
+        frame, kb = LotFrame(*placement), k.lot.bounds  # lot k's frame within the first lot's
         for px, py in ((kb.x_min, kb.y_min), (kb.x_max, kb.y_min), (kb.x_max, kb.y_max), (kb.x_min, kb.y_max)):
-            xs.append(x + c * px - s * py)
-            ys.append(y + s * px + c * py)
+            x, y = frame.point_to_net(px, py)
+            xs.append(x)
+            ys.append(y)
     return min(xs), max(xs), min(ys), max(ys)
 
 
