@@ -429,17 +429,17 @@ class SumoAdapter:
     def keep_lane(self, vehicle_id: str, type_id: str) -> None:
         """A vehicle SUMO drives for us changes no lane on SUMO's own initiative from now on, and takes
         the type `type_id` (the lot's roads: driveway.py)."""
-        self._record(vehicle_id, Verb.DRIVE)
-        veh = self._api.vehicle
-        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_KEEP)
-        veh.setType(vehicle_id, type_id)
+        self._drive(vehicle_id, LANE_CHANGE_MODE_KEEP, type_id)
 
     def drive_as_sumo(self, vehicle_id: str, type_id: str) -> None:
         """A vehicle SUMO drives for us changes lanes as SUMO's own do from now on, and takes the type
         `type_id` (past the lot's roads, in the streets)."""
+        self._drive(vehicle_id, LANE_CHANGE_MODE_SUMO, type_id)
+
+    def _drive(self, vehicle_id: str, lane_change_mode: int, type_id: str) -> None:
         self._record(vehicle_id, Verb.DRIVE)
         veh = self._api.vehicle
-        veh.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
+        veh.setLaneChangeMode(vehicle_id, lane_change_mode)
         veh.setType(vehicle_id, type_id)
 
     def _add_due(self, road: _Road) -> None:
