@@ -129,10 +129,6 @@ def spots_table(lot: Lot, initially_occupied: frozenset[int], assigned_to: dict[
     return Table.from_records(rows, SPOT_COLUMNS)
 
 
-def vehicles_frame(records: list[VehicleRecord], departures: bool = False) -> pd.DataFrame:
-    return vehicles_table(records, departures).to_frame()
-
-
 def vehicles_table(records: list[VehicleRecord], departures: bool = False) -> Table:
     columns = VEHICLE_COLUMNS + (DEPARTURE_VEHICLE_COLUMNS if departures else [])
     rows: list[dict[str, Any]] = [{f.name: getattr(r, f.name) for f in fields(r)} for r in records]

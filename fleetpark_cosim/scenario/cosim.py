@@ -105,7 +105,6 @@ class StreetCoSimulation(CoSimulation):
                                cfg.demand.profile == "piecewise")
         for a, origin in zip(self.arrivals, origins):
             vehicles[a.vehicle_id].origin = origin
-        self.n_own = len(self.arrivals)        # the fleet of [arrivals] / [demand], before any joined it
         # vehicles that leave (docs/scenarios.md): where each drives to, and its trip there
         self.trips_out = TripsOut()
         if self.day is not None:

@@ -261,10 +261,6 @@ class NetInfo:
                     todo.append(n)
         return False
 
-    def links_of(self, tl: str) -> dict[int, Connection]:
-        """The links a traffic light controls, by link index."""
-        return {c.link_index: c for c in self.connections if c.tl == tl and c.link_index >= 0}
-
 
 def _points(shape: str) -> tuple[Point, ...]:
     return tuple((float(a), float(b)) for a, b, *_ in (p.split(",") for p in shape.split()))
