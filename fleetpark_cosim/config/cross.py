@@ -8,7 +8,6 @@ from .errors import ConfigError
 from .lot import LotConfig
 from .maneuvers import ManeuverConfig
 from .policy import PolicyConfig
-from .street_scenario import StreetScenarioConfig
 from .sumo import SumoConfig
 from .timing import TimingConfig
 from .vehicle import VehicleConfig
@@ -68,8 +67,8 @@ def check_sumo_fits(sumo: SumoConfig, timing: TimingConfig) -> None:
         raise ConfigError(f"sumo.depart_speed_mps: must be in [0, timing.v_ref_mps], got {sumo.depart_speed_mps}")
 
 
-def check_scenario_fits(sc: StreetScenarioConfig, pol: PolicyConfig) -> None:
-    """A street scenario is driven by the controller."""
+def check_scenario_fits(pol: PolicyConfig) -> None:
+    """A street scenario (the config has a [scenario]) is driven by the controller."""
     if pol.name == "sumo":
         raise ConfigError("policy.name: 'sumo' (SUMO's own parking) runs the lot alone; a [scenario] config "
                           "needs rs, is or fs")

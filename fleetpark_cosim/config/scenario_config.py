@@ -103,7 +103,7 @@ def validate(cfg: ScenarioConfig) -> None:
     check_sumo_fits(cfg.sumo, cfg.timing)
     if cfg.scenario is not None:
         cfg.scenario.check()
-        check_scenario_fits(cfg.scenario, cfg.policy)
+        check_scenario_fits(cfg.policy)
 
 
 def check_files(cfg: ScenarioConfig) -> None:
