@@ -1,4 +1,5 @@
-"""The warm-start search: batched checks give the search of single checks, and its heuristic's free space is exact."""
+"""The warm-start search: the compiled search is the Python search (tests/warm_search_reference.py), batched
+checks there give the search of single checks, and the heuristic's free space is exact."""
 
 from __future__ import annotations
 
@@ -12,6 +13,8 @@ from fleetpark_cosim.geometry import Pose2D, body_corners
 from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
 from fleetpark_cosim.maneuvers import ManeuverCase, ManeuverLibrary, place_maneuver, replan
 from fleetpark_cosim.paths import DEFAULT_CONFIG
+
+import warm_search_reference as reference
 
 
 @pytest.fixture(scope="module")
@@ -51,20 +54,40 @@ def searches():
     return calls
 
 
-def _outcome(args, kwargs):
+def _outcome(search, args, kwargs):
     try:
-        path = warmstart.hybrid_astar(*args, **kwargs)
+        path = search(*args, **kwargs)
     except warmstart.SearchFailed as e:
-        return ("failed", str(e))
-    return ("found", path.expansions, path.poses.tobytes(), path.gear.tobytes(), path.steer.tobytes())
+        return ("failed", str(e)), None
+    return ("found", path.expansions, len(path.poses)), path
+
+
+def test_the_compiled_search_is_the_python_search(searches) -> None:
+    """Same outcome, failure message, expansion count and path. The poses are compared to 1e-9 m, not
+    to the bit: the Python search's collision checks take numpy's cos, the kernel's the C library's."""
+    kinds = []
+    for args, kwargs in searches:
+        (expected, ref_path) = _outcome(reference.hybrid_astar, args, kwargs)
+        (got, path) = _outcome(warmstart.hybrid_astar, args, kwargs)
+        assert got == expected
+        kinds.append(got[0])
+        if path is not None:
+            np.testing.assert_allclose(path.poses, ref_path.poses, rtol=0.0, atol=1e-9)
+            np.testing.assert_array_equal(path.gear, ref_path.gear)
+            np.testing.assert_array_equal(path.steer, ref_path.steer)
+    assert "found" in kinds and "failed" in kinds
 
 
 def test_batched_checks_give_the_search_of_single_checks(searches, monkeypatch) -> None:
     outcomes = {}
-    for batch in (1, warmstart.CHECK_BATCH):
-        monkeypatch.setattr(warmstart, "CHECK_BATCH", batch)
-        outcomes[batch] = [_outcome(a, k) for a, k in searches]
-    assert outcomes[1] == outcomes[warmstart.CHECK_BATCH]
+    for batch in (1, reference.CHECK_BATCH):
+        monkeypatch.setattr(reference, "CHECK_BATCH", batch)
+        outcomes[batch] = []
+        for a, k in searches:
+            kind, path = _outcome(reference.hybrid_astar, a, k)
+            outcomes[batch].append(kind if path is None else
+                                   kind + (path.poses.tobytes(), path.gear.tobytes(), path.steer.tobytes()))
+    assert outcomes[1] == outcomes[reference.CHECK_BATCH]
     kinds = [o[0] for o in outcomes[1]]
     assert "found" in kinds
     assert ("failed", "the search space was exhausted without reaching the goal") in outcomes[1]
