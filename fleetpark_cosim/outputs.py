@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .capture import LAYERS, StepBatch, VehicleRows
-from .frames import Event
+from .frames import Event, Mode
 from .layout import Lot
 from .tables import Table
 
@@ -80,7 +80,10 @@ class TrajectoryBuffer:
         rows = VehicleRows.concat(self.parts)
         return Table({"t_s": np.round(rows.t_s, 9), "vehicle_id": rows.vehicle_id.astype(str),
                       "x": rows.x, "y": rows.y, "heading": rows.heading,
-                      "mode": [m.value for m in rows.mode], "yielding": rows.yielding})
+                      "mode": [_VALUE_OF[m] for m in rows.mode], "yielding": rows.yielding})
+
+
+_VALUE_OF = {m: m.value for m in Mode}  # a dict lookup a row: Enum.value is a property
 
 
 class OccupancyBuffer:

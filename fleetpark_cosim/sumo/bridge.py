@@ -38,13 +38,14 @@ class Arrival:
 
 def sumo_command(cfg: ScenarioConfig, net: NetworkFiles, seed: int, gui: bool = False,
                  additional: Sequence[str] = (), extra: Sequence[str] = ()) -> list[str]:
-    """The SUMO command line of one run, from explicit fields (binary first).
+    """The SUMO command line of one run, from explicit fields (the program first: sumo-gui's path,
+    a process to start; for libsumo, which runs in this process and never reads it, the name).
 
     The integration is SUMO's default, Euler, stated explicitly: otherwise the placed type's
     action step would make SUMO switch every vehicle to the ballistic update.
     """
     files = [str(net.fleet), *additional]
-    return [str(sumo_binary("sumo-gui" if gui else "sumo")),
+    return [str(sumo_binary("sumo-gui")) if gui else "sumo",
             "--net-file", str(net.net),
             "--additional-files", ",".join(files),
             "--step-length", repr(cfg.timing.dt_s),
