@@ -28,10 +28,11 @@ def test_the_lazy_package_names_still_resolve():
         raise AssertionError("an unknown name must raise AttributeError")
 
 
-def test_the_cli_and_a_run_import_neither_pandas_nor_casadi():
+def test_the_cli_and_a_run_import_neither_pandas_nor_casadi_nor_numba():
     # a run writes its folder without pandas (tables.py) and places library maneuvers without CasADi
-    # (a build, a check or a re-plan imports it); the parser's subcommands import theirs when they run
+    # or numba (a build, a check or a re-plan imports them); the parser's subcommands import theirs
+    # when they run
     code = ("import sys, fleetpark_cosim.cli as cli, fleetpark_cosim.run; cli.build_parser(); "
-            "print(sorted(m for m in ('pandas', 'casadi', 'xml.sax.saxutils') if m in sys.modules))")
+            "print(sorted(m for m in ('pandas', 'casadi', 'numba', 'xml.sax.saxutils') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

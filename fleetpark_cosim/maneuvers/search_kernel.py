@@ -8,8 +8,9 @@ library's cos, sin and hypot as numpy and `math` do: so a search gives the path,
 count and the outcome of the same search in Python to the last bit (tests/warm_search_reference.py
 is that search, tests/test_maneuvers_warmstart.py compares the two).
 
-The first call compiles them (13 s on a 2-core machine); `cache=True` keeps the machine code on disk next to
-this file, or in numba's user cache when that is not writable, so later processes load it.
+The first call compiles them (13 s on a 2-core machine) and keeps the machine code on disk next to
+this file, or in numba's user cache when that is not writable, so later processes load it; where
+numba finds no writable place at all, each process compiles them once.
 """
 
 from __future__ import annotations
@@ -23,7 +24,16 @@ from numba import njit
 FOUND, OVER_BUDGET, EXHAUSTED = 0, 1, 2   # search outcomes
 
 
-@njit(cache=True, nogil=True)
+def compiled(fn):
+    """`fn` compiled by numba (no Python objects, the GIL released), its machine code cached on
+    disk when numba has a writable place for it (it raises at decoration time when it has none)."""
+    try:
+        return njit(cache=True, nogil=True)(fn)
+    except RuntimeError:
+        return njit(nogil=True)(fn)
+
+
+@compiled
 def dijkstra(free: np.ndarray, gi: int, gj: int, steps_i: np.ndarray, steps_j: np.ndarray,
              steps_cost: np.ndarray) -> np.ndarray:
     """Distances (nx, ny) from cell (gi, gj) over the free cells, moving by the given steps.
@@ -49,7 +59,7 @@ def dijkstra(free: np.ndarray, gi: int, gj: int, steps_i: np.ndarray, steps_j: n
     return dist
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _free(x: float, y: float, th: float, rows: tuple) -> bool:
     """The body at rear-axle pose (x, y, th) keeps every margin: `CollisionChecker.free` for one pose."""
     rx, ry, ax, ay, hp_b, pmin, pmax, n_hp, n_poly, k, margin, half_l, hw, off = rows
@@ -92,7 +102,7 @@ def _free(x: float, y: float, th: float, rows: tuple) -> bool:
     return True
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def search(start: np.ndarray, goal: np.ndarray, templ: np.ndarray, gear_of: np.ndarray, steer_of: np.ndarray,
            base_cost: np.ndarray, dist: np.ndarray, h_origin: np.ndarray, h_res: float,
            search_rows: tuple, final_rows: tuple, params: np.ndarray, max_expansions: int):
@@ -230,7 +240,7 @@ def search(start: np.ndarray, goal: np.ndarray, templ: np.ndarray, gear_of: np.n
             narcs[:n])
 
 
-@njit(cache=True, nogil=True)
+@compiled
 def _grown(a: np.ndarray, cap: int) -> np.ndarray:
     out = np.empty((cap,) + a.shape[1:], dtype=a.dtype)
     out[:len(a)] = a
