@@ -15,8 +15,9 @@ import numpy as np
 
 from fleetpark_cosim.geometry import Pose2D, VehicleShape
 from fleetpark_cosim.maneuvers.scene import Scene
-from fleetpark_cosim.maneuvers.warmstart import (CollisionChecker, SearchFailed, SearchSettings, WarmPath, _arcs,
-                                                 _points_clear, _wrap)
+from fleetpark_cosim.maneuvers.warmstart import (SearchFailed, SearchSettings, WarmPath, _checkers, _free_grid,
+                                                 _grid_steps, _primitives, _wrap)
+from fleetpark_cosim.maneuvers.warmstart import _assemble as _assemble_legs  # the path from its legs
 
 CHECK_BATCH = 16  # nodes whose primitives one collision check call covers (see hybrid_astar)
 
@@ -25,22 +26,15 @@ class _Heuristic:
     """Dijkstra distance (m) to the goal for the rear axle over a grid of the free space."""
 
     def __init__(self, scene: Scene, goal: Pose2D, shape: VehicleShape, res: float, bounds: tuple) -> None:
-        x0, x1, y0, y1 = bounds
-        self.res, self.x0, self.y0 = res, x0, y0
-        nx, ny = int(math.ceil((x1 - x0) / res)) + 1, int(math.ceil((y1 - y0) / res)) + 1
-        gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny), indexing="ij")
-        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        r = min(shape.half_width_m, shape.rear_m)
-        free = _points_clear(pts, scene, r - res).reshape(nx, ny)
-        gi, gj = self._cell(goal.x, goal.y)
-        gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
-        free[gi, gj] = True
+        self.res, self.x0, self.y0 = res, bounds[0], bounds[2]
+        free, gi, gj = _free_grid(scene, goal, shape, res, bounds)
+        nx, ny = free.shape
         # nested lists, not arrays: the loop reads one cell at a time, where numpy's indexing is slow
         is_free = free.tolist()
         dist = [[math.inf] * ny for _ in range(nx)]
         dist[gi][gj] = 0.0
         heap = [(0.0, gi, gj)]
-        steps = [(di, dj, res * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+        steps = _grid_steps(res)
         while heap:
             d, i, j = heapq.heappop(heap)
             if d > dist[i][j]:
@@ -70,17 +64,9 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     bounds: (x_min, x_max, y_min, y_max) of the heuristic grid (m).
     """
     st = settings
-    n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
-    steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
-    prim_steer = np.concatenate([steer_set, steer_set])
-    prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
-    templ = _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)  # (n_prim, n_sub, 3)
+    n_sub, prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)
     prim_indices = range(len(templ))
-    start_arr = np.array([[start.x, start.y, start.heading]])
-    search_check = CollisionChecker(scene, shape, st.extra_margin_m)
-    final_check = CollisionChecker(scene, shape, 0.0)
-    if not final_check.free(start_arr)[0]:
-        raise SearchFailed("the start pose is within the safety distance of an obstacle or outside the free space")
+    start_arr, search_check, final_check = _checkers(start, scene, shape, st)
     heur = _Heuristic(scene, goal, shape, st.xy_resolution_m, bounds)
     h0 = heur(start.x, start.y)
     if not math.isfinite(h0):
@@ -204,26 +190,11 @@ def _final_connection(x: float, y: float, th: float, goal: Pose2D, n_sub: int) -
 
 def _assemble(nodes: list, idx: int, final: np.ndarray, x: float, y: float, th: float, goal: Pose2D,
               expansions: int) -> WarmPath:
+    """The path to node idx: its chain of nodes from the start, then the final connection."""
     chain = []
     i = idx
     while i >= 0:
         chain.append(nodes[i])
         i = nodes[i][5]
     chain.reverse()
-    poses = [chain[0][6]]
-    gear = [np.zeros(1)]
-    steer = [np.zeros(1)]
-    for n in chain[1:]:
-        poses.append(n[6])
-        gear.append(np.full(len(n[6]), n[3], dtype=float))
-        steer.append(np.full(len(n[6]), n[4]))
-    along = (goal.x - x) * math.cos(th) + (goal.y - y) * math.sin(th)
-    last_gear = chain[-1][3] if len(chain) > 1 else 1
-    fgear = (1.0 if along >= 0 else -1.0) if abs(along) > 1e-6 else float(last_gear)
-    poses.append(final)
-    gear.append(np.full(len(final), fgear))
-    steer.append(np.zeros(len(final)))
-    P = np.concatenate(poses)
-    G = np.concatenate(gear)
-    G[0] = G[1] if len(G) > 1 else 1.0
-    return WarmPath(P, G, np.concatenate(steer), expansions)
+    return _assemble_legs(chain[0][6], [(n[6], n[3], n[4]) for n in chain[1:]], final, x, y, th, goal, expansions)

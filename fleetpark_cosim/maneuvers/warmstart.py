@@ -193,24 +193,36 @@ def _points_clear(points: np.ndarray, scene: Scene, clearance: float) -> np.ndar
     return ok
 
 
+def _free_grid(scene: Scene, goal: Pose2D, shape: VehicleShape, res: float,
+               bounds: tuple) -> tuple[np.ndarray, int, int]:
+    """The heuristic's grid over bounds: (nx, ny) cells whose point keeps the rear axle's clearance
+    (the goal's cell free in any case), and the goal's cell (gi, gj)."""
+    x0, x1, y0, y1 = bounds
+    nx, ny = int(math.ceil((x1 - x0) / res)) + 1, int(math.ceil((y1 - y0) / res)) + 1
+    gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny), indexing="ij")
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    r = min(shape.half_width_m, shape.rear_m)
+    free = _points_clear(pts, scene, r - res).reshape(nx, ny)
+    gi, gj = int(round((goal.x - x0) / res)), int(round((goal.y - y0) / res))
+    gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
+    free[gi, gj] = True
+    return free, gi, gj
+
+
+def _grid_steps(res: float) -> list[tuple[int, int, float]]:
+    """The Dijkstra's moves: to the 8 neighbouring cells, (di, dj, length m)."""
+    return [(di, dj, res * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+
+
 class _Heuristic:
     """Dijkstra distance (m) to the goal for the rear axle over a grid of the free space."""
 
     def __init__(self, scene: Scene, goal: Pose2D, shape: VehicleShape, res: float, bounds: tuple) -> None:
         from . import search_kernel  # numba: only when a search runs
 
-        x0, x1, y0, y1 = bounds
-        self.res, self.x0, self.y0 = res, x0, y0
-        nx, ny = int(math.ceil((x1 - x0) / res)) + 1, int(math.ceil((y1 - y0) / res)) + 1
-        gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny), indexing="ij")
-        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        r = min(shape.half_width_m, shape.rear_m)
-        free = _points_clear(pts, scene, r - res).reshape(nx, ny)
-        gi, gj = self._cell(goal.x, goal.y)
-        gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
-        free[gi, gj] = True
-        steps = [(di, dj, res * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
-        di, dj, cost = (np.array(v) for v in zip(*steps))
+        self.res, self.x0, self.y0 = res, bounds[0], bounds[2]
+        free, gi, gj = _free_grid(scene, goal, shape, res, bounds)
+        di, dj, cost = (np.array(v) for v in zip(*_grid_steps(res)))
         self.dist = search_kernel.dijkstra(free, gi, gj, di.astype(np.int64), dj.astype(np.int64), cost)
 
     def _cell(self, x: float, y: float) -> tuple[int, int]:
@@ -249,6 +261,28 @@ def _rows(check: CollisionChecker) -> tuple:
             check.k, float(check.margin), s.length_m / 2.0, s.half_width_m, s.center_offset_m)
 
 
+def _primitives(st: SearchSettings, max_steer: float, wheelbase: float) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """The motion primitives: collision checks per arc, each primitive's steer and gear (+1 / -1),
+    and the arcs' poses from the origin (n_prim, n_sub, 3)."""
+    n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
+    steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
+    prim_steer = np.concatenate([steer_set, steer_set])
+    prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
+    return n_sub, prim_steer, prim_gear, _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)
+
+
+def _checkers(start: Pose2D, scene: Scene, shape: VehicleShape,
+              st: SearchSettings) -> tuple[np.ndarray, CollisionChecker, CollisionChecker]:
+    """The start as a (1, 3) pose array, and the checkers of the search (with its extra margin) and of
+    the final connection (none); raises SearchFailed if the start itself is not free."""
+    start_arr = np.array([[start.x, start.y, start.heading]])
+    search_check = CollisionChecker(scene, shape, st.extra_margin_m)
+    final_check = CollisionChecker(scene, shape, 0.0)
+    if not final_check.free(start_arr)[0]:
+        raise SearchFailed("the start pose is within the safety distance of an obstacle or outside the free space")
+    return start_arr, search_check, final_check
+
+
 def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape, wheelbase: float,
                  max_steer: float, bounds: tuple[float, float, float, float],
                  settings: SearchSettings = SearchSettings()) -> WarmPath:
@@ -260,16 +294,8 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     from . import search_kernel  # numba: only when a search runs
 
     st = settings
-    n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
-    steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
-    prim_steer = np.concatenate([steer_set, steer_set])
-    prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
-    templ = _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)  # (n_prim, n_sub, 3)
-    start_arr = np.array([[start.x, start.y, start.heading]])
-    search_check = CollisionChecker(scene, shape, st.extra_margin_m)
-    final_check = CollisionChecker(scene, shape, 0.0)
-    if not final_check.free(start_arr)[0]:
-        raise SearchFailed("the start pose is within the safety distance of an obstacle or outside the free space")
+    _, prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)  # templ: (n_prim, n_sub, 3)
+    start_arr, search_check, final_check = _checkers(start, scene, shape, st)
     heur = _Heuristic(scene, goal, shape, st.xy_resolution_m, bounds)
     if not math.isfinite(heur(start.x, start.y)):
         raise SearchFailed("the goal is not reachable from the start in the free space")
