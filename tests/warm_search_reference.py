@@ -16,10 +16,15 @@ import numpy as np
 from fleetpark_cosim.geometry import Pose2D, VehicleShape
 from fleetpark_cosim.maneuvers.scene import Scene
 from fleetpark_cosim.maneuvers.warmstart import (SearchFailed, SearchSettings, WarmPath, _checkers, _free_grid,
-                                                 _grid_steps, _primitives, _wrap)
+                                                 _cell, _grid_steps, _primitives)
 from fleetpark_cosim.maneuvers.warmstart import _assemble as _assemble_legs  # the path from its legs
 
 CHECK_BATCH = 16  # nodes whose primitives one collision check call covers (see hybrid_astar)
+
+
+def _wrap(a: float) -> float:
+    """Scalar angle wrapped to [-pi, pi) (math, not numpy: called per node)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class _Heuristic:
@@ -46,11 +51,8 @@ class _Heuristic:
                     heapq.heappush(heap, (d + c, a, b))
         self.rows = dist                 # rows[i][j]: distance (m) of grid cell (i, j)
 
-    def _cell(self, x: float, y: float) -> tuple[int, int]:
-        return int(round((x - self.x0) / self.res)), int(round((y - self.y0) / self.res))
-
     def __call__(self, x: float, y: float) -> float:
-        i, j = self._cell(x, y)
+        i, j = _cell(x, y, self.x0, self.y0, self.res)
         if 0 <= i < len(self.rows) and 0 <= j < len(self.rows[0]):
             return self.rows[i][j]
         return math.inf

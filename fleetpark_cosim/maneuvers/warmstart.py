@@ -193,6 +193,11 @@ def _points_clear(points: np.ndarray, scene: Scene, clearance: float) -> np.ndar
     return ok
 
 
+def _cell(x: float, y: float, x0: float, y0: float, res: float) -> tuple[int, int]:
+    """The heuristic grid's cell (i, j) nearest to point (x, y)."""
+    return int(round((x - x0) / res)), int(round((y - y0) / res))
+
+
 def _free_grid(scene: Scene, goal: Pose2D, shape: VehicleShape, res: float,
                bounds: tuple) -> tuple[np.ndarray, int, int]:
     """The heuristic's grid over bounds: (nx, ny) cells whose point keeps the rear axle's clearance
@@ -203,7 +208,7 @@ def _free_grid(scene: Scene, goal: Pose2D, shape: VehicleShape, res: float,
     pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
     r = min(shape.half_width_m, shape.rear_m)
     free = _points_clear(pts, scene, r - res).reshape(nx, ny)
-    gi, gj = int(round((goal.x - x0) / res)), int(round((goal.y - y0) / res))
+    gi, gj = _cell(goal.x, goal.y, x0, y0, res)
     gi, gj = min(max(gi, 0), nx - 1), min(max(gj, 0), ny - 1)
     free[gi, gj] = True
     return free, gi, gj
@@ -225,19 +230,11 @@ class _Heuristic:
         di, dj, cost = (np.array(v) for v in zip(*_grid_steps(res)))
         self.dist = search_kernel.dijkstra(free, gi, gj, di.astype(np.int64), dj.astype(np.int64), cost)
 
-    def _cell(self, x: float, y: float) -> tuple[int, int]:
-        return int(round((x - self.x0) / self.res)), int(round((y - self.y0) / self.res))
-
     def __call__(self, x: float, y: float) -> float:
-        i, j = self._cell(x, y)
+        i, j = _cell(x, y, self.x0, self.y0, self.res)
         if 0 <= i < self.dist.shape[0] and 0 <= j < self.dist.shape[1]:
             return float(self.dist[i, j])
         return math.inf
-
-
-def _wrap(a: float) -> float:
-    """Scalar angle wrapped to [-pi, pi) (math, not numpy: called per node)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def _arcs(x: float, y: float, th: float, steers: np.ndarray, gears: np.ndarray, length: float,
