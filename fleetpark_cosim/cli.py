@@ -31,22 +31,32 @@ EXIT_TIMEOUT = 4   # `fleetpark run`: timing.max_sim_time_s came with vehicles s
 EXIT_STALLED = 5   # `fleetpark run`: the run could not go on (status stalled: an unresolved deadlock)
 RUN_EXIT_CODES = {"completed": 0, "timeout": EXIT_TIMEOUT, "stalled": EXIT_STALLED}
 
-# Subcommands that live with their subsystem: module path -> register(subparsers).
-SUBSYSTEM_COMMANDS = (
-    "fleetpark_cosim.maneuvers.commands",
-    "fleetpark_cosim.sweep.commands",
-    "fleetpark_cosim.report.commands",
-    "fleetpark_cosim.recording.commands",
-    "fleetpark_cosim.scenario.commands",
-)
+# Subcommands that live with their subsystem: command -> the module whose register(subparsers) adds it.
+SUBSYSTEM_COMMANDS = {
+    "maneuvers": "fleetpark_cosim.maneuvers.commands",
+    "sweep": "fleetpark_cosim.sweep.commands",
+    "report": "fleetpark_cosim.report.commands",
+    "replay": "fleetpark_cosim.recording.commands",
+    "record": "fleetpark_cosim.recording.commands",
+    "scenario": "fleetpark_cosim.scenario.commands",
+}
+OWN_COMMANDS = ("run", "bench")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; given the command about to run, only the subsystem module that
+    adds it is imported (`fleetpark run` imports none; help and a mistyped command list them all)."""
     parser = argparse.ArgumentParser(prog="fleetpark", description="Fleet parking co-simulation with SUMO.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     _add_run(sub)
     _add_bench(sub)
-    for module in SUBSYSTEM_COMMANDS:
+    if command in OWN_COMMANDS:
+        modules: tuple[str, ...] = ()
+    elif command in SUBSYSTEM_COMMANDS:
+        modules = (SUBSYSTEM_COMMANDS[command],)
+    else:
+        modules = tuple(dict.fromkeys(SUBSYSTEM_COMMANDS.values()))
+    for module in modules:
         importlib.import_module(module).register(sub)
     return parser
 
@@ -194,7 +204,8 @@ def _with_user_errors(work) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv[0] if argv and not argv[0].startswith("-") else None)
     args = parser.parse_args(argv)
     return _with_user_errors(lambda: args.func(args))
 
