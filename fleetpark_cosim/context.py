@@ -47,7 +47,7 @@ class LibraryManeuvers:
         return hit
 
     def replan(self, start: Pose2D, spot: Spot, pose: ParkPose, obstacles: list[np.ndarray]) -> Replanned:
-        from .maneuvers.replan import replan  # CasADi: only when a re-plan runs
+        from .maneuvers.replanning import replan  # CasADi: only when a re-plan runs
 
         result = replan(self.cfg, self.lot, start, spot, pose, obstacles,
                         self.cfg.maneuvers.replan_max_iter)

@@ -106,7 +106,7 @@ class ExitManeuvers:
     def replan(self, start: Pose2D, spot: Spot, lane: LaneId, obstacles: list[np.ndarray]) -> Replanned:
         """A new exit out of `spot` from `start` to the exit's end on `lane` (the library exits'), avoiding
         `obstacles` (world polygons); its spot is free from the sample on which its body stays out of it."""
-        from .maneuvers.replan import replan_exit  # CasADi: only when a re-plan runs
+        from .maneuvers.replanning import replan_exit  # CasADi: only when a re-plan runs
 
         result = replan_exit(self.cfg, self.lot, start, spot, lane, obstacles, self.cfg.maneuvers.replan_max_iter)
         if not result.ok or result.poses is None or result.t_s is None:

@@ -67,3 +67,17 @@ def test_help_and_every_command_still_parse(capsys):
         with pytest.raises(SystemExit) as exit_info:
             cli.main([command, "--help"])
         assert exit_info.value.code == 0 and f"fleetpark {command}" in capsys.readouterr().out
+
+
+
+def test_no_name_the_maneuvers_package_exports_is_shadowed_by_a_submodule():
+    # importing a submodule binds its name on the package: an export of the same name would then be
+    # the module, not the function, for every later `from fleetpark_cosim.maneuvers import ...`
+    import importlib
+    import types
+
+    from fleetpark_cosim import maneuvers
+
+    for module in set(maneuvers._EXPORTS.values()):
+        importlib.import_module(f"fleetpark_cosim.maneuvers.{module}")
+    assert [n for n in maneuvers.__all__ if isinstance(getattr(maneuvers, n), types.ModuleType)] == []

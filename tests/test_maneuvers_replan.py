@@ -88,7 +88,7 @@ def test_obstacles_outside_the_free_space_are_left_out_and_change_nothing(world)
     other_aisle = near - np.array([0.0, 16.0])                           # in the near aisle
     from fleetpark_cosim.maneuvers.cases import FrameGeometry, row_sign_of_spot_y
     from fleetpark_cosim.maneuvers.placement import points_to_maneuver_frame
-    from fleetpark_cosim.maneuvers.replan import reachable_obstacles
+    from fleetpark_cosim.maneuvers.replanning import reachable_obstacles
 
     geo = FrameGeometry.from_config(cfg)
     local = [points_to_maneuver_frame(lot, spot, p) for p in (near, beyond, other_aisle)]
@@ -117,7 +117,7 @@ def test_the_iteration_budget_decides_not_the_clock(world):
 def test_replan_hands_its_hessian_regularization_and_restoration_caps_to_ipopt(world, monkeypatch):
     """maneuvers.replan_max_hessian_perturbation and replan_max_resto_iter reach IPOPT's options (the
     library keeps IPOPT's defaults)."""
-    replan_module = importlib.import_module("fleetpark_cosim.maneuvers.replan")  # the package exports the function
+    replan_module = importlib.import_module("fleetpark_cosim.maneuvers.replanning")
 
     cfg, lot, _ = world
     cfg = cfg.with_overrides(maneuvers={"replan_max_hessian_perturbation": 1e9, "replan_max_resto_iter": 17})

@@ -18,7 +18,7 @@ _EXPORTS = {
     "LibraryError": "library", "Maneuver": "library", "ManeuverInfo": "library", "ManeuverLibrary": "library",
     "build_case": "library", "check_maneuver": "library", "library_geometry_hash": "library",
     "place_maneuver": "placement",
-    "ReplanResult": "replan", "replan": "replan", "replan_exit": "replan",
+    "ReplanResult": "replanning", "replan": "replanning", "replan_exit": "replanning",
 }
 __all__ = [
     "ALL_CASES", "CheckReport", "CheckTolerances", "FrameGeometry", "LibraryError", "Maneuver",
@@ -32,6 +32,6 @@ if TYPE_CHECKING:
     from .library import (LibraryError, Maneuver, ManeuverInfo, ManeuverLibrary, build_case, check_maneuver,
                           library_geometry_hash)
     from .placement import place_maneuver
-    from .replan import ReplanResult, replan, replan_exit
+    from .replanning import ReplanResult, replan, replan_exit
 
 __getattr__ = lazy_exports(__name__, _EXPORTS)
