@@ -33,7 +33,9 @@ def run_1l(tmp_path_factory):
 @pytest.fixture(scope="module")
 def run_2l(tmp_path_factory):
     out = tmp_path_factory.mktemp("run_2l")
-    summary = run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2}), out)
+    # every controlled vehicle mirrored in SUMO until it parks, against which the lean run below is compared
+    summary = run_scenario(short_config(run={"seed": 11}, policy={"name": "fs", "dp": 2, "lanes": 2},
+                                        sumo={"mirror_lot": True}), out)
     return summary, out
 
 

@@ -131,10 +131,10 @@ def test_runs_start_longest_first_and_none_is_lost():
 def test_the_sweep_files_scenario_table_changes_the_base_scenario(tmp_path: Path) -> None:
     f = tmp_path / "s.toml"
     base = f'[sweep]\nbase_config = "{CONFIG_DIR / "paper.toml"}"\n'
-    f.write_text(base + '[scenario.sumo]\nmirror_lot = false\n[scenario.arrivals]\nvehicles = 12\n')
+    f.write_text(base + '[scenario.sumo]\nmirror_lot = true\n[scenario.arrivals]\nvehicles = 12\n')
     cfg = load_sweep_config(f).load_base()
-    assert cfg.sumo.mirror_lot is False and cfg.arrivals.vehicles == 12
-    assert load_config(CONFIG_DIR / "paper.toml").sumo.mirror_lot is True   # the file itself is unchanged
+    assert cfg.sumo.mirror_lot is True and cfg.arrivals.vehicles == 12
+    assert load_config(CONFIG_DIR / "paper.toml").sumo.mirror_lot is False   # the file itself is unchanged
     f.write_text(base + '[scenario.sumo]\nmirror_lots = false\n')
     with pytest.raises(SweepError, match=r"\[scenario\] of the sweep: unknown key 'sumo.mirror_lots'"):
         load_sweep_config(f).load_base()
