@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 
 def test_the_cli_and_a_run_without_recording_import_neither_rerun_nor_matplotlib():
     code = ("import sys, fleetpark_cosim.cli as cli, fleetpark_cosim.cosim; cli.build_parser(); "
@@ -42,11 +44,11 @@ def test_the_cli_and_a_run_import_neither_pandas_nor_casadi_nor_numba():
 
 def test_the_parser_of_a_command_imports_only_the_subsystem_that_adds_it():
     code = ("import sys, fleetpark_cosim.cli as cli; cli.build_parser(sys.argv[1] or None); "
-            "print(sorted(m.split('.')[1] for m in sys.modules if m.endswith('.commands')))")
+            "print(' '.join(sorted(m.split('.')[1] for m in sys.modules if m.endswith('.commands'))))")
 
     def loaded(command: str) -> list[str]:
         out = subprocess.run([sys.executable, "-c", code, command], capture_output=True, text=True, check=True)
-        return eval(out.stdout)
+        return out.stdout.split()
 
     everything = ["maneuvers", "recording", "report", "scenario", "sweep"]
     assert loaded("run") == [] and loaded("bench") == []
@@ -55,8 +57,6 @@ def test_the_parser_of_a_command_imports_only_the_subsystem_that_adds_it():
 
 
 def test_help_and_every_command_still_parse(capsys):
-    import pytest
-
     from fleetpark_cosim import cli
 
     with pytest.raises(SystemExit):
@@ -67,7 +67,6 @@ def test_help_and_every_command_still_parse(capsys):
         with pytest.raises(SystemExit) as exit_info:
             cli.main([command, "--help"])
         assert exit_info.value.code == 0 and f"fleetpark {command}" in capsys.readouterr().out
-
 
 
 def test_no_name_the_maneuvers_package_exports_is_shadowed_by_a_submodule():
