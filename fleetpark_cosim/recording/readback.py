@@ -13,10 +13,12 @@ from rerun.chunk import RrdReader
 from . import style
 from .target import RecordingError
 
-def _vehicle_entities(paths: style.EntityPaths) -> tuple[str, str]:
-    return f"/{paths.vehicles_active}", f"/{paths.vehicles_parked}"
 _TIME_TOL_S = 1e-6
 _SHOWN_COLUMNS = ["t_s", "vehicle_id", "x", "y", "heading", "r", "g", "b"]
+
+
+def _vehicle_entities(paths: style.EntityPaths) -> tuple[str, str]:
+    return f"/{paths.vehicles_active}", f"/{paths.vehicles_parked}"
 
 
 def _reader(path: Path) -> RrdReader:
