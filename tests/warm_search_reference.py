@@ -66,7 +66,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     bounds: (x_min, x_max, y_min, y_max) of the heuristic grid (m).
     """
     st = settings
-    n_sub, prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)
+    prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)
     prim_indices = range(len(templ))
     start_arr, search_check, final_check = _checkers(start, scene, shape, st)
     heur = _Heuristic(scene, goal, shape, st.xy_resolution_m, bounds)
@@ -150,7 +150,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
         lateral = abs(-dx * gs + dy * gc)
         if lateral <= st.goal_xy_tol_m and abs(dx * gc + dy * gs) <= st.goal_reach_m and \
                 abs(_wrap(th - goal.heading)) <= st.goal_heading_tol_rad:
-            final = _final_connection(x, y, th, goal, n_sub)
+            final = _final_connection(x, y, th, goal)
             if final_check.free(final).all():
                 return _assemble(nodes, idx, final, x, y, th, goal, expansions)
         if idx not in checked:
@@ -182,7 +182,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     raise SearchFailed("the search space was exhausted without reaching the goal")
 
 
-def _final_connection(x: float, y: float, th: float, goal: Pose2D, n_sub: int) -> np.ndarray:
+def _final_connection(x: float, y: float, th: float, goal: Pose2D) -> np.ndarray:
     """Poses interpolated from a node to the exact goal (the heading unwrapped towards the node's)."""
     gth = th + _wrap(goal.heading - th)
     n = max(2, int(math.ceil(math.hypot(goal.x - x, goal.y - y) / 0.1)) + 1)

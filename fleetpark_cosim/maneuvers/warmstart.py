@@ -258,14 +258,14 @@ def _rows(check: CollisionChecker) -> tuple:
             check.k, float(check.margin), s.length_m / 2.0, s.half_width_m, s.center_offset_m)
 
 
-def _primitives(st: SearchSettings, max_steer: float, wheelbase: float) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
-    """The motion primitives: collision checks per arc, each primitive's steer and gear (+1 / -1),
-    and the arcs' poses from the origin (n_prim, n_sub, 3)."""
+def _primitives(st: SearchSettings, max_steer: float, wheelbase: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The motion primitives: each one's steer and gear (+1 / -1), and the poses of its collision
+    checks along the arc from the origin (n_prim, n_sub, 3)."""
     n_sub = max(1, int(math.ceil(st.step_m / st.check_spacing_m)))
     steer_set = np.linspace(-max_steer, max_steer, st.steer_levels)
     prim_steer = np.concatenate([steer_set, steer_set])
     prim_gear = np.concatenate([np.ones_like(steer_set), -np.ones_like(steer_set)])
-    return n_sub, prim_steer, prim_gear, _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)
+    return prim_steer, prim_gear, _arcs(0.0, 0.0, 0.0, prim_steer, prim_gear, st.step_m, n_sub, wheelbase)
 
 
 def _checkers(start: Pose2D, scene: Scene, shape: VehicleShape,
@@ -291,7 +291,7 @@ def hybrid_astar(start: Pose2D, goal: Pose2D, scene: Scene, shape: VehicleShape,
     from . import search_kernel  # numba: only when a search runs
 
     st = settings
-    _, prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)  # templ: (n_prim, n_sub, 3)
+    prim_steer, prim_gear, templ = _primitives(st, max_steer, wheelbase)  # templ: (n_prim, n_sub, 3)
     start_arr, search_check, final_check = _checkers(start, scene, shape, st)
     heur = _Heuristic(scene, goal, shape, st.xy_resolution_m, bounds)
     if not math.isfinite(heur(start.x, start.y)):
