@@ -6,7 +6,8 @@ speed reaches all alike), and timed from outside, start to exit:
 - `python -c pass`: the interpreter;
 - `import numpy`, `import libsumo` (which imports numpy, traci and sumolib, and loads SUMO);
 - the modules `fleetpark run` imports (libsumo and pyarrow included);
-- `fleetpark run --out DIR`: the README's main job, run folder and all.
+- `fleetpark run --out DIR`: the README's main job, run folder and all (with the paper run's
+  flags, which the committed config already has).
 
 One more process times the loop as `fleetpark bench` does (the paper run, SUMO started once,
 then loaded, no run folder) and the same run writing its folder, as medians of `--repeats` runs.
@@ -27,10 +28,16 @@ import tempfile
 import time
 from pathlib import Path
 
+from fleetpark_cosim.bench import PAPER_RUN
 from fleetpark_cosim.paths import DEFAULT_CONFIG
 
 IMPORTS_OF_A_RUN = ("import fleetpark_cosim.cli, fleetpark_cosim.run, fleetpark_cosim.cosim, "
                     "fleetpark_cosim.outputs, libsumo, pyarrow.parquet")
+
+# `fleetpark run`'s flags for bench.PAPER_RUN: the process runs the run whose loop is timed
+_POLICY, _ARRIVALS = PAPER_RUN["policy"], PAPER_RUN["arrivals"]
+PAPER_RUN_FLAGS = ("--policy", _POLICY["name"], "--dp", str(_POLICY["dp"]), "--lanes", str(_POLICY["lanes"]),
+                   "--headway", str(_ARRIVALS["mean_headway_s"]), "--vehicles", str(_ARRIVALS["vehicles"]))
 
 # One process: the loop timed as `fleetpark bench` times it, then the same run with its run folder.
 LOOP = """
@@ -40,13 +47,13 @@ from fleetpark_cosim.config import load_config
 from fleetpark_cosim.run import run_scenario
 
 config, repeats, folder = sys.argv[1], int(sys.argv[2]), sys.argv[3]
-cfg = load_config(config)
+cfg = load_config(config).with_overrides(**PAPER_RUN)
 bare, written = [], []
-run_scenario(cfg.with_overrides(**PAPER_RUN))
+run_scenario(cfg)
 run_scenario(cfg, folder)
 for _ in range(repeats):
     t0 = time.perf_counter()
-    run_scenario(cfg.with_overrides(**PAPER_RUN))
+    run_scenario(cfg)
     bare.append(time.perf_counter() - t0)
     shutil.rmtree(folder)
     t0 = time.perf_counter()
@@ -82,10 +89,10 @@ def main(argv: list[str] | None = None) -> int:
             "import libsumo": [py, "-c", "import libsumo"],
             "imports of a run": [py, "-c", IMPORTS_OF_A_RUN],
             "fleetpark run": [py, "-m", "fleetpark_cosim.cli", "run", "--config", str(args.config),
-                              "--out", str(run_dir)],
+                              *PAPER_RUN_FLAGS, "--out", str(run_dir)],
         }
         times: dict[str, list[float]] = {name: [] for name in kinds}
-        for name, cmd in kinds.items():  # warm-up: byte code, the network and footprint caches
+        for cmd in kinds.values():  # warm-up: byte code, the network and footprint caches
             _wall(cmd)
         for _ in range(args.repeats):
             for name, cmd in kinds.items():
