@@ -8,7 +8,6 @@ import pytest
 
 import fleetpark_cosim.maneuvers.solve as solve_module
 import fleetpark_cosim.maneuvers.warmstart as warmstart
-from fleetpark_cosim.maneuvers import search_kernel
 from fleetpark_cosim.config import load_config
 from fleetpark_cosim.geometry import Pose2D, body_corners
 from fleetpark_cosim.layout import LaneId, ParkPose, build_lot
@@ -77,14 +76,6 @@ def test_the_compiled_search_is_the_python_search(searches) -> None:
             np.testing.assert_array_equal(path.gear, ref_path.gear)
             np.testing.assert_array_equal(path.steer, ref_path.steer)
     assert "found" in kinds and "failed" in kinds
-
-
-def test_a_kernel_numba_cannot_cache_is_compiled_in_the_process() -> None:
-    """A function with no source file gives numba no place for its cache (as a read-only install
-    and home would): it is compiled all the same, not refused."""
-    ns: dict = {}
-    exec("def twice(a):\n    return 2.0 * a\n", ns)
-    assert search_kernel.compiled(ns["twice"])(1.5) == 3.0
 
 
 def test_batched_checks_give_the_search_of_single_checks(searches, monkeypatch) -> None:

@@ -19,18 +19,10 @@ import heapq
 import math
 
 import numpy as np
-from numba import njit
+
+from ..jit import compiled
 
 FOUND, OVER_BUDGET, EXHAUSTED = 0, 1, 2   # search outcomes
-
-
-def compiled(fn):
-    """`fn` compiled by numba (no Python objects, the GIL released), its machine code cached on
-    disk when numba has a writable place for it (it raises at decoration time when it has none)."""
-    try:
-        return njit(cache=True, nogil=True)(fn)
-    except RuntimeError:
-        return njit(nogil=True)(fn)
 
 
 @compiled
