@@ -149,6 +149,7 @@ def _divergence_stop_class() -> type:
         def __init__(self, nx: int, ng: int, n_params: int, limit: float) -> None:
             ca.Callback.__init__(self)
             self.nx, self.ng, self.n_params, self.limit = nx, ng, n_params, limit
+            self.lam_g_index = ca.nlpsol_out().index("lam_g")
             self.stopped = False
             self.construct("divergence_stop", {})
 
@@ -176,12 +177,17 @@ def _divergence_stop_class() -> type:
                 return ca.Sparsity.dense(self.n_params)
             return ca.Sparsity(0, 0)
 
-        def eval(self, arg: list) -> list:
-            lam_g = np.asarray(arg[ca.nlpsol_out().index("lam_g")])
-            if lam_g.size and float(np.abs(lam_g).max()) > self.limit:
-                self.stopped = True
-                return [1]
-            return [0]
+        def has_eval_buffer(self) -> bool:
+            return True
+
+        def eval_buffer(self, arg: list, res: list) -> int:
+            # CasADi's own buffers: converting lam_g to an array (np.asarray of a DM) took 0.12 ms
+            # per iteration, a viewed buffer takes microseconds.
+            lam_g = np.frombuffer(arg[self.lam_g_index], dtype=np.float64)
+            stop = bool(lam_g.size) and float(np.abs(lam_g).max()) > self.limit
+            self.stopped = self.stopped or stop
+            np.frombuffer(res[0], dtype=np.float64)[0] = 1.0 if stop else 0.0
+            return 0
 
     return _DivergenceStop
 
