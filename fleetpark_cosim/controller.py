@@ -37,7 +37,7 @@ from .config import ScenarioConfig
 from .deadlock import CentralOrder, next_move_clear, plan_order
 from .departures import ExitManeuvers, leaving_legs, leaving_priority
 from .frames import Event, EventKind, Mode, Rule
-from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_corners
+from .geometry import Pose2D, VehicleShape, any_polygons_overlap, body_at, body_corners
 from .grid import Grid, ManeuverFootprints, PathFootprints, union_except
 from .layout import LaneId, Lot, ParkPose, Spot, point_ahead
 
@@ -110,6 +110,8 @@ class Controller:
         self.deadlocks_resolved_by = {how: 0 for how in RESOLUTIONS}
         self._last_resolution = ""
         self._replans: dict[tuple, Replanned] = {}    # re-plans of this run by their inputs
+        # "proceed": a queuing vehicle's exact body swept over its D, and where it starts, by its place
+        self._swept_queue_bodies: dict[tuple, tuple[np.ndarray, float, float]] = {}
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
         self._stalled_steps = 0
@@ -496,16 +498,21 @@ class Controller:
         if rule != Rule.QUEUE_BODY.value:
             return False, ""
         end = min(a.s + self.preview_m, a.s_start)
-        samples = np.append(np.arange(a.s, end, PROCEED_CHECK_DS_M), end)
-        x, y, h = a.lane_path.pose_at(samples)
-        swept = body_corners(*point_ahead(x, y, h, -a.ref_offset), self.cfg.vehicle.shape)
+        key = (a.vehicle_id, id(a.lane_path), a.s, end)
+        swept = self._swept_queue_bodies.get(key)
+        if swept is None:  # a vehicle that stays put through several deadlocks is checked again
+            samples = np.append(np.arange(a.s, end, PROCEED_CHECK_DS_M), end)
+            x, y, h = a.lane_path.pose_at(samples)
+            swept = self._swept_queue_bodies[key] = (
+                body_corners(*point_ahead(x, y, h, -a.ref_offset), self.cfg.vehicle.shape), float(x[0]), float(y[0]))
+        bodies, x0, y0 = swept
         reach_m = self.preview_m + 2.0 * self.cfg.vehicle.length_m
         near = [pb for pb in (b.pose() for b in self._agents if b is not a)
-                if math.hypot(pb.x - x[0], pb.y - y[0]) <= reach_m]
+                if math.hypot(pb.x - x0, pb.y - y0) <= reach_m]
         if near:
-            others = body_corners(np.array([p.x for p in near]), np.array([p.y for p in near]),
-                                  np.array([p.heading for p in near]), self.cfg.vehicle.shape)
-            if any_polygons_overlap(swept, others):
+            shape = self.cfg.vehicle.shape
+            others = np.stack([body_at(p.x, p.y, p.heading, shape) for p in near])
+            if any_polygons_overlap(bodies, others):
                 return False, ""
         self._advance(a, t_s, out)
         a.yielding, a.yield_rule = False, ""

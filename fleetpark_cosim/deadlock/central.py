@@ -34,7 +34,7 @@ import numpy as np
 from ..agents import Agent, ExitLeg
 from ..config import ScenarioConfig
 from ..frames import Mode
-from ..geometry import VehicleShape, any_polygons_overlap, body_corners
+from ..geometry import VehicleShape, any_polygons_overlap, body_at, body_corners
 
 LANE_DS_M = 0.1        # sampling of a queuing vehicle's remaining lane path
 SUBSAMPLES = 4         # poses checked per interval between two maneuver samples (corners cut between samples)
@@ -271,7 +271,7 @@ def _hits(path: np.ndarray, body: np.ndarray, shape: VehicleShape) -> bool:
 
 def _body(a: Agent, shape: VehicleShape) -> np.ndarray:
     p = a.pose()
-    return body_corners(p.x, p.y, p.heading, shape)
+    return body_at(p.x, p.y, p.heading, shape)
 
 
 def _subsample(poses: np.ndarray) -> np.ndarray:
