@@ -125,6 +125,9 @@ def polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> bool:
     return True
 
 
+_KERNEL_LAYOUT = ("C", "W")   # float arrays C-ordered and writeable: the one signature the kernel is compiled for
+
+
 def any_polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> bool:
     """Whether any polygon of a (A, n, 2) overlaps any of b (B, m, 2): `polygons_overlap` on every pair.
 
@@ -133,9 +136,5 @@ def any_polygons_overlap(a: np.ndarray, b: np.ndarray, tol: float = 1e-9) -> boo
     """
     from .overlap_kernel import any_overlap
 
-    # C-ordered and writeable, float: the one signature the kernel is compiled for
     return bool(any_overlap(np.require(a, np.float64, _KERNEL_LAYOUT), np.require(b, np.float64, _KERNEL_LAYOUT),
                             float(tol)))
-
-
-_KERNEL_LAYOUT = ("C", "W")

@@ -8,8 +8,8 @@ overhead of its few dozen array operations; compiled, a few microseconds.
 `any_overlap` makes the decision of the numpy formulation it replaced with the same arithmetic in
 the same order: the prefilter on circumscribed circles, then, for every pair of polygons in a row
 and a column the prefilter kept, the edge-normal projections. Only additions, multiplications,
-minima, maxima, sqrt and the C library's hypot enter, each correctly rounded, so the answer is
-the same on every processor.
+minima, maxima and sqrt enter, each rounded as IEEE 754 prescribes, and the C library's hypot,
+which numpy's calls too (in the prefilter alone, whose slack keeps its last bits from mattering).
 """
 
 from __future__ import annotations
