@@ -110,7 +110,7 @@ class Controller:
         self.deadlocks_resolved_by = {how: 0 for how in RESOLUTIONS}
         self._last_resolution = ""
         self._replans: dict[tuple, Replanned] = {}    # re-plans of this run by their inputs
-        # "proceed": a queuing vehicle's exact body swept over its D, and where it starts, by its place
+        # "proceed": the exact body swept over a D, and where it starts, by its lane and place on it
         self._swept_queue_bodies: dict[tuple, tuple[np.ndarray, float, float]] = {}
         self._resolutions: list[tuple[str, Agent]] = []  # of the current deadlock, in the order tried
         self._tried = 0
@@ -498,7 +498,7 @@ class Controller:
         if rule != Rule.QUEUE_BODY.value:
             return False, ""
         end = min(a.s + self.preview_m, a.s_start)
-        key = (a.vehicle_id, id(a.lane_path), a.s, end)
+        key = (a.lane_path.lane, a.ref_offset, a.s, end)  # what the swept body depends on, the shape aside
         swept = self._swept_queue_bodies.get(key)
         if swept is None:  # a vehicle that stays put through several deadlocks is checked again
             samples = np.append(np.arange(a.s, end, PROCEED_CHECK_DS_M), end)
